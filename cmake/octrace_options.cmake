@@ -1,0 +1,20 @@
+# Build options. Each backend is an option; OpenCL and CUDA default to "build when found".
+option(OCTRACE_WITH_TBB "Build the TBB backend (the reference backend, always needed)" ON)
+set(OCTRACE_WITH_OPENCL "AUTO" CACHE STRING "Build the OpenCL backend: ON, OFF or AUTO (when found)")
+set(OCTRACE_WITH_CUDA "AUTO" CACHE STRING "Build the CUDA backend: ON, OFF or AUTO (when nvcc is found)")
+option(OCTRACE_BUILD_TESTS "Build the test suite" ON)
+option(OCTRACE_BUILD_BENCH "Build the benchmarks" ON)
+option(OCTRACE_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
+
+if(NOT OCTRACE_WITH_TBB)
+  message(FATAL_ERROR "OCTRACE_WITH_TBB=OFF: the TBB backend is the reference backend and cannot be disabled")
+endif()
+
+# Cross-checks between backends depend on identical float rounding: no fast-math anywhere, and no
+# contraction of a*b+c into fused multiply-adds (DESIGN.md section 5; docs/decisions.md).
+set(OCTRACE_HOST_FP_FLAGS -ffp-contract=off -fno-fast-math)
+
+if(OCTRACE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()

@@ -1,0 +1,50 @@
+// The backend interface (DESIGN.md section 5): upload a prepared scene once, then render frames
+// (only the camera and lights cross per frame) or trace ray sets on the resident scene.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "octrace/kernel_types.h"
+#include "octrace/prepared_scene.h"
+
+namespace octrace {
+
+// A scene resident on a backend's device. Owned by the caller; destroyed before its backend.
+class DeviceScene {
+ public:
+  virtual ~DeviceScene() = default;
+  OctSceneInfo info{};
+};
+
+struct RenderTimings {
+  double kernel_ms = 0.0;    // the render or trace call itself
+  double transfer_ms = 0.0;  // per-frame uploads and the read-back, when the backend separates them
+};
+
+class Backend {
+ public:
+  virtual ~Backend() = default;
+  virtual std::string name() const = 0;                 // "tbb", "opencl", "cuda"
+  virtual std::string device_description() const = 0;  // one line, for info and stats
+  // Bit (1u << OCT_LAYOUT_x) per supported layout; bit (1u << OCT_TRAVERSAL_x) per traversal.
+  virtual std::uint32_t supported_layouts() const = 0;
+  virtual std::uint32_t supported_traversals() const = 0;
+
+  virtual std::unique_ptr<DeviceScene> upload(const PreparedScene& scene) = 0;
+  // pixels is resized to width * height, row order, top row first.
+  virtual RenderTimings render(DeviceScene& scene, const FrameParams& frame,
+                               std::vector<OctPixel>& pixels) = 0;
+  virtual RenderTimings trace(DeviceScene& scene, const std::vector<OctRay>& rays,
+                              std::vector<OctHit>& hits) = 0;
+  // sizeof / offsetof values as the device compiler lays the shared structs out (kernel/probe.h).
+  virtual std::vector<std::uint32_t> probe_struct_layout() = 0;
+};
+
+// Throws Error when the backend does not support the scene's layout or traversal; every backend's
+// upload calls it before any kernel runs.
+void check_backend_supports(const Backend& b, const OctSceneInfo& info);
+
+}  // namespace octrace

@@ -1,0 +1,40 @@
+// Errors a user can act on. Every failure the tool reports is one of these, caught in main() and
+// printed with a non-zero exit.
+#pragma once
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+
+namespace octrace {
+
+// Generic error with a complete, user-facing message.
+class Error : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Bad input data: names the file and the line (text formats) or byte offset (binary formats).
+// Use line = 0 and byte_offset = -1 when neither applies.
+class InputError : public Error {
+ public:
+  InputError(const std::string& file, std::int64_t line, const std::string& what)
+      : Error(file + (line > 0 ? ":" + std::to_string(line) : std::string()) + ": " + what) {}
+  static InputError at_byte(const std::string& file, std::int64_t offset, const std::string& what) {
+    return InputError(file, 0, "byte " + std::to_string(offset) + ": " + what);
+  }
+};
+
+// A command-line option with an impossible value: names the option.
+class OptionError : public Error {
+ public:
+  OptionError(const std::string& option, const std::string& what) : Error(option + ": " + what) {}
+};
+
+// A backend that is not compiled in or has no usable device.
+class BackendUnavailable : public Error {
+ public:
+  using Error::Error;
+};
+
+}  // namespace octrace

@@ -1,0 +1,32 @@
+// Output files, each written atomically (a temporary beside the target, then rename).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "octrace/kernel_types.h"
+
+namespace octrace {
+
+// Writes `bytes` to `path` atomically; throws Error naming the path on failure.
+void write_file_atomic(const std::string& path, const std::string& bytes);
+
+// 8-bit sRGB PNG from linear rgb pixels (clamped).
+void write_png(const std::string& path, const std::vector<OctPixel>& pixels, std::uint32_t width,
+               std::uint32_t height);
+
+// Hits file (docs/file-formats.md): "OCTHITS1", uint32 width, uint32 height, then per entry int32
+// prim and float32 t, little endian.
+void write_hits(const std::string& path, const std::vector<OctHit>& hits, std::uint32_t width,
+                std::uint32_t height);
+std::vector<OctHit> read_hits(const std::string& path, std::uint32_t* width, std::uint32_t* height);
+
+// Rays file: "OCTRAYS1", uint32 count, uint32 0, then per ray float32 ox oy oz dx dy dz tmin tmax.
+std::vector<OctRay> read_rays(const std::string& path);
+void write_rays(const std::string& path, const std::vector<OctRay>& rays);
+
+// PSNR in dB between two images' colours after clamping to [0, 1]; infinity when identical.
+double image_psnr(const std::vector<OctPixel>& a, const std::vector<OctPixel>& b);
+
+}  // namespace octrace

@@ -1,0 +1,26 @@
+// Host C++ view of the shared kernel language: the qualifiers vanish, float4 is a 16-byte aligned
+// struct, and the scalar math maps to <cmath>. The host uses it to pack the shared structs, and the
+// TBB backend's kernel/compat.h is this file, because TBB runs the kernel as host C++.
+#pragma once
+
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+
+#define oct_device_inline inline
+#define oct_global
+#define oct_private
+#define OCT_STATIC_ASSERT(cond, name) static_assert(cond, #name)
+#define OCT_INFINITY INFINITY
+#define oct_offsetof(T, f) offsetof(T, f)
+
+struct alignas(16) float4 {
+  float x, y, z, w;
+};
+
+inline float oct_sqrtf(float v) { return std::sqrt(v); }
+inline float oct_fabsf(float v) { return std::fabs(v); }
+inline float oct_fmaf(float a, float b, float c) { return std::fma(a, b, c); }
+inline float oct_powf(float a, float b) { return std::pow(a, b); }
+inline int oct_isfinite(float v) { return std::isfinite(v) ? 1 : 0; }
+inline int oct_isnan(float v) { return std::isnan(v) ? 1 : 0; }

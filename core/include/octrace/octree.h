@@ -1,0 +1,60 @@
+// The canonical octree (thesis section 3.3.1), built once on the host; every layout is a
+// conversion of it (octree_layout.h).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "octrace/kernel_types.h"
+#include "octrace/scene.h"
+
+namespace octrace {
+
+struct OctreeParams {
+  int max_depth = 6;           // root is depth 0
+  int max_prims_per_leaf = 8;  // a node with more is split, above max_depth
+};
+
+struct OctreeNode {
+  glm::vec3 centre{0.0f};
+  float half = 0.0f;
+  std::int32_t kind = OCT_NODE_EMPTY_LEAF;  // OCT_NODE_LEAF, _EMPTY_LEAF or _INTERNAL
+  std::int32_t level = 0;
+  std::uint32_t key = 1;                    // Morton key, root 1
+  std::int32_t children[8] = {-1, -1, -1, -1, -1, -1, -1, -1};  // indices into nodes, internal only
+  std::uint32_t first_prim = 0;             // range in CanonicalOctree::leaf_prims, leaves only
+  std::uint32_t prim_count = 0;
+};
+
+struct CanonicalOctree {
+  OctreeParams params;
+  glm::vec3 centre{0.0f};
+  float half = 0.0f;
+  std::vector<OctreeNode> nodes;         // nodes[0] is the root; children after parents
+  std::vector<std::uint32_t> leaf_prims; // concatenated leaf lists, ascending ids per leaf
+  int depth = 0;                         // deepest level present
+  std::uint64_t leaves = 0, empty_leaves = 0, internal = 0;
+  std::uint32_t max_leaf_prims = 0;      // longest leaf list
+};
+
+// Throws OptionError("--max-depth" / "--max-prims-per-leaf") for values outside what the layouts
+// support: depth 0..OCT_MORTON_MAX_DEPTH (the 32-bit Morton key), prims per leaf >= 1.
+void validate_octree_params(const OctreeParams& p);
+
+// Builds the tree: a bounding cube around the scene, split while a node holds more than
+// max_prims_per_leaf primitives and is above max_depth; a primitive goes to every child it
+// overlaps (Akenine-Moller triangle-box test, sphere-box test).
+CanonicalOctree build_octree(const Scene& scene, const OctreeParams& params);
+
+// The exact float cube the kernel tests for a node with this centre and half-size. Child c of a
+// node gets centre + (+-half/2 per octant bit) and half/2.
+glm::vec3 octree_child_centre(const glm::vec3& centre, float half, int octant);
+
+// Conservative overlap tests used by the builder, exposed for the invariant tests.
+bool triangle_box_overlap(const glm::vec3& centre, float half, const glm::vec3& a,
+                          const glm::vec3& b, const glm::vec3& c);
+bool sphere_box_overlap(const glm::vec3& centre, float half, const glm::vec3& sc, float r);
+
+}  // namespace octrace

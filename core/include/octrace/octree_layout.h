@@ -1,0 +1,72 @@
+// Device layouts converted from the canonical octree: exhaustive (no structure), linear and hash
+// (thesis sections 3.3.2 and 3.3.3), each packed into the shared OctNode records plus the leaf
+// primitive matrix.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "octrace/octree.h"
+
+namespace octrace {
+
+enum class Layout : std::uint32_t {
+  Exhaustive = OCT_LAYOUT_EXHAUSTIVE,
+  Linear = OCT_LAYOUT_LINEAR,
+  Hash = OCT_LAYOUT_HASH,
+};
+enum class Traversal : std::uint32_t { Bfs = OCT_TRAVERSAL_BFS };
+
+const char* layout_name(Layout l);
+const char* traversal_name(Traversal t);
+Layout parse_layout(const std::string& s);        // throws OptionError("--layout")
+Traversal parse_traversal(const std::string& s);  // throws OptionError("--traversal")
+std::vector<Layout> all_layouts();
+
+struct LayoutLimits {
+  std::uint64_t max_bytes = 2ull << 30;  // refuse a layout bigger than this
+  std::uint32_t hash_bucket = 4;         // entries per hash slot
+};
+
+struct LayoutStats {
+  std::uint64_t nodes = 0;         // records in the nodes buffer (including INVALID slots)
+  std::uint64_t used_nodes = 0;    // records that hold a tree node
+  std::uint64_t leaves = 0;
+  std::uint64_t empty_leaves = 0;
+  std::uint64_t internal = 0;
+  std::uint64_t leaf_refs = 0;     // primitive references over all leaves
+  std::uint64_t matrix_entries = 0;  // leaf_rows * leaf_count, padding included
+  std::uint64_t bytes = 0;         // nodes buffer plus leaf primitive matrix
+  int depth = 0;
+};
+
+struct PackedLayout {
+  Layout layout = Layout::Exhaustive;
+  std::vector<OctNode> nodes;
+  std::vector<std::int32_t> leaf_prims;  // leaf_rows x leaf_count, row-major, -1 padded
+  std::uint32_t leaf_rows = 0, leaf_count = 0;
+  std::uint32_t hash_slots = 0, hash_bucket = 0;
+  float4 root_box{0, 0, 0, 0};
+  int max_depth = 0;
+  LayoutStats stats;
+};
+
+// Entries of a full linear array of this depth: (8^(d+1) - 1) / 7.
+std::uint64_t linear_node_count(int depth);
+// Bytes of the linear layout for a tree before it is allocated.
+std::uint64_t linear_layout_bytes(int depth, std::uint64_t leaves, std::uint32_t leaf_rows);
+
+// The thesis's own accounting (section 3.3.3, Table 1): a full tree of height h has 8^h leaves and
+// 8^(h-1) internal nodes in its formula; memory in indices = full tree + leaves * rows.
+std::uint64_t thesis_full_tree_nodes(int h);
+std::uint64_t thesis_index_memory(std::uint64_t full_tree, std::uint64_t leaves, std::uint32_t rows);
+
+// Throws Error naming the size (and suggesting a smaller depth or another layout) when the layout
+// would exceed limits.max_bytes.
+PackedLayout pack_layout(const CanonicalOctree& tree, Layout layout, const LayoutLimits& limits);
+
+// True when the BFS ring queue (OCT_BFS_QUEUE_SIZE) cannot overflow for a tree of this depth.
+bool bfs_queue_fits(int depth);
+
+}  // namespace octrace

@@ -1,0 +1,37 @@
+// A scene packed into the shared device buffers (core/kernel/buffers.h), ready for any backend's
+// upload: one std::vector per buffer of OCT_SCENE_BUFFERS, plus the scene info.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "octrace/kernel_types.h"
+#include "octrace/octree_layout.h"
+#include "octrace/scene.h"
+
+namespace octrace {
+
+struct PreparedScene {
+#define OCT_X_HOST_VECTOR(type, name) std::vector<type> name;
+  OCT_SCENE_BUFFERS(OCT_X_HOST_VECTOR)
+#undef OCT_X_HOST_VECTOR
+  OctSceneInfo info{};
+  LayoutStats layout_stats;
+};
+
+// `features` is normally scene.features(); tests may pass OCT_FEATURE_ALL to force the generic
+// path. Buffers that would be empty get one zeroed element so every backend can bind them.
+PreparedScene prepare_scene(const Scene& scene, const PackedLayout& layout, std::uint32_t features);
+
+// Per-frame data: the camera basis by the documented convention, and the lights.
+struct FrameParams {
+  OctFrame frame{};
+  std::vector<OctLight> lights;
+};
+
+// Throws OptionError("--width"/"--height"/"--fov") for impossible values and Error for a camera
+// whose eye equals its target or whose up is parallel to the view direction.
+FrameParams make_frame(const Camera& cam, const std::vector<PointLight>& lights,
+                       const glm::vec3& background, std::uint32_t width, std::uint32_t height);
+
+}  // namespace octrace

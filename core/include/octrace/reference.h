@@ -1,0 +1,50 @@
+// Independent brute-force reference tracer in double precision: its own intersection code
+// (Moller-Trumbore and the textbook sphere quadratic, both in double), no octree. Used by tests
+// and `octrace check` as ground truth.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "octrace/kernel_types.h"
+#include "octrace/scene.h"
+
+namespace octrace {
+
+struct RefHit {
+  std::int32_t prim = -1;
+  double t = INFINITY;
+};
+
+class ReferenceTracer {
+ public:
+  explicit ReferenceTracer(const Scene& scene);
+
+  // Closest hit in (tmin, tmax); ties in t go to the lower id. margin > 0 widens every primitive
+  // (barycentric coordinates may go down to -margin; sphere radius times 1 + margin), margin < 0
+  // shrinks it: the kernel's answer is plausible when it is a widened hit and no shrunk hit is
+  // clearly closer.
+  RefHit closest(const OctRay& ray, double margin = 0.0) const;
+  // Hit of one primitive with the given margin, or t = INFINITY.
+  double prim_hit(const OctRay& ray, std::int32_t prim, double margin = 0.0) const;
+
+ private:
+  const Scene& scene_;
+};
+
+// Verdict for one kernel hit against the reference.
+enum class HitVerdict { Match, Tie, Mismatch };
+
+struct HitTolerance {
+  double t_rel = 1e-4;     // relative t tolerance against the reference
+  double margin = 1e-5;    // edge margin for deciding that a ray is ambiguous
+};
+
+// Match: same id as the reference and t within t_rel (or both miss). Tie: another answer that the
+// reference itself cannot separate: the kernel's primitive is hit within +margin at its t, and no
+// primitive hit within -margin is closer by more than t_rel (or, for a kernel miss, none is hit
+// within -margin). Mismatch otherwise.
+HitVerdict judge_hit(const ReferenceTracer& ref, const OctRay& ray, const OctHit& hit,
+                     const HitTolerance& tol = {});
+
+}  // namespace octrace

@@ -1,0 +1,99 @@
+// The host scene: triangle meshes (one shared vertex list plus index triples), point clouds (each
+// point a sphere), Phong materials, point lights and an optional camera.
+//
+// Primitive ids, used by the kernel, the hits files and the tests: triangles first, in the order
+// they were added (file order for loaded meshes), then spheres in the order they were added.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+namespace octrace {
+
+struct Material {
+  std::string name = "default";
+  glm::vec3 ambient{0.05f};
+  glm::vec3 diffuse{0.75f};
+  glm::vec3 specular{0.2f};
+  float shininess = 32.0f;
+  float reflectivity = 0.0f;  // mirror weight, used by the effects issue
+  float transparency = 0.0f;  // transmitted weight, used by the effects issue
+  float ior = 1.5f;           // index of refraction
+};
+
+struct PointLight {
+  glm::vec3 position{0.0f};
+  glm::vec3 color{1.0f};
+};
+
+// Pinhole camera; fov is vertical, in degrees. Convention in docs/camera.md.
+struct Camera {
+  glm::vec3 eye{0.0f, 0.0f, 5.0f};
+  glm::vec3 target{0.0f};
+  glm::vec3 up{0.0f, 1.0f, 0.0f};
+  float fov_deg = 45.0f;
+};
+
+struct Triangle {
+  std::uint32_t v[3];
+  std::uint32_t material;
+};
+
+struct Sphere {
+  glm::vec3 centre;
+  float radius;
+  std::uint32_t material;
+};
+
+struct Bounds {
+  glm::vec3 lo{INFINITY};
+  glm::vec3 hi{-INFINITY};
+  bool empty() const { return !(lo.x <= hi.x && lo.y <= hi.y && lo.z <= hi.z); }
+  void grow(const glm::vec3& p) {
+    lo = glm::min(lo, p);
+    hi = glm::max(hi, p);
+  }
+};
+
+class Scene {
+ public:
+  std::string source = "<scene>";  // file or generator name, for messages
+  std::vector<glm::vec3> vertices;
+  std::vector<Triangle> triangles;
+  std::vector<Sphere> spheres;
+  std::vector<Material> materials;  // a scene with primitives has at least one
+  std::vector<PointLight> lights;
+  std::optional<Camera> camera;
+  glm::vec3 background{0.0f};
+
+  std::size_t prim_count() const { return triangles.size() + spheres.size(); }
+
+  // Index of a material with this name, adding it when absent.
+  std::uint32_t add_material(const Material& m);
+
+  // Appends another scene's primitives, with its vertices and sphere centres transformed by
+  // `xf` (sphere radii by its largest axis scale); materials are merged by name unless
+  // `material_override` is set, in which case every appended primitive gets that material.
+  void append(const Scene& other, const glm::mat4& xf,
+              std::optional<std::uint32_t> material_override = std::nullopt);
+
+  Bounds bounds() const;
+
+  // OCT_FEATURE_* bits derived from content (core/kernel/features.h).
+  std::uint32_t features() const;
+
+  // Throws InputError (file = source) on a NaN or Inf coordinate, a non-positive or non-finite
+  // radius, an index out of range or a material index out of range.
+  void validate() const;
+};
+
+// A camera that frames the scene's bounds from the front (+z), and a light above and behind it;
+// used for meshes and point clouds loaded without a scene file.
+Camera default_camera_for(const Bounds& b);
+PointLight default_light_for(const Bounds& b);
+
+}  // namespace octrace

@@ -1,0 +1,37 @@
+/* Ray against an axis-aligned cube given as centre and half-size, the form octree nodes store.
+ * Robust per Ize (JCGT 2013) and pbrt-v4: the far distance of each slab is widened by 1 + 2 gamma3
+ * so that rounding never makes a ray skip a cell it enters; a NaN from 0 * inf (a ray lying in a
+ * slab plane) keeps the previous bound instead of poisoning the interval; -0 directions are
+ * handled by the swap on the reciprocal's sign. */
+#ifndef OCT_KERNEL_INTERSECT_BOX_H
+#define OCT_KERNEL_INTERSECT_BOX_H
+
+oct_device_inline int box_slab(float lo, float hi, float o, float inv_d,
+                               oct_private float *t0, oct_private float *t1) {
+  float tn = (lo - o) * inv_d;
+  float tf = (hi - o) * inv_d;
+  if (tn > tf) {
+    float tmp = tn;
+    tn = tf;
+    tf = tmp;
+  }
+  tf *= 1.0f + 2.0f * OCT_GAMMA3;
+  *t0 = tn > *t0 ? tn : *t0;
+  *t1 = tf < *t1 ? tf : *t1;
+  return *t0 <= *t1;
+}
+
+/* Returns 1 when the ray's [tmin, tmax] range overlaps the cube, with the overlap in t_enter and
+ * t_exit. */
+oct_device_inline int box_intersect(float4 box, oct_private const OctRayState *ray,
+                                    oct_private float *t_enter, oct_private float *t_exit) {
+  float t0 = ray->tmin, t1 = ray->tmax;
+  if (!box_slab(box.x - box.w, box.x + box.w, ray->org.x, ray->inv_dir.x, &t0, &t1)) return 0;
+  if (!box_slab(box.y - box.w, box.y + box.w, ray->org.y, ray->inv_dir.y, &t0, &t1)) return 0;
+  if (!box_slab(box.z - box.w, box.z + box.w, ray->org.z, ray->inv_dir.z, &t0, &t1)) return 0;
+  *t_enter = t0;
+  *t_exit = t1;
+  return 1;
+}
+
+#endif

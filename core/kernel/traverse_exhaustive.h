@@ -1,0 +1,11 @@
+/* Exhaustive tracing: every primitive against every ray (the thesis's baseline). */
+#ifndef OCT_KERNEL_TRAVERSE_EXHAUSTIVE_H
+#define OCT_KERNEL_TRAVERSE_EXHAUSTIVE_H
+
+oct_device_inline void traverse_exhaustive(oct_private const OctKernelGlobals *kg,
+                                           oct_private const OctRayState *ray,
+                                           oct_private OctHitState *hit) {
+  for (uint32_t i = 0u; i < kg->info.prim_count; ++i) prim_test(kg, ray, (int)i, hit);
+}
+
+#endif
