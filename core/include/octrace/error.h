@@ -19,9 +19,17 @@ class Error : public std::runtime_error {
 class InputError : public Error {
  public:
   InputError(const std::string& file, std::int64_t line, const std::string& what)
-      : Error(file + (line > 0 ? ":" + std::to_string(line) : std::string()) + ": " + what) {}
+      : Error(where(file, line) + what) {}
   static InputError at_byte(const std::string& file, std::int64_t offset, const std::string& what) {
     return InputError(file, 0, "byte " + std::to_string(offset) + ": " + what);
+  }
+
+ private:
+  static std::string where(const std::string& file, std::int64_t line) {
+    std::string s = file;
+    if (line > 0) s.append(":").append(std::to_string(line));
+    s.append(": ");
+    return s;
   }
 };
 

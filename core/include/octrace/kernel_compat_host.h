@@ -1,4 +1,5 @@
-// Host C++ view of the shared kernel language: the qualifiers vanish, float4 is a 16-byte aligned
+// Host C++ view of the shared kernel language: kernel functions get internal linkage (each TBB
+// variant compiles them with different feature constants, so they must not merge), the qualifiers vanish, float4 is a 16-byte aligned
 // struct, and the scalar math maps to <cmath>. The host uses it to pack the shared structs, and the
 // TBB backend's kernel/compat.h is this file, because TBB runs the kernel as host C++.
 #pragma once
@@ -7,7 +8,7 @@
 #include <cstddef>
 #include <cstdint>
 
-#define oct_device_inline inline
+#define oct_device_inline static inline
 #define oct_global
 #define oct_private
 #define OCT_STATIC_ASSERT(cond, name) static_assert(cond, #name)

@@ -46,5 +46,14 @@ struct HitTolerance {
 // within -margin). Mismatch otherwise.
 HitVerdict judge_hit(const ReferenceTracer& ref, const OctRay& ray, const OctHit& hit,
                      const HitTolerance& tol = {});
+// The same with the reference's exact answer (closest(ray, 0)) already computed, for callers that
+// judge several kernels on one ray set.
+HitVerdict judge_hit(const ReferenceTracer& ref, const OctRay& ray, const OctHit& hit,
+                     const RefHit& exact, const HitTolerance& tol = {});
+
+// Primary rays of a frame exactly as the kernel forms them (core/kernel/camera.h, run on the
+// host), row order, top row first, tmin 0 and tmax infinity.
+struct FrameParams;
+std::vector<OctRay> camera_rays(const FrameParams& frame);
 
 }  // namespace octrace

@@ -31,6 +31,12 @@ Scene load_scene(const std::string& spec);
 // cells; cell c has i = c % G, j = (c / G) % G, k = c / G^2 and centre (i+0.5, j+0.5, k+0.5);
 // primitive id = order of acceptance.
 Scene make_thesis_points(std::uint32_t n, std::uint64_t seed = 1);
+// Largest N that load_scene and scene files accept for the thesis cloud (about 320 MiB of spheres).
+inline constexpr std::uint32_t max_thesis_points = 1u << 24;
+// G of make_thesis_points: the smallest G with G^3 >= 4N, computed with integers only.
+std::uint32_t thesis_grid_size(std::uint32_t n);
+// Largest level make_subdivided_sphere accepts (20 * 4^8 = 1,310,720 triangles).
+inline constexpr int max_sphere_subdivisions = 8;
 // Icosphere with the given subdivision level (0 = icosahedron), radius 1 at the origin.
 Scene make_subdivided_sphere(int subdivisions);
 // An axis-aligned box as 12 triangles.

@@ -1,0 +1,92 @@
+#include "cli_common.h"
+
+#include <algorithm>
+
+#include <fmt/format.h>
+
+#include "octrace/error.h"
+#include "octrace/scenes.h"
+#include "progress.h"
+
+namespace octrace::cli {
+
+void add_scene_options(CLI::App& app, SceneOptions& o, bool with_backend) {
+  app.add_option("SCENE", o.scene,
+                 "JSON scene, .obj or .ply file, or builtin:default | builtin:points:N[:seed] | "
+                 "builtin:sphere[:subdiv] | builtin:boxes | builtin:room")
+      ->capture_default_str();
+  app.add_option("--layout", o.layout, "exhaustive | linear | hash")->capture_default_str();
+  app.add_option("--traversal", o.traversal, "bfs")->capture_default_str();
+  app.add_option("--max-depth", o.max_depth, "octree depth limit (root 0)")->capture_default_str();
+  app.add_option("--max-prims-per-leaf", o.max_prims_per_leaf, "split nodes with more primitives")
+      ->capture_default_str();
+  app.add_option("--max-layout-mb", o.max_layout_mb, "refuse layouts larger than this")
+      ->capture_default_str();
+  if (with_backend) {
+    app.add_option("--backend", o.backend, "tbb | opencl | cuda | auto")->capture_default_str();
+    app.add_option("--device", o.device, "OpenCL/CUDA device: index or name substring");
+    app.add_option("--block", o.block, "CUDA block / TBB tile size, e.g. --block 8,8")
+        ->delimiter(',')
+        ->expected(2);
+  }
+}
+
+void add_view_options(CLI::App& app, ViewOptions& o) {
+  app.add_option("--width", o.width, "image width")->capture_default_str();
+  app.add_option("--height", o.height, "image height")->capture_default_str();
+  app.add_option("--eye", o.eye, "camera position x,y,z")->delimiter(',')->expected(3);
+  app.add_option("--target", o.target, "point looked at x,y,z")->delimiter(',')->expected(3);
+  app.add_option("--up", o.up, "up vector x,y,z")->delimiter(',')->expected(3);
+  app.add_option("--fov", o.fov, "vertical field of view in degrees");
+}
+
+Scene load_scene_with_progress(const std::string& spec) {
+  Progress p("loading " + spec);
+  return load_scene(spec);
+}
+
+PipelineOptions pipeline_options(const SceneOptions& o) {
+  PipelineOptions p;
+  p.layout = parse_layout(o.layout);
+  p.traversal = parse_traversal(o.traversal);
+  p.octree.max_depth = o.max_depth;
+  p.octree.max_prims_per_leaf = o.max_prims_per_leaf;
+  if (!(o.max_layout_mb > 0.0))
+    throw OptionError("--max-layout-mb", fmt::format("{} is not a positive size", o.max_layout_mb));
+  p.limits.max_bytes = static_cast<std::uint64_t>(o.max_layout_mb * 1024.0 * 1024.0);
+  return p;
+}
+
+BackendOptions backend_options(const SceneOptions& o) {
+  BackendOptions b;
+  b.device = o.device;
+  b.block_x = o.block.at(0);
+  b.block_y = o.block.at(1);
+  return b;
+}
+
+namespace {
+glm::vec3 vec3_of(const std::vector<float>& v) { return {v[0], v[1], v[2]}; }
+}  // namespace
+
+Camera resolve_camera(const Scene& scene, const ViewOptions& v) {
+  Camera c = scene.camera ? *scene.camera : default_camera_for(scene.bounds());
+  if (!v.eye.empty()) c.eye = vec3_of(v.eye);
+  if (!v.target.empty()) c.target = vec3_of(v.target);
+  if (!v.up.empty()) c.up = vec3_of(v.up);
+  if (v.fov) c.fov_deg = *v.fov;
+  return c;
+}
+
+Summary summarize(std::vector<double> v) {
+  Summary s;
+  if (v.empty()) return s;
+  std::sort(v.begin(), v.end());
+  s.min = v.front();
+  s.max = v.back();
+  const std::size_t n = v.size();
+  s.median = n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+  return s;
+}
+
+}  // namespace octrace::cli

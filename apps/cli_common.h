@@ -1,0 +1,48 @@
+// Options and steps shared by the octrace subcommands.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "octrace/pipeline.h"
+#include "octrace/registry.h"
+#include "octrace/scene.h"
+
+namespace octrace::cli {
+
+struct SceneOptions {
+  std::string scene = "builtin:default";
+  std::string layout = "hash";
+  std::string traversal = "bfs";
+  int max_depth = 7;
+  int max_prims_per_leaf = 8;
+  double max_layout_mb = 2048.0;
+  std::string backend = "tbb";
+  std::string device;
+  std::vector<unsigned> block{8, 8};
+};
+
+struct ViewOptions {
+  std::vector<float> eye, target, up;
+  std::optional<float> fov;
+  unsigned width = 512, height = 512;
+};
+
+void add_scene_options(CLI::App& app, SceneOptions& o, bool with_backend);
+void add_view_options(CLI::App& app, ViewOptions& o);
+
+Scene load_scene_with_progress(const std::string& spec);
+PipelineOptions pipeline_options(const SceneOptions& o);
+BackendOptions backend_options(const SceneOptions& o);
+// The scene's camera (or the default framing) with the command-line overrides applied.
+Camera resolve_camera(const Scene& scene, const ViewOptions& v);
+
+struct Summary {
+  double min = 0, median = 0, max = 0;
+};
+Summary summarize(std::vector<double> v);
+
+}  // namespace octrace::cli

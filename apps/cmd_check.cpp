@@ -1,0 +1,129 @@
+// `octrace check`: renders one scene on every usable backend and layout and compares each with
+// the double-precision reference and with TBB. Tolerances are in docs/cross-checks.md.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <memory>
+
+#include <fmt/format.h>
+#include <tbb/parallel_for.h>
+
+#include "cli_commands.h"
+#include "cli_common.h"
+#include "octrace/error.h"
+#include "octrace/image_io.h"
+#include "octrace/reference.h"
+#include "progress.h"
+
+namespace octrace::cli {
+
+namespace {
+
+struct CheckArgs {
+  SceneOptions scene;
+  ViewOptions view;
+  int frames = 3;
+  double max_tie_fraction = 1e-3;
+  double min_psnr = 40.0;
+};
+
+struct Row {
+  std::string backend, layout, traversal;
+  std::size_t mismatches = 0, ties = 0;
+  double max_rel_t = 0.0, psnr = INFINITY, median_ms = 0.0;
+  bool ok = true;
+};
+
+int run_check(CheckArgs a) {
+  if (a.frames < 1) throw OptionError("--frames", "must be at least 1");
+  const Scene scene = load_scene_with_progress(a.scene.scene);
+  const Camera cam = resolve_camera(scene, a.view);
+  const FrameParams frame = make_frame(cam, scene.lights, scene.background, a.view.width, a.view.height);
+  const std::vector<OctRay> rays = camera_rays(frame);
+
+  const ReferenceTracer ref(scene);
+  std::vector<RefHit> exact(rays.size());
+  {
+    Progress p("reference");
+    tbb::parallel_for(std::size_t{0}, rays.size(), [&](std::size_t i) { exact[i] = ref.closest(rays[i]); });
+  }
+
+  std::vector<Row> rows;
+  std::map<std::string, std::vector<OctPixel>> tbb_images;  // by layout
+  const BackendOptions bopts = backend_options(a.scene);
+  for (const auto& status : backend_statuses(bopts)) {
+    if (!status.usable) {
+      std::printf("skipping %s: %s\n", status.name.c_str(), status.detail.c_str());
+      continue;
+    }
+    auto backend = create_backend(status.name, bopts);
+    for (Layout layout : all_layouts()) {
+      SceneOptions so = a.scene;
+      so.layout = layout_name(layout);
+      const PreparedRun run = prepare_run(scene, pipeline_options(so));
+      auto ds = backend->upload(run.prepared);
+      std::vector<OctPixel> pixels;
+      std::vector<double> ms;
+      backend->render(*ds, frame, pixels);
+      for (int i = 0; i < a.frames; ++i) {
+        const auto t0 = std::chrono::steady_clock::now();
+        backend->render(*ds, frame, pixels);
+        ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+      }
+      Row r;
+      r.backend = backend->name();
+      r.layout = layout_name(layout);
+      r.traversal = a.scene.traversal;
+      r.median_ms = summarize(ms).median;
+      std::vector<HitVerdict> verdicts(rays.size());
+      tbb::parallel_for(std::size_t{0}, rays.size(), [&](std::size_t i) {
+        verdicts[i] = judge_hit(ref, rays[i], pixels[i].hit, exact[i]);
+      });
+      for (std::size_t i = 0; i < rays.size(); ++i) {
+        if (verdicts[i] == HitVerdict::Mismatch) ++r.mismatches;
+        if (verdicts[i] == HitVerdict::Tie) ++r.ties;
+        if (verdicts[i] == HitVerdict::Match && exact[i].prim >= 0)
+          r.max_rel_t = std::max(r.max_rel_t, std::fabs(pixels[i].hit.t - exact[i].t) / exact[i].t);
+      }
+      if (r.backend == "tbb") tbb_images[r.layout] = pixels;
+      auto it = tbb_images.find(r.layout);
+      r.psnr = it != tbb_images.end() ? image_psnr(pixels, it->second) : NAN;
+      r.ok = r.mismatches == 0 && static_cast<double>(r.ties) <= a.max_tie_fraction * rays.size() &&
+             r.max_rel_t <= HitTolerance{}.t_rel && !(r.psnr < a.min_psnr);
+      rows.push_back(r);
+    }
+  }
+
+  std::printf("\n%s, %ux%u, %zu primitives, %zu rays\n", scene.source.c_str(), a.view.width,
+              a.view.height, scene.prim_count(), rays.size());
+  std::printf("| backend | layout | traversal | rays differing from reference (mismatch + tie) | max rel t error | PSNR vs TBB (dB) | median frame (ms) | ok |\n");
+  std::printf("|---|---|---|---|---|---|---|---|\n");
+  bool all_ok = true;
+  for (const auto& r : rows) {
+    all_ok = all_ok && r.ok;
+    std::printf("| %s | %s | %s | %zu + %zu | %.3g | %s | %.2f | %s |\n", r.backend.c_str(),
+                r.layout.c_str(), r.traversal.c_str(), r.mismatches, r.ties, r.max_rel_t,
+                std::isinf(r.psnr) ? "inf" : fmt::format("{:.1f}", r.psnr).c_str(), r.median_ms,
+                r.ok ? "yes" : "NO");
+  }
+  std::printf("\ntolerances: 0 mismatches, ties <= %.3g of rays, max rel t error <= %.0e, PSNR >= %.0f dB\n",
+              a.max_tie_fraction, HitTolerance{}.t_rel, a.min_psnr);
+  return all_ok ? 0 : 1;
+}
+
+}  // namespace
+
+std::function<int()> register_check(CLI::App& app) {
+  auto args = std::make_shared<CheckArgs>();
+  args->view.width = 128;
+  args->view.height = 128;
+  CLI::App* sub = app.add_subcommand("check", "cross-check every usable backend and layout against the reference");
+  add_scene_options(*sub, args->scene, false);
+  sub->add_option("--device", args->scene.device, "OpenCL/CUDA device: index or name substring");
+  add_view_options(*sub, args->view);
+  sub->add_option("--frames", args->frames, "timed frames per row")->capture_default_str();
+  return [sub, args]() { return sub->parsed() ? run_check(*args) : -1; };
+}
+
+}  // namespace octrace::cli

@@ -1,0 +1,24 @@
+#include <cstdio>
+
+#include "cli_commands.h"
+#include "octrace/octree_layout.h"
+#include "octrace/registry.h"
+
+namespace octrace::cli {
+
+std::function<int()> register_info(CLI::App& app) {
+  CLI::App* sub = app.add_subcommand("info", "list backends, devices and layouts");
+  return [sub]() {
+    if (!sub->parsed()) return -1;
+    std::printf("octrace %s\n\nbackends (the order --backend auto prefers):\n", OCTRACE_VERSION);
+    for (const auto& s : backend_statuses())
+      std::printf("  %-7s %-13s %s\n", s.name.c_str(),
+                  s.usable ? "usable" : (s.compiled ? "no device" : "not compiled"), s.detail.c_str());
+    std::printf("\ndevices:\n");
+    for (const auto& l : backend_info_lines()) std::printf("  %s\n", l.c_str());
+    std::printf("\nlayouts: exhaustive linear hash\ntraversals: bfs\n");
+    return 0;
+  };
+}
+
+}  // namespace octrace::cli

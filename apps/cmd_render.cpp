@@ -1,0 +1,136 @@
+#include <chrono>
+#include <cstdio>
+#include <memory>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "cli_commands.h"
+#include "cli_common.h"
+#include "octrace/backend.h"
+#include "octrace/error.h"
+#include "octrace/image_io.h"
+#include "progress.h"
+
+namespace octrace::cli {
+
+namespace {
+
+struct RenderArgs {
+  SceneOptions scene;
+  ViewOptions view;
+  std::string output = "octrace.png";
+  std::optional<int> frames;
+  std::string stats_json;
+  std::string hits;
+};
+
+double ms_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+int run_render(const RenderArgs& a) {
+  if (a.frames && *a.frames < 1) throw OptionError("--frames", fmt::format("{} is not a positive count", *a.frames));
+  const Scene scene = load_scene_with_progress(a.scene.scene);
+  const PipelineOptions popts = pipeline_options(a.scene);
+  const Camera cam = resolve_camera(scene, a.view);
+  const FrameParams frame = make_frame(cam, scene.lights, scene.background, a.view.width, a.view.height);
+  auto backend = create_backend(a.scene.backend, backend_options(a.scene));
+
+  PreparedRun run;
+  {
+    Progress p("building octree");
+    run = prepare_run(scene, popts);
+  }
+  const auto t_up = std::chrono::steady_clock::now();
+  auto device_scene = backend->upload(run.prepared);
+  const double upload_ms = ms_since(t_up);
+
+  std::vector<OctPixel> pixels;
+  std::vector<double> frame_ms, kernel_ms;
+  const int frames = a.frames.value_or(1);
+  if (a.frames) backend->render(*device_scene, frame, pixels);  // warm-up, not timed
+  {
+    Progress p("rendering", static_cast<std::size_t>(frames));
+    for (int i = 0; i < frames; ++i) {
+      const auto t0 = std::chrono::steady_clock::now();
+      const RenderTimings t = backend->render(*device_scene, frame, pixels);
+      frame_ms.push_back(ms_since(t0));
+      kernel_ms.push_back(t.kernel_ms);
+      p.update(static_cast<std::size_t>(i + 1));
+    }
+  }
+
+  std::uint64_t hit_pixels = 0, primary = 0, shadow = 0, reflection = 0, refraction = 0, overflows = 0,
+                nodes_visited = 0;
+  for (const auto& px : pixels) {
+    hit_pixels += px.hit.prim >= 0;
+    primary += px.rays_primary;
+    shadow += px.rays_shadow;
+    reflection += px.rays_reflection;
+    refraction += px.rays_refraction;
+    overflows += (px.hit.flags & OCT_PIXEL_QUEUE_OVERFLOW) != 0;
+    nodes_visited += px.hit.nodes_visited;
+  }
+  if (overflows)
+    std::fprintf(stderr, "warning: %llu rays overflowed the bfs queue; their hits may be incomplete\n",
+                 static_cast<unsigned long long>(overflows));
+
+  write_png(a.output, pixels, a.view.width, a.view.height);
+  if (!a.hits.empty()) {
+    std::vector<OctHit> hits(pixels.size());
+    for (std::size_t i = 0; i < pixels.size(); ++i) hits[i] = pixels[i].hit;
+    write_hits(a.hits, hits, a.view.width, a.view.height);
+  }
+
+  const Summary fs = summarize(frame_ms), ks = summarize(kernel_ms);
+  const std::uint64_t total_rays = primary + shadow + reflection + refraction;
+  const auto& st = run.prepared.layout_stats;
+  if (!a.stats_json.empty()) {
+    nlohmann::json j;
+    j["scene"] = a.scene.scene;
+    j["backend"] = backend->name();
+    j["device"] = backend->device_description();
+    j["layout"] = layout_name(popts.layout);
+    j["traversal"] = traversal_name(popts.traversal);
+    j["width"] = a.view.width;
+    j["height"] = a.view.height;
+    j["frames"] = frames;
+    j["build_ms"] = run.build_ms;
+    j["upload_ms"] = upload_ms;
+    j["frame_ms"] = {{"min", fs.min}, {"median", fs.median}, {"max", fs.max}};
+    j["kernel_ms"] = {{"min", ks.min}, {"median", ks.median}, {"max", ks.max}};
+    j["mrays"] = fs.median > 0 ? static_cast<double>(total_rays) / (fs.median * 1e3) : 0.0;
+    j["hit_pixels"] = hit_pixels;
+    j["rays"] = {{"primary", primary}, {"shadow", shadow}, {"reflection", reflection}, {"refraction", refraction}};
+    j["octree"] = {{"nodes", st.nodes},         {"used_nodes", st.used_nodes}, {"leaves", st.leaves},
+                   {"empty_leaves", st.empty_leaves}, {"internal", st.internal}, {"depth", st.depth},
+                   {"leaf_refs", st.leaf_refs}, {"bytes", st.bytes}};
+    j["primitives"] = scene.prim_count();
+    j["features"] = run.prepared.info.features;
+    j["queue_overflows"] = overflows;
+    j["nodes_visited_per_ray"] = pixels.empty() ? 0.0 : static_cast<double>(nodes_visited) / pixels.size();
+    write_file_atomic(a.stats_json, j.dump(2) + "\n");
+  }
+  std::printf("%s: %ux%u, %s/%s/%s, %zu primitives, frame %.2f ms (median of %d), wrote %s\n",
+              scene.source.c_str(), a.view.width, a.view.height, backend->name().c_str(),
+              layout_name(popts.layout), traversal_name(popts.traversal), scene.prim_count(), fs.median,
+              frames, a.output.c_str());
+  return 0;
+}
+
+}  // namespace
+
+std::function<int()> register_render(CLI::App& app) {
+  auto args = std::make_shared<RenderArgs>();
+  CLI::App* sub = app.add_subcommand("render", "render a scene to a PNG");
+  add_scene_options(*sub, args->scene, true);
+  add_view_options(*sub, args->view);
+  sub->add_option("-o,--output", args->output, "output PNG")->capture_default_str();
+  sub->add_option("--frames", args->frames, "render N timed frames after one warm-up");
+  sub->add_option("--stats-json", args->stats_json, "write timings and counters as JSON");
+  sub->add_option("--hits", args->hits, "write per-pixel closest hits (docs/file-formats.md)");
+  return [sub, args]() { return sub->parsed() ? run_render(*args) : -1; };
+}
+
+}  // namespace octrace::cli

@@ -1,0 +1,111 @@
+#include "tbb_backend.h"
+
+#include <chrono>
+#include <thread>
+
+#include <fmt/format.h>
+#include <tbb/info.h>
+#include <tbb/version.h>
+
+#include "octrace/error.h"
+#include "tbb_entry.h"
+
+namespace octrace {
+
+namespace {
+
+using tbb_kernel::Variant;
+
+// The smallest compiled variant whose fixed mask covers every feature the scene asks for.
+const Variant& pick_variant(std::uint32_t features) {
+  for (const Variant* v : {&tbb_kernel::variant_triangles(), &tbb_kernel::variant_spheres()})
+    if ((features & ~v->features) == 0) return *v;
+  return tbb_kernel::variant_generic();
+}
+
+class TbbScene : public DeviceScene {
+ public:
+  explicit TbbScene(const PreparedScene& s) : data(s), variant(&pick_variant(s.info.features)) {
+    info = s.info;
+  }
+  PreparedScene data;  // the resident copy: host memory is this backend's device memory
+  const Variant* variant;
+  std::vector<OctLight> lights;
+
+  OctKernelGlobals globals() const {
+    OctKernelGlobals kg{};
+#define OCT_X_BIND(type, name) kg.name = data.name.data();
+    OCT_SCENE_BUFFERS(OCT_X_BIND)
+#undef OCT_X_BIND
+    kg.lights = lights.data();
+    kg.info = info;
+    return kg;
+  }
+};
+
+class TbbBackend : public Backend {
+ public:
+  explicit TbbBackend(const BackendOptions& opts) : tile_w_(opts.block_x), tile_h_(opts.block_y) {
+    if (tile_w_ == 0 || tile_h_ == 0 || tile_w_ * tile_h_ > 1u << 16)
+      throw OptionError("--block", fmt::format("{}x{} is not a usable tile size", tile_w_, tile_h_));
+  }
+  std::string name() const override { return "tbb"; }
+  std::string device_description() const override {
+    return fmt::format("TBB {} on {} threads", TBB_VERSION_STRING, tbb::info::default_concurrency());
+  }
+  std::uint32_t supported_layouts() const override {
+    return (1u << OCT_LAYOUT_EXHAUSTIVE) | (1u << OCT_LAYOUT_LINEAR) | (1u << OCT_LAYOUT_HASH);
+  }
+  std::uint32_t supported_traversals() const override { return 1u << OCT_TRAVERSAL_BFS; }
+
+  std::unique_ptr<DeviceScene> upload(const PreparedScene& scene) override {
+    check_backend_supports(*this, scene.info);
+    return std::make_unique<TbbScene>(scene);
+  }
+
+  RenderTimings render(DeviceScene& ds, const FrameParams& frame, std::vector<OctPixel>& pixels) override {
+    auto& s = static_cast<TbbScene&>(ds);
+    s.lights = frame.lights;
+    pixels.resize(static_cast<std::size_t>(frame.frame.width) * frame.frame.height);
+    const OctKernelGlobals kg = s.globals();
+    const auto t0 = std::chrono::steady_clock::now();
+    s.variant->render(kg, frame.frame, pixels.data(), tile_w_, tile_h_);
+    RenderTimings t;
+    t.kernel_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    return t;
+  }
+
+  RenderTimings trace(DeviceScene& ds, const std::vector<OctRay>& rays, std::vector<OctHit>& hits) override {
+    auto& s = static_cast<TbbScene&>(ds);
+    if (s.lights.empty()) s.lights.push_back(OctLight{});
+    hits.resize(rays.size());
+    const OctKernelGlobals kg = s.globals();
+    const auto t0 = std::chrono::steady_clock::now();
+    s.variant->trace(kg, rays.data(), static_cast<std::uint32_t>(rays.size()), hits.data());
+    RenderTimings t;
+    t.kernel_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    return t;
+  }
+
+  std::vector<std::uint32_t> probe_struct_layout() override {
+    std::vector<std::uint32_t> out(256, 0);
+    tbb_kernel::variant_generic().probe(out.data());
+    return out;
+  }
+
+ private:
+  unsigned tile_w_, tile_h_;
+};
+
+}  // namespace
+
+std::unique_ptr<Backend> make_tbb_backend(const BackendOptions& opts) {
+  return std::make_unique<TbbBackend>(opts);
+}
+
+BackendStatus tbb_backend_status(const BackendOptions&) {
+  return {"tbb", true, true,
+          fmt::format("TBB {} on {} threads", TBB_VERSION_STRING, tbb::info::default_concurrency())};
+}
+
+}  // namespace octrace

@@ -1,0 +1,59 @@
+// The TBB entry file: compat + globals + the shared kernel, wrapped in tbb::parallel_for over image
+// tiles (8x8 by default, the thesis's Annex C block). Compiled once per feature variant with
+// OCT_TBB_VARIANT and, except for the generic copy, OCT_FEATURES_FIXED defined by CMake.
+#include "kernel/compat.h"
+#include "kernel/globals.h"
+// clang-format off
+#include "kernel/kernel.h"
+// clang-format on
+
+#include <tbb/blocked_range.h>
+#include <tbb/blocked_range2d.h>
+#include <tbb/parallel_for.h>
+
+#include "tbb_entry.h"
+
+#ifndef OCT_TBB_VARIANT
+#error "OCT_TBB_VARIANT must name the variant"
+#endif
+#ifdef OCT_FEATURES_FIXED
+#define OCT_TBB_MASK (OCT_FEATURES_FIXED)
+#else
+#define OCT_TBB_MASK OCT_FEATURE_ALL
+#endif
+#define OCT_TBB_CAT2(a, b) a##b
+#define OCT_TBB_CAT(a, b) OCT_TBB_CAT2(a, b)
+#define OCT_TBB_STR2(a) #a
+#define OCT_TBB_STR(a) OCT_TBB_STR2(a)
+
+namespace octrace::tbb_kernel {
+namespace {
+
+void render(const OctKernelGlobals& kg, const OctFrame& frame, OctPixel* out, unsigned tile_w,
+            unsigned tile_h) {
+  tbb::parallel_for(tbb::blocked_range2d<std::uint32_t>(0, frame.height, tile_h, 0, frame.width, tile_w),
+                    [&](const tbb::blocked_range2d<std::uint32_t>& r) {
+                      for (std::uint32_t y = r.rows().begin(); y != r.rows().end(); ++y)
+                        for (std::uint32_t x = r.cols().begin(); x != r.cols().end(); ++x)
+                          entry_render_pixel(&kg, frame, x, y, out);
+                    });
+}
+
+void trace(const OctKernelGlobals& kg, const OctRay* rays, std::uint32_t count, OctHit* out) {
+  tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, count, 64),
+                    [&](const tbb::blocked_range<std::uint32_t>& r) {
+                      for (std::uint32_t i = r.begin(); i != r.end(); ++i)
+                        entry_trace_ray(&kg, rays, i, out);
+                    });
+}
+
+void probe(std::uint32_t* out) { entry_probe(out); }
+
+}  // namespace
+
+const Variant& OCT_TBB_CAT(variant_, OCT_TBB_VARIANT)() {
+  static const Variant v{OCT_TBB_STR(OCT_TBB_VARIANT), OCT_TBB_MASK, render, trace, probe};
+  return v;
+}
+
+}  // namespace octrace::tbb_kernel

@@ -1,0 +1,32 @@
+// The host pipeline shared by the command line, tests and benchmarks: scene -> canonical octree ->
+// layout -> prepared device buffers, with the build timed.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+
+#include "octrace/octree.h"
+#include "octrace/octree_layout.h"
+#include "octrace/prepared_scene.h"
+#include "octrace/scene.h"
+
+namespace octrace {
+
+struct PipelineOptions {
+  Layout layout = Layout::Hash;
+  Traversal traversal = Traversal::Bfs;
+  OctreeParams octree;
+  LayoutLimits limits;
+  std::optional<std::uint32_t> features;  // overrides scene.features() (tests)
+};
+
+struct PreparedRun {
+  PreparedScene prepared;
+  double build_ms = 0.0;  // octree build plus layout conversion
+};
+
+// Validates the parameters (OptionError naming the option), builds and packs. The exhaustive
+// layout builds no tree. A BFS traversal over a tree deeper than its queue allows is refused.
+PreparedRun prepare_run(const Scene& scene, const PipelineOptions& opts);
+
+}  // namespace octrace

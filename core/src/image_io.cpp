@@ -1,0 +1,206 @@
+#include "octrace/image_io.h"
+
+#include <png.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "octrace/error.h"
+
+namespace octrace {
+
+void write_file_atomic(const std::string& path, const std::string& bytes) {
+  // A temporary in the same folder, renamed over the target, so a reader never sees half a file
+  // and a failed run leaves no output behind.
+  const std::string tmp = fmt::format("{}.{}.tmp", path, static_cast<long>(::getpid()));
+  {
+    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+    if (!f) throw Error(fmt::format("{}: cannot create file: {}", path, std::strerror(errno)));
+    f.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    f.flush();
+    if (!f) {
+      std::remove(tmp.c_str());
+      throw Error(fmt::format("{}: write failed", path));
+    }
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::remove(tmp.c_str());
+    throw Error(fmt::format("{}: cannot rename the temporary file into place: {}", path, ec.message()));
+  }
+}
+
+namespace {
+
+std::uint8_t to_srgb8(float linear) {
+  float v = std::isfinite(linear) ? std::clamp(linear, 0.0f, 1.0f) : 0.0f;
+  float s = v <= 0.0031308f ? 12.92f * v : 1.055f * std::pow(v, 1.0f / 2.4f) - 0.055f;
+  return static_cast<std::uint8_t>(std::lround(s * 255.0f));
+}
+
+void png_write_to_string(png_structp png, png_bytep data, png_size_t len) {
+  auto* out = static_cast<std::string*>(png_get_io_ptr(png));
+  out->append(reinterpret_cast<const char*>(data), len);
+}
+
+void png_no_flush(png_structp) {}
+
+void put_u32(std::string& s, std::uint32_t v) {
+  for (int i = 0; i < 4; ++i) s.push_back(static_cast<char>((v >> (8 * i)) & 0xffu));
+}
+void put_f32(std::string& s, float f) {
+  std::uint32_t v;
+  std::memcpy(&v, &f, 4);
+  put_u32(s, v);
+}
+std::uint32_t get_u32(const unsigned char* p) {
+  return static_cast<std::uint32_t>(p[0]) | (static_cast<std::uint32_t>(p[1]) << 8) |
+         (static_cast<std::uint32_t>(p[2]) << 16) | (static_cast<std::uint32_t>(p[3]) << 24);
+}
+float get_f32(const unsigned char* p) {
+  std::uint32_t v = get_u32(p);
+  float f;
+  std::memcpy(&f, &v, 4);
+  return f;
+}
+
+std::string read_all(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw InputError(path, 0, fmt::format("cannot open: {}", std::strerror(errno)));
+  std::ostringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+}  // namespace
+
+void write_png(const std::string& path, const std::vector<OctPixel>& pixels, std::uint32_t width,
+               std::uint32_t height) {
+  if (pixels.size() != static_cast<std::size_t>(width) * height)
+    throw Error(fmt::format("{}: image has {} pixels, expected {}x{}", path, pixels.size(), width, height));
+  std::string out;
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  png_infop info = png ? png_create_info_struct(png) : nullptr;
+  if (!png || !info) throw Error(fmt::format("{}: libpng initialisation failed", path));
+  std::vector<std::uint8_t> row(static_cast<std::size_t>(width) * 3);
+  if (setjmp(png_jmpbuf(png))) {
+    png_destroy_write_struct(&png, &info);
+    throw Error(fmt::format("{}: PNG encoding failed", path));
+  }
+  png_set_write_fn(png, &out, png_write_to_string, png_no_flush);
+  png_set_IHDR(png, info, width, height, 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
+               PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  png_write_info(png, info);
+  for (std::uint32_t y = 0; y < height; ++y) {
+    for (std::uint32_t x = 0; x < width; ++x) {
+      const float4& c = pixels[static_cast<std::size_t>(y) * width + x].color;
+      row[3 * x + 0] = to_srgb8(c.x);
+      row[3 * x + 1] = to_srgb8(c.y);
+      row[3 * x + 2] = to_srgb8(c.z);
+    }
+    png_write_row(png, row.data());
+  }
+  png_write_end(png, nullptr);
+  png_destroy_write_struct(&png, &info);
+  write_file_atomic(path, out);
+}
+
+void write_hits(const std::string& path, const std::vector<OctHit>& hits, std::uint32_t width,
+                std::uint32_t height) {
+  if (hits.size() != static_cast<std::size_t>(width) * height)
+    throw Error(fmt::format("{}: {} hits, expected {}x{}", path, hits.size(), width, height));
+  std::string s = "OCTHITS1";
+  s.reserve(16 + hits.size() * 8);
+  put_u32(s, width);
+  put_u32(s, height);
+  for (const auto& h : hits) {
+    put_u32(s, static_cast<std::uint32_t>(h.prim));
+    put_f32(s, h.t);
+  }
+  write_file_atomic(path, s);
+}
+
+std::vector<OctHit> read_hits(const std::string& path, std::uint32_t* width, std::uint32_t* height) {
+  const std::string s = read_all(path);
+  const auto* p = reinterpret_cast<const unsigned char*>(s.data());
+  if (s.size() < 16 || s.compare(0, 8, "OCTHITS1") != 0)
+    throw InputError::at_byte(path, 0, "not a hits file (expected the magic OCTHITS1)");
+  const std::uint32_t w = get_u32(p + 8), h = get_u32(p + 12);
+  const std::uint64_t n = static_cast<std::uint64_t>(w) * h;
+  if (s.size() - 16 != n * 8)
+    throw InputError::at_byte(path, 16, fmt::format("header claims {}x{} hits ({} bytes) but {} bytes follow",
+                                                    w, h, n * 8, s.size() - 16));
+  std::vector<OctHit> hits(n);
+  for (std::uint64_t i = 0; i < n; ++i) {
+    hits[i].prim = static_cast<std::int32_t>(get_u32(p + 16 + 8 * i));
+    hits[i].t = get_f32(p + 20 + 8 * i);
+  }
+  if (width) *width = w;
+  if (height) *height = h;
+  return hits;
+}
+
+std::vector<OctRay> read_rays(const std::string& path) {
+  const std::string s = read_all(path);
+  const auto* p = reinterpret_cast<const unsigned char*>(s.data());
+  if (s.size() < 16 || s.compare(0, 8, "OCTRAYS1") != 0)
+    throw InputError::at_byte(path, 0, "not a rays file (expected the magic OCTRAYS1)");
+  const std::uint32_t n = get_u32(p + 8);
+  if (get_u32(p + 12) != 0) throw InputError::at_byte(path, 12, "reserved word must be 0");
+  if (s.size() - 16 != static_cast<std::uint64_t>(n) * 32)
+    throw InputError::at_byte(path, 16, fmt::format("header claims {} rays ({} bytes) but {} bytes follow", n,
+                                                    static_cast<std::uint64_t>(n) * 32, s.size() - 16));
+  std::vector<OctRay> rays(n);
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const unsigned char* r = p + 16 + 32 * static_cast<std::size_t>(i);
+    float v[8];
+    for (int k = 0; k < 8; ++k) {
+      v[k] = get_f32(r + 4 * k);
+      // tmax may be +inf (an unbounded ray); everything else must be finite.
+      if (std::isnan(v[k]) || (k != 7 && !std::isfinite(v[k])))
+        throw InputError::at_byte(path, 16 + 32 * static_cast<std::int64_t>(i) + 4 * k,
+                                  fmt::format("ray {} has a NaN or infinite value", i));
+    }
+    rays[i].org_tmin = float4{v[0], v[1], v[2], v[6]};
+    rays[i].dir_tmax = float4{v[3], v[4], v[5], v[7]};
+  }
+  return rays;
+}
+
+void write_rays(const std::string& path, const std::vector<OctRay>& rays) {
+  std::string s = "OCTRAYS1";
+  put_u32(s, static_cast<std::uint32_t>(rays.size()));
+  put_u32(s, 0);
+  for (const auto& r : rays) {
+    for (float f : {r.org_tmin.x, r.org_tmin.y, r.org_tmin.z, r.dir_tmax.x, r.dir_tmax.y,
+                    r.dir_tmax.z, r.org_tmin.w, r.dir_tmax.w})
+      put_f32(s, f);
+  }
+  write_file_atomic(path, s);
+}
+
+double image_psnr(const std::vector<OctPixel>& a, const std::vector<OctPixel>& b) {
+  if (a.size() != b.size() || a.empty()) throw Error("image_psnr: images differ in size");
+  double se = 0.0;
+  auto c = [](float v) { return std::isfinite(v) ? std::clamp(static_cast<double>(v), 0.0, 1.0) : 0.0; };
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const double dx = c(a[i].color.x) - c(b[i].color.x);
+    const double dy = c(a[i].color.y) - c(b[i].color.y);
+    const double dz = c(a[i].color.z) - c(b[i].color.z);
+    se += dx * dx + dy * dy + dz * dz;
+  }
+  const double mse = se / (3.0 * static_cast<double>(a.size()));
+  return mse == 0.0 ? INFINITY : 10.0 * std::log10(1.0 / mse);
+}
+
+}  // namespace octrace

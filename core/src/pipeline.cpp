@@ -1,0 +1,35 @@
+#include "octrace/pipeline.h"
+
+#include <chrono>
+
+#include <fmt/format.h>
+
+#include "octrace/error.h"
+
+namespace octrace {
+
+PreparedRun prepare_run(const Scene& scene, const PipelineOptions& opts) {
+  validate_octree_params(opts.octree);
+  const auto t0 = std::chrono::steady_clock::now();
+  CanonicalOctree tree;
+  if (opts.layout == Layout::Exhaustive) {
+    // No structure to traverse; a depth-0 tree still supplies the root cube.
+    OctreeParams flat = opts.octree;
+    flat.max_depth = 0;
+    tree = build_octree(scene, flat);
+  } else {
+    tree = build_octree(scene, opts.octree);
+    if (opts.traversal == Traversal::Bfs && !bfs_queue_fits(tree.depth))
+      throw OptionError("--max-depth",
+                        fmt::format("a tree of depth {} can overflow the bfs queue; use a smaller depth",
+                                    tree.depth));
+  }
+  const PackedLayout packed = pack_layout(tree, opts.layout, opts.limits);
+  PreparedRun run;
+  run.prepared = prepare_scene(scene, packed, opts.features.value_or(scene.features()));
+  run.prepared.info.traversal = static_cast<std::uint32_t>(opts.traversal);
+  run.build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return run;
+}
+
+}  // namespace octrace

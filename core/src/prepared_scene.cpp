@@ -1,0 +1,110 @@
+#include "octrace/prepared_scene.h"
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "octrace/error.h"
+
+namespace octrace {
+
+namespace {
+
+float4 f4(const glm::vec3& v, float w = 0.0f) { return float4{v.x, v.y, v.z, w}; }
+
+// Every backend binds every buffer, so none may be empty.
+template <class T>
+void never_empty(std::vector<T>& v) {
+  if (v.empty()) v.push_back(T{});
+}
+
+}  // namespace
+
+PreparedScene prepare_scene(const Scene& scene, const PackedLayout& layout, std::uint32_t features) {
+  PreparedScene p;
+  p.vertices.reserve(scene.vertices.size());
+  for (const auto& v : scene.vertices) p.vertices.push_back(f4(v));
+  p.spheres.reserve(scene.spheres.size());
+  for (const auto& s : scene.spheres) p.spheres.push_back(f4(s.centre, s.radius));
+  p.prims.reserve(scene.prim_count());
+  for (const auto& t : scene.triangles)
+    p.prims.push_back(OctPrim{static_cast<std::int32_t>(t.v[0]), static_cast<std::int32_t>(t.v[1]),
+                              static_cast<std::int32_t>(t.v[2]),
+                              (OCT_PRIM_TRIANGLE << OCT_PRIM_KIND_SHIFT) | t.material});
+  for (std::size_t i = 0; i < scene.spheres.size(); ++i)
+    p.prims.push_back(OctPrim{static_cast<std::int32_t>(i), -1, -1,
+                              (OCT_PRIM_SPHERE << OCT_PRIM_KIND_SHIFT) | scene.spheres[i].material});
+  for (const auto& m : scene.materials)
+    p.materials.push_back(OctMaterial{f4(m.ambient), f4(m.diffuse, m.reflectivity),
+                                      f4(m.specular, m.shininess),
+                                      float4{m.transparency, m.ior, 0.0f, 0.0f}});
+  p.nodes = layout.nodes;
+  p.leaf_prims = layout.leaf_prims;
+
+  OctSceneInfo& info = p.info;
+  info.root_box = layout.root_box;
+  info.prim_count = static_cast<std::uint32_t>(scene.prim_count());
+  info.vertex_count = static_cast<std::uint32_t>(scene.vertices.size());
+  info.sphere_count = static_cast<std::uint32_t>(scene.spheres.size());
+  info.material_count = static_cast<std::uint32_t>(scene.materials.size());
+  info.node_count = static_cast<std::uint32_t>(layout.nodes.size());
+  info.hash_slots = layout.hash_slots;
+  info.hash_bucket = layout.hash_bucket;
+  info.leaf_count = layout.leaf_count;
+  info.leaf_rows = layout.leaf_rows;
+  info.layout = static_cast<std::uint32_t>(layout.layout);
+  info.traversal = OCT_TRAVERSAL_BFS;
+  info.features = features;
+  info.max_depth = static_cast<std::uint32_t>(layout.max_depth);
+  p.layout_stats = layout.stats;
+
+  never_empty(p.vertices);
+  never_empty(p.spheres);
+  never_empty(p.prims);
+  never_empty(p.materials);
+  never_empty(p.nodes);
+  never_empty(p.leaf_prims);
+  return p;
+}
+
+FrameParams make_frame(const Camera& cam, const std::vector<PointLight>& lights,
+                       const glm::vec3& background, std::uint32_t width, std::uint32_t height) {
+  constexpr std::uint32_t kMaxSide = 1u << 15;
+  if (width == 0 || width > kMaxSide)
+    throw OptionError("--width", fmt::format("{} is outside 1..{}", width, kMaxSide));
+  if (height == 0 || height > kMaxSide)
+    throw OptionError("--height", fmt::format("{} is outside 1..{}", height, kMaxSide));
+  if (!(cam.fov_deg > 0.0f && cam.fov_deg < 180.0f))
+    throw OptionError("--fov", fmt::format("{} degrees is outside (0, 180)", cam.fov_deg));
+  auto finite = [](const glm::vec3& v) {
+    return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+  };
+  if (!finite(cam.eye) || !finite(cam.target) || !finite(cam.up))
+    throw OptionError("--eye/--target/--up", "camera vectors must be finite");
+  const glm::vec3 view = cam.target - cam.eye;
+  if (glm::length(view) == 0.0f) throw OptionError("--eye/--target", "eye and target coincide");
+  const glm::vec3 forward = glm::normalize(view);
+  const glm::vec3 side = glm::cross(forward, cam.up);
+  if (!(glm::length(side) > 1e-6f * glm::length(cam.up)))
+    throw OptionError("--up", "up is zero or parallel to the view direction");
+  const glm::vec3 right = glm::normalize(side);
+  const glm::vec3 up = glm::cross(right, forward);
+
+  FrameParams fp;
+  OctFrame& f = fp.frame;
+  f.eye = f4(cam.eye);
+  f.forward = f4(forward);
+  f.right = f4(right);
+  f.up = f4(up);
+  f.background = f4(background);
+  f.scale_y = std::tan(glm::radians(cam.fov_deg) * 0.5f);
+  f.scale_x = f.scale_y * static_cast<float>(width) / static_cast<float>(height);
+  f.width = width;
+  f.height = height;
+  f.light_count = static_cast<std::uint32_t>(lights.size());
+  for (const auto& l : lights) fp.lights.push_back(OctLight{f4(l.position), f4(l.color)});
+  if (fp.lights.empty()) fp.lights.push_back(OctLight{});
+  return fp;
+}
+
+}  // namespace octrace

@@ -1,0 +1,24 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One executable per tests/test_*.cpp. Tests find the real models in ../shared/models relative to
+# the source root and skip with the reason when that folder is absent.
+file(GLOB OCTRACE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+add_library(octrace_test_support STATIC support/test_support.cpp)
+target_include_directories(octrace_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_link_libraries(octrace_test_support PUBLIC octrace_scenes GTest::gtest)
+target_compile_definitions(octrace_test_support PUBLIC
+  OCTRACE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  OCTRACE_BINARY_DIR="${PROJECT_BINARY_DIR}")
+foreach(src ${OCTRACE_TEST_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE octrace_test_support GTest::gtest_main)
+  # Only tests that run kernels link the backends, so loader and octree tests build on their own.
+  if(name MATCHES "^test_(backend|conformance|cli|probe|opencl|cuda|tbb)")
+    target_link_libraries(${name} PRIVATE octrace_backends)
+  endif()
+  target_compile_options(${name} PRIVATE ${OCTRACE_HOST_FP_FLAGS})
+  gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60
+                       PROPERTIES ENVIRONMENT "OCTRACE_EXE=$<TARGET_FILE:octrace>")
+endforeach()

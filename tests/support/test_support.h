@@ -1,0 +1,28 @@
+// Helpers shared by the tests: where the real models are, scratch files, small scenes.
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+#include <gtest/gtest.h>
+
+namespace octrace::test {
+
+// ../shared/models relative to the source root, or empty when the folder is absent.
+std::filesystem::path models_dir();
+
+// Path of a real model, or empty when it is absent (use OCT_MODEL_OR_SKIP in a test body).
+std::filesystem::path model_path(const std::string& file);
+
+// This test's scratch directory (under the build tree), emptied on first use in the test.
+std::filesystem::path scratch_dir();
+
+// Writes text or bytes to a file in scratch_dir() and returns its path.
+std::filesystem::path write_scratch(const std::string& name, const std::string& contents);
+
+}  // namespace octrace::test
+
+// Skips the current test with a reason when the model is absent; otherwise defines `var`.
+#define OCT_MODEL_OR_SKIP(var, file)                                                     \
+  const std::filesystem::path var = ::octrace::test::model_path(file);                   \
+  if (var.empty()) GTEST_SKIP() << "model " << (file) << " not found: ../shared/models is absent"
