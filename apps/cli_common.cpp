@@ -1,6 +1,7 @@
 #include "cli_common.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include <fmt/format.h>
 
@@ -34,9 +35,9 @@ void add_scene_options(CLI::App& app, SceneOptions& o, bool with_backend) {
 void add_view_options(CLI::App& app, ViewOptions& o) {
   app.add_option("--width", o.width, "image width")->capture_default_str();
   app.add_option("--height", o.height, "image height")->capture_default_str();
-  app.add_option("--eye", o.eye, "camera position x,y,z")->delimiter(',')->expected(3);
-  app.add_option("--target", o.target, "point looked at x,y,z")->delimiter(',')->expected(3);
-  app.add_option("--up", o.up, "up vector x,y,z")->delimiter(',')->expected(3);
+  app.add_option("--eye", o.eye, "camera position x,y,z");
+  app.add_option("--target", o.target, "point looked at x,y,z");
+  app.add_option("--up", o.up, "up vector x,y,z");
   app.add_option("--fov", o.fov, "vertical field of view in degrees");
 }
 
@@ -66,14 +67,31 @@ BackendOptions backend_options(const SceneOptions& o) {
 }
 
 namespace {
-glm::vec3 vec3_of(const std::vector<float>& v) { return {v[0], v[1], v[2]}; }
+glm::vec3 parse_vec3(const std::string& option, const std::string& text) {
+  glm::vec3 v;
+  std::size_t pos = 0;
+  for (int i = 0; i < 3; ++i) {
+    const std::size_t end = text.find(',', pos);
+    const std::string part = text.substr(pos, end == std::string::npos ? std::string::npos : end - pos);
+    std::size_t used = 0;
+    try {
+      v[i] = std::stof(part, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (part.empty() || used != part.size() || !std::isfinite(v[i]) || (i < 2) == (end == std::string::npos))
+      throw OptionError(option, fmt::format("'{}' is not three finite numbers x,y,z", text));
+    pos = end + 1;
+  }
+  return v;
+}
 }  // namespace
 
 Camera resolve_camera(const Scene& scene, const ViewOptions& v) {
   Camera c = scene.camera ? *scene.camera : default_camera_for(scene.bounds());
-  if (!v.eye.empty()) c.eye = vec3_of(v.eye);
-  if (!v.target.empty()) c.target = vec3_of(v.target);
-  if (!v.up.empty()) c.up = vec3_of(v.up);
+  if (!v.eye.empty()) c.eye = parse_vec3("--eye", v.eye);
+  if (!v.target.empty()) c.target = parse_vec3("--target", v.target);
+  if (!v.up.empty()) c.up = parse_vec3("--up", v.up);
   if (v.fov) c.fov_deg = *v.fov;
   return c;
 }

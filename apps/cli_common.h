@@ -26,7 +26,7 @@ struct SceneOptions {
 };
 
 struct ViewOptions {
-  std::vector<float> eye, target, up;
+  std::string eye, target, up;  // "x,y,z"; empty keeps the scene's camera
   std::optional<float> fov;
   unsigned width = 512, height = 512;
 };

@@ -3,6 +3,7 @@
 // it and the kernel agree, the agreement means something.
 #include "octrace/reference.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace octrace {
@@ -108,8 +109,14 @@ HitVerdict judge_hit(const ReferenceTracer& ref, const OctRay& ray, const OctHit
 
 HitVerdict judge_hit(const ReferenceTracer& ref, const OctRay& ray, const OctHit& hit,
                      const RefHit& exact, const HitTolerance& tol) {
+  // Relative in t, plus an absolute floor for hits close to the origin: a float origin is only
+  // known to about 2^-23 of its magnitude, which bounds how well any float kernel can place t.
+  const RayD rd = ray_d(ray);
+  const double dlen = std::sqrt(dot(rd.d, rd.d));
+  const double omax = std::max({std::fabs(rd.o.x), std::fabs(rd.o.y), std::fabs(rd.o.z)});
+  const double t_floor = dlen > 0.0 ? 8.0 * 1.2e-7 * omax / dlen : 0.0;
   const auto t_close = [&](double a, double b) {
-    return std::fabs(a - b) <= tol.t_rel * std::max(std::fabs(b), 1e-30);
+    return std::fabs(a - b) <= tol.t_rel * std::fabs(b) + t_floor;
   };
   if (hit.prim == exact.prim && (hit.prim < 0 || t_close(hit.t, exact.t))) return HitVerdict::Match;
   // Something else: acceptable only where the reference cannot separate the answers either.

@@ -36,7 +36,7 @@ class ReferenceTracer {
 enum class HitVerdict { Match, Tie, Mismatch };
 
 struct HitTolerance {
-  double t_rel = 1e-4;     // relative t tolerance against the reference
+  double t_rel = 1e-4;  // relative t tolerance, plus a floor of 8 float ulps of the origin (judge_hit)
   double margin = 1e-5;    // edge margin for deciding that a ray is ambiguous
 };
 

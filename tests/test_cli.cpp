@@ -1,0 +1,145 @@
+// The command line as a user meets it: renders write what they promise, bad input gets a clear
+// message and a non-zero exit, and a failed command leaves no output file behind.
+#include <array>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "octrace/image_io.h"
+#include "test_support.h"
+
+namespace octrace {
+namespace {
+
+std::string exe() {
+  const char* e = std::getenv("OCTRACE_EXE");
+  return e ? e : std::string(OCTRACE_BINARY_DIR) + "/apps/octrace";
+}
+
+struct Result {
+  int code;
+  std::string out;  // stdout and stderr together
+};
+
+Result run(const std::string& args) {
+  const std::string cmd = exe() + " " + args + " 2>&1";
+  Result r{-1, {}};
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return r;
+  std::array<char, 4096> buf{};
+  std::size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
+  const int status = pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+TEST(Cli, RendersDefaultSceneWithStatsAndHits) {
+  const auto dir = test::scratch_dir();
+  const auto png = dir / "out.png", stats = dir / "stats.json", hits = dir / "hits.bin";
+  const Result r = run("render --width 64 --height 48 --frames 2 -o " + png.string() + " --stats-json " +
+                       stats.string() + " --hits " + hits.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  ASSERT_TRUE(std::filesystem::exists(png));
+  std::ifstream f(png, std::ios::binary);
+  char sig[8];
+  f.read(sig, 8);
+  EXPECT_EQ(std::string(sig + 1, 3), "PNG");
+  const auto j = nlohmann::json::parse(std::ifstream(stats));
+  for (const char* k : {"backend", "layout", "traversal", "width", "height", "build_ms", "upload_ms",
+                        "frame_ms", "mrays", "hit_pixels", "rays", "octree"})
+    EXPECT_TRUE(j.contains(k)) << k;
+  EXPECT_EQ(j["width"], 64);
+  EXPECT_EQ(j["rays"]["primary"], 64 * 48);
+  EXPECT_LE(j["frame_ms"]["min"].get<double>(), j["frame_ms"]["median"].get<double>());
+  EXPECT_LE(j["frame_ms"]["median"].get<double>(), j["frame_ms"]["max"].get<double>());
+  std::uint32_t w = 0, h = 0;
+  const auto hv = read_hits(hits.string(), &w, &h);
+  EXPECT_EQ(w, 64u);
+  EXPECT_EQ(h, 48u);
+  std::size_t hit_count = 0;
+  for (const auto& x : hv) hit_count += x.prim >= 0;
+  EXPECT_EQ(hit_count, j["hit_pixels"].get<std::size_t>());
+}
+
+TEST(Cli, TraceWritesOneHitPerRay) {
+  const auto dir = test::scratch_dir();
+  const auto rays = dir / "rays.bin", hits = dir / "hits.bin";
+  std::vector<OctRay> rs = {OctRay{float4{0, 0, 5, 0}, float4{0, 0, -1, INFINITY}},
+                            OctRay{float4{0, 0, 5, 0}, float4{0, 1, 0, INFINITY}}};
+  write_rays(rays.string(), rs);
+  const Result r = run("trace builtin:sphere:2 --rays " + rays.string() + " --hits " + hits.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  std::uint32_t w = 0, h = 0;
+  const auto hv = read_hits(hits.string(), &w, &h);
+  ASSERT_EQ(hv.size(), 2u);
+  EXPECT_EQ(w, 2u);
+  EXPECT_EQ(h, 1u);
+  EXPECT_GE(hv[0].prim, 0);
+  EXPECT_NEAR(hv[0].t, 4.0f, 0.05f);  // unit icosphere: the surface is within 1.5% of radius 1
+  EXPECT_EQ(hv[1].prim, -1);
+}
+
+struct BadCase {
+  const char* args;
+  const char* must_mention;
+};
+
+class CliBadInput : public testing::TestWithParam<BadCase> {};
+
+TEST_P(CliBadInput, FailsClearlyAndWritesNothing) {
+  const auto dir = test::scratch_dir();
+  const auto png = dir / "never.png";
+  const Result r = run(std::string(GetParam().args) + " -o " + png.string());
+  EXPECT_NE(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find(GetParam().must_mention), std::string::npos) << r.out;
+  EXPECT_FALSE(std::filesystem::exists(png));
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, CliBadInput,
+    testing::Values(BadCase{"render /nonexistent/scene.obj", "/nonexistent/scene.obj"},
+                    BadCase{"render scene.xyz", "scene.xyz"},
+                    BadCase{"render --layout octagon builtin:room", "--layout"},
+                    BadCase{"render --traversal dfs builtin:room", "--traversal"},
+                    BadCase{"render --backend quantum builtin:room", "--backend"},
+                    BadCase{"render --width 0 builtin:room", "--width"},
+                    BadCase{"render --fov 200 builtin:room", "--fov"},
+                    BadCase{"render --max-depth 40 builtin:room", "--max-depth"},
+                    BadCase{"render --max-prims-per-leaf 0 builtin:room", "--max-prims-per-leaf"},
+                    BadCase{"render --eye 0,0,0 --target 0,0,0 builtin:room", "--eye"},
+                    BadCase{"render --frames 0 builtin:room", "--frames"},
+                    BadCase{"render --layout linear --max-prims-per-leaf 1 --max-layout-mb 1 builtin:points:4000", "MiB"},
+                    BadCase{"render --eye 1,2 builtin:room", "--eye"},
+                    BadCase{"render --up 0,nan,0 builtin:room", "--up"},
+                    BadCase{"render builtin:points:0", "points"}));
+
+TEST(Cli, MissingBackendIsReportedNotCrashed) {
+  // CUDA without a GPU (CI) or not compiled in: either way a clear message and a non-zero exit.
+  const Result info = run("info");
+  ASSERT_EQ(info.code, 0) << info.out;
+  if (info.out.find("cuda    usable") != std::string::npos) GTEST_SKIP() << "a CUDA device is present";
+  const auto dir = test::scratch_dir();
+  const Result r = run("render --backend cuda builtin:room -o " + (dir / "x.png").string());
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.out.find("cuda"), std::string::npos) << r.out;
+  EXPECT_FALSE(std::filesystem::exists(dir / "x.png"));
+}
+
+TEST(Cli, MalformedRaysFileNamesTheFileAndOffset) {
+  const auto bad = test::write_scratch("bad.rays", std::string("OCTRAYS1\x05\0\0\0\0\0\0\0", 16) + "short");
+  const auto hits = test::scratch_dir() / "hits.bin";
+  const Result r = run("trace builtin:room --rays " + bad.string() + " --hits " + hits.string());
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.out.find(bad.string()), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("byte"), std::string::npos) << r.out;
+  EXPECT_FALSE(std::filesystem::exists(hits));
+}
+
+}  // namespace
+}  // namespace octrace
