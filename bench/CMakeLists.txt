@@ -1,1 +1,4 @@
-# Benchmarks (bench/README.md).
+# Benchmarks (bench/README.md). They validate against the reference before timing.
+add_executable(bench_frames bench_frames.cpp)
+target_link_libraries(bench_frames PRIVATE octrace_scenes octrace_backends CLI11::CLI11 fmt::fmt TBB::tbb)
+target_compile_options(bench_frames PRIVATE ${OCTRACE_HOST_FP_FLAGS} -Wall -Wextra)

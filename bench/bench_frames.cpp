@@ -1,0 +1,169 @@
+// Frame-time benchmark over scenes x backends x layouts. Every configuration is validated against
+// the double-precision reference on a sample of its primary rays before it is timed; each is
+// warmed up, timed over --frames frames, and reported as median, min and max. Ratios compare
+// configurations measured in this same run (against the first backend, same scene and layout; and
+// against the exhaustive layout, same scene and backend).
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include <tbb/parallel_for.h>
+
+#include "octrace/error.h"
+#include "octrace/image_io.h"
+#include "octrace/pipeline.h"
+#include "octrace/reference.h"
+#include "octrace/registry.h"
+#include "octrace/scenes.h"
+
+namespace octrace {
+namespace {
+
+struct Row {
+  std::string scene, backend, layout;
+  std::size_t prims = 0;
+  double build_ms = 0, min = 0, median = 0, max = 0;
+  std::uint64_t layout_bytes = 0;
+  std::size_t validated = 0, ties = 0;
+};
+
+std::vector<double> sorted(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v;
+}
+
+int run(int argc, char** argv) {
+  CLI::App app{"octrace frame-time benchmark"};
+  std::vector<std::string> scenes{"builtin:points:16000"}, backends{"tbb"}, layouts{"exhaustive", "linear", "hash"};
+  unsigned width = 512, height = 512;
+  int frames = 10, max_depth = 7, max_prims = 8, points_max_prims = 1;
+  std::size_t validate_rays = 2048;
+  std::string csv_path, md_path;
+  double max_layout_mb = 4096;
+  app.add_option("--scenes", scenes, "scene specs")->delimiter(',');
+  app.add_option("--backends", backends, "backends; the first is the ratio baseline")->delimiter(',');
+  app.add_option("--layouts", layouts, "layouts")->delimiter(',');
+  app.add_option("--width", width);
+  app.add_option("--height", height);
+  app.add_option("--frames", frames, "timed frames per configuration");
+  app.add_option("--max-depth", max_depth);
+  app.add_option("--max-prims-per-leaf", max_prims, "for meshes");
+  app.add_option("--points-max-prims-per-leaf", points_max_prims, "for point clouds (the thesis used 1)");
+  app.add_option("--max-layout-mb", max_layout_mb);
+  app.add_option("--validate-rays", validate_rays, "primary rays checked against the reference first");
+  app.add_option("--csv", csv_path, "CSV output");
+  app.add_option("--md", md_path, "Markdown table output");
+  CLI11_PARSE(app, argc, argv);
+  if (frames < 1) throw OptionError("--frames", "must be at least 1");
+
+  std::vector<Row> rows;
+  for (const auto& spec : scenes) {
+    const Scene scene = load_scene(spec);
+    const bool points = scene.triangles.empty();
+    const Camera cam = scene.camera ? *scene.camera : default_camera_for(scene.bounds());
+    const FrameParams frame = make_frame(cam, scene.lights, scene.background, width, height);
+    const auto all_rays = camera_rays(frame);
+    // An even sample across the image, judged against the brute-force reference.
+    std::vector<std::size_t> sample;
+    const std::size_t stride = std::max<std::size_t>(1, all_rays.size() / std::max<std::size_t>(1, validate_rays));
+    for (std::size_t i = stride / 2; i < all_rays.size(); i += stride) sample.push_back(i);
+    const ReferenceTracer ref(scene);
+    std::vector<RefHit> exact(sample.size());
+    tbb::parallel_for(std::size_t{0}, sample.size(),
+                      [&](std::size_t k) { exact[k] = ref.closest(all_rays[sample[k]]); });
+
+    for (const auto& bname : backends) {
+      std::unique_ptr<Backend> backend;
+      try {
+        backend = create_backend(bname);
+      } catch (const BackendUnavailable& e) {
+        std::fprintf(stderr, "skipping backend %s: %s\n", bname.c_str(), e.what());
+        continue;
+      }
+      for (const auto& lname : layouts) {
+        PipelineOptions o;
+        o.layout = parse_layout(lname);
+        o.octree.max_depth = max_depth;
+        o.octree.max_prims_per_leaf = points ? points_max_prims : max_prims;
+        o.limits.max_bytes = static_cast<std::uint64_t>(max_layout_mb * 1024 * 1024);
+        PreparedRun prun;
+        try {
+          prun = prepare_run(scene, o);
+        } catch (const Error& e) {
+          std::fprintf(stderr, "skipping %s %s: %s\n", spec.c_str(), lname.c_str(), e.what());
+          continue;
+        }
+        auto ds = backend->upload(prun.prepared);
+        std::vector<OctPixel> pixels;
+        backend->render(*ds, frame, pixels);  // warm-up, and the image validated below
+        Row r{spec, bname, lname, scene.prim_count(), prun.build_ms};
+        r.layout_bytes = prun.prepared.layout_stats.bytes;
+        for (std::size_t k = 0; k < sample.size(); ++k) {
+          const HitVerdict v = judge_hit(ref, all_rays[sample[k]], pixels[sample[k]].hit, exact[k]);
+          if (v == HitVerdict::Mismatch)
+            throw Error(fmt::format("validation failed: {} {} {}: pixel {} hits prim {} t {}, reference {} t {}",
+                                    spec, bname, lname, sample[k], pixels[sample[k]].hit.prim,
+                                    pixels[sample[k]].hit.t, exact[k].prim, exact[k].t));
+          r.ties += v == HitVerdict::Tie;
+        }
+        r.validated = sample.size();
+        std::vector<double> ms;
+        for (int i = 0; i < frames; ++i) {
+          const auto t0 = std::chrono::steady_clock::now();
+          backend->render(*ds, frame, pixels);
+          ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+        }
+        const auto s = sorted(ms);
+        r.min = s.front();
+        r.max = s.back();
+        r.median = s.size() % 2 ? s[s.size() / 2] : 0.5 * (s[s.size() / 2 - 1] + s[s.size() / 2]);
+        std::fprintf(stderr, "%s %s %s: median %.2f ms (min %.2f, max %.2f), %zu rays validated, %zu ties\n",
+                     spec.c_str(), bname.c_str(), lname.c_str(), r.median, r.min, r.max, r.validated, r.ties);
+        rows.push_back(r);
+      }
+    }
+  }
+
+  auto find = [&](const std::string& sc, const std::string& b, const std::string& l) -> const Row* {
+    for (const auto& r : rows)
+      if (r.scene == sc && r.backend == b && r.layout == l) return &r;
+    return nullptr;
+  };
+  auto ratio = [](const Row* base, const Row& r) {
+    return base && base->median > 0 ? fmt::format("{:.3f}", r.median / base->median) : std::string("");
+  };
+  std::string csv = "scene,primitives,backend,layout,build_ms,layout_bytes,median_ms,min_ms,max_ms,validated_rays,ties,ratio_vs_" +
+                    backends.front() + ",ratio_vs_exhaustive\n";
+  std::string md = fmt::format("| scene | prims | backend | layout | median ms | min ms | max ms | / {} | / exhaustive | layout MiB | build ms |\n|---|---:|---|---|---:|---:|---:|---:|---:|---:|---:|\n",
+                               backends.front());
+  for (const auto& r : rows) {
+    const std::string rb = ratio(find(r.scene, backends.front(), r.layout), r);
+    const std::string re = ratio(find(r.scene, r.backend, "exhaustive"), r);
+    csv += fmt::format("{},{},{},{},{:.3f},{},{:.3f},{:.3f},{:.3f},{},{},{},{}\n", r.scene, r.prims, r.backend,
+                       r.layout, r.build_ms, r.layout_bytes, r.median, r.min, r.max, r.validated, r.ties, rb, re);
+    md += fmt::format("| {} | {} | {} | {} | {:.2f} | {:.2f} | {:.2f} | {} | {} | {:.2f} | {:.1f} |\n", r.scene,
+                      r.prims, r.backend, r.layout, r.median, r.min, r.max, rb, re,
+                      static_cast<double>(r.layout_bytes) / (1024.0 * 1024.0), r.build_ms);
+  }
+  if (!csv_path.empty()) write_file_atomic(csv_path, csv);
+  if (!md_path.empty()) write_file_atomic(md_path, md);
+  std::fputs(md.c_str(), stdout);
+  return 0;
+}
+
+}  // namespace
+}  // namespace octrace
+
+int main(int argc, char** argv) {
+  try {
+    return octrace::run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_frames: error: %s\n", e.what());
+    return 2;
+  }
+}

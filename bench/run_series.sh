@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# The thesis's chapter 5 series on this machine: point clouds of 1k..64k points (1 primitive per
+# leaf, as the thesis) and the meshes in ../shared/models, 512x512 primary rays, every layout on
+# the given backends. Writes CSV, a Markdown table and a PNG plot under the output folder.
+#   bench/run_series.sh [build-dir] [out-dir] [backends, comma separated] [frames]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+build=${1:-build/release}
+out=${2:-bench/results/$(date +%Y%m%d-%H%M%S)}
+backends=${3:-tbb}
+frames=${4:-10}
+mkdir -p "$out"
+bin="$build/bench/bench_frames"
+[ -x "$bin" ] || { echo "run_series: $bin not built (cmake --build --preset release)" >&2; exit 2; }
+
+points=""
+for n in 1000 2000 4000 8000 16000 32000 64000; do points+="builtin:points:$n,"; done
+"$bin" --scenes "${points%,}" --backends "$backends" --frames "$frames" \
+  --csv "$out/points.csv" --md "$out/points.md" 2>&1 | tee "$out/points.log"
+
+meshes=""
+for m in bun_zipper_res4.ply teapot.obj bun_zipper.ply horse.ply; do
+  [ -f "../shared/models/$m" ] && meshes+="../shared/models/$m,"
+done
+if [ -n "$meshes" ]; then
+  "$bin" --scenes "${meshes%,}" --backends "$backends" --frames "$frames" --max-prims-per-leaf 12 \
+    --csv "$out/meshes.csv" --md "$out/meshes.md" 2>&1 | tee "$out/meshes.log"
+fi
+
+if command -v gnuplot >/dev/null; then
+  gnuplot -e "csv='$out/points.csv'; png='$out/points.png'" bench/plot_points.gp
+fi
+echo "run_series: results in $out"
