@@ -1,5 +1,6 @@
 // `octrace check`: renders one scene on every usable backend and layout and compares each with
 // the double-precision reference and with TBB. Tolerances are in docs/cross-checks.md.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -52,7 +53,10 @@ int run_check(CheckArgs a) {
   std::vector<Row> rows;
   std::map<std::string, std::vector<OctPixel>> tbb_images;  // by layout
   const BackendOptions bopts = backend_options(a.scene);
-  for (const auto& status : backend_statuses(bopts)) {
+  // TBB first: it is the image baseline of every other row.
+  std::vector<BackendStatus> statuses = backend_statuses(bopts);
+  std::stable_partition(statuses.begin(), statuses.end(), [](const BackendStatus& s) { return s.name == "tbb"; });
+  for (const auto& status : statuses) {
     if (!status.usable) {
       std::printf("skipping %s: %s\n", status.name.c_str(), status.detail.c_str());
       continue;
@@ -88,9 +92,10 @@ int run_check(CheckArgs a) {
       }
       if (r.backend == "tbb") tbb_images[r.layout] = pixels;
       auto it = tbb_images.find(r.layout);
-      r.psnr = it != tbb_images.end() ? image_psnr(pixels, it->second) : NAN;
+      if (it == tbb_images.end()) throw Error("check: the TBB baseline image is missing");
+      r.psnr = image_psnr(pixels, it->second);
       r.ok = r.mismatches == 0 && static_cast<double>(r.ties) <= a.max_tie_fraction * rays.size() &&
-             r.max_rel_t <= HitTolerance{}.t_rel && !(r.psnr < a.min_psnr);
+             r.max_rel_t <= HitTolerance{}.t_rel && r.psnr >= a.min_psnr;
       rows.push_back(r);
     }
   }

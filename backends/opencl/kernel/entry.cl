@@ -1,0 +1,37 @@
+/* The OpenCL program: compat and globals for OpenCL C 1.2, the shared kernel, and thin __kernel
+ * wrappers around its entry bodies. cmake/embed_kernel_source.cmake flattens this file and its
+ * includes into the one source string the backend builds; the kernels' argument lists follow
+ * OCT_ALL_BUFFERS, which the host's clSetKernelArg indices follow too (opencl_backend.cpp).
+ *
+ * Argument order of oct_render and oct_trace: one __global pointer per OCT_ALL_BUFFERS entry,
+ * then the OctSceneInfo by value, then the per-call arguments. */
+#include "compat.h"
+#include "globals.h"
+#include "kernel/kernel.h"
+
+#define OCT_X_CL_BUFFER_PARAM(type, name) oct_global const type *name,
+#define OCT_X_CL_BUFFER_BIND(type, name) kg.name = name;
+
+/* One work item per pixel over a width x height NDRange (8x8 work groups when they divide it). */
+__kernel void oct_render(OCT_ALL_BUFFERS(OCT_X_CL_BUFFER_PARAM) OctSceneInfo info, OctFrame frame,
+                         __global OctPixel *out) {
+  OctKernelGlobals kg;
+  OCT_ALL_BUFFERS(OCT_X_CL_BUFFER_BIND)
+  kg.info = info;
+  entry_render_pixel(&kg, frame, (uint32_t)get_global_id(0), (uint32_t)get_global_id(1), out);
+}
+
+/* One work item per ray; the NDRange is exactly the ray count. */
+__kernel void oct_trace(OCT_ALL_BUFFERS(OCT_X_CL_BUFFER_PARAM) OctSceneInfo info,
+                        __global const OctRay *rays, __global OctHit *out) {
+  OctKernelGlobals kg;
+  OCT_ALL_BUFFERS(OCT_X_CL_BUFFER_BIND)
+  kg.info = info;
+  entry_trace_ray(&kg, rays, (uint32_t)get_global_id(0), out);
+}
+
+/* A single work item writes the struct sizes and offsets (core/kernel/probe.h). */
+__kernel void oct_probe(__global uint32_t *out) { entry_probe(out); }
+
+#undef OCT_X_CL_BUFFER_PARAM
+#undef OCT_X_CL_BUFFER_BIND
