@@ -22,6 +22,6 @@ foreach(src ${OCTRACE_TEST_SOURCES})
     add_dependencies(${name} octrace)
   endif()
   target_compile_options(${name} PRIVATE ${OCTRACE_HOST_FP_FLAGS})
-  gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60
+  gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES
                        PROPERTIES ENVIRONMENT "OCTRACE_EXE=$<TARGET_FILE:octrace>")
 endforeach()

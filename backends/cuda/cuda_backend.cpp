@@ -1,0 +1,367 @@
+// The CUDA backend: glue between the Backend interface and the nvcc-compiled kernel variants.
+//
+// - upload(): one cudaMalloc + cudaMemcpy per OCT_SCENE_BUFFERS entry, once; the scene stays
+//   resident until its DeviceScene is destroyed (the thesis's build once, upload once, section 4.1).
+// - render(): only the OctFrame (a kernel argument, by value) and the lights (copied into a buffer
+//   kept with the scene) cross per frame; the kernel parameters are the OctKernelGlobals struct of
+//   device pointers plus the scene info, by value.
+// - Every CUDA call and launch is checked; failures are octrace::Error naming the call and the
+//   CUDA error. Kernel times come from CUDA events around the launch.
+// - Without a usable device (no driver, no GPU) nothing crashes: make_cuda_backend throws
+//   BackendUnavailable and cuda_backend_status reports compiled but not usable.
+#include "cuda_backend.h"
+
+#include <algorithm>
+#include <cctype>
+#include <chrono>
+#include <cstddef>
+#include <limits>
+#include <map>
+
+#include <fmt/format.h>
+
+#include "cuda_api.h"
+#include "launch.h"
+#include "octrace/error.h"
+#include "octrace/kernel_types.h"
+// clang-format off
+#include "kernel/kernel_globals.h"
+// clang-format on
+
+#ifndef OCTRACE_CUDA_ARCHITECTURES_STRING
+#define OCTRACE_CUDA_ARCHITECTURES_STRING "unknown"
+#endif
+
+namespace octrace {
+
+namespace {
+
+using cuda_detail::DeviceBuffer;
+using cuda_detail::KernelAttributes;
+using cuda_detail::KernelVariant;
+
+static_assert(sizeof(OctKernelGlobals) == cuda_detail::kKernelGlobalsBytes,
+              "OctKernelGlobals changed: update kKernelGlobalsBytes in backends/cuda/launch.h");
+static_assert(offsetof(OctKernelGlobals, info) == cuda_detail::kKernelGlobalsInfoOffset,
+              "OctKernelGlobals changed: update kKernelGlobalsInfoOffset in backends/cuda/launch.h");
+
+constexpr unsigned kMaxThreadsPerBlock = 1024;  // every CUDA device since compute capability 2.0
+
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+std::string no_device_message(const std::string& reason) {
+  return "compiled, but no CUDA device: " + reason;
+}
+
+void validate_block(const BackendOptions& opts) {
+  const unsigned long long threads =
+      static_cast<unsigned long long>(opts.block_x) * static_cast<unsigned long long>(opts.block_y);
+  if (opts.block_x == 0 || opts.block_y == 0 || threads > kMaxThreadsPerBlock)
+    throw OptionError("--block", fmt::format("{}x{} is not a CUDA block shape: block_x * block_y must "
+                                             "be between 1 and {}",
+                                             opts.block_x, opts.block_y, kMaxThreadsPerBlock));
+}
+
+std::string lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return s;
+}
+
+// --device: empty for device 0, a decimal index, or a case-insensitive substring of the name.
+int select_device(const std::string& spec, int count) {
+  if (spec.empty()) return 0;
+  if (std::all_of(spec.begin(), spec.end(), [](unsigned char c) { return std::isdigit(c) != 0; })) {
+    const unsigned long idx = spec.size() > 9 ? std::numeric_limits<unsigned long>::max() : std::stoul(spec);
+    if (idx >= static_cast<unsigned long>(count))
+      throw OptionError("--device", fmt::format("CUDA device {} does not exist: {} device{} found", spec,
+                                                count, count == 1 ? "" : "s"));
+    return static_cast<int>(idx);
+  }
+  std::string names;
+  for (int i = 0; i < count; ++i) {
+    const cuda_detail::DeviceProps p = cuda_detail::device_props(i);
+    if (lower(p.name).find(lower(spec)) != std::string::npos) return i;
+    names += fmt::format("{}{}: {}", i == 0 ? "" : ", ", i, p.name);
+  }
+  throw OptionError("--device", fmt::format("no CUDA device name contains '{}' (devices: {})", spec, names));
+}
+
+// The kernels exist for the architectures the build named; a device outside them (and too old
+// for the embedded PTX) has no image, which is unusable rather than an error mid-render.
+void check_kernel_image(const cuda_detail::DeviceProps& p) {
+  std::size_t n = 0;
+  const KernelVariant* v = cuda_detail::kernel_variants(&n);
+  KernelAttributes attrs;
+  const int rc = n > 0 ? v[0].attributes(&attrs) : 0;
+  if (rc != 0)
+    throw BackendUnavailable(fmt::format(
+        "cuda: {} cannot run the kernels ({}); they were built for architectures {}: reconfigure with "
+        "-DOCTRACE_CUDA_ARCHITECTURES={}{}",
+        cuda_detail::describe(p), cuda_detail::error_string(rc), OCTRACE_CUDA_ARCHITECTURES_STRING,
+        p.major, p.minor));
+}
+
+class CudaScene : public DeviceScene {
+ public:
+#define OCT_X_DEVICE_BUFFER(type, name) DeviceBuffer name;
+  OCT_SCENE_BUFFERS(OCT_X_DEVICE_BUFFER)
+#undef OCT_X_DEVICE_BUFFER
+  DeviceBuffer lights;  // per frame, kept so frames do not allocate
+  DeviceBuffer pixels;  // render output, kept between frames of the same size or smaller
+  DeviceBuffer rays, hits;
+  OctKernelGlobals kg{};  // device pointers of the buffers above, and the info
+  const KernelVariant* variant = nullptr;
+  const void* owner = nullptr;
+};
+
+template <class T>
+void upload_vector(DeviceBuffer& buf, const std::vector<T>& v, const char* what) {
+  const std::size_t bytes = v.size() * sizeof(T);
+  buf.reserve(std::max<std::size_t>(bytes, sizeof(T)), what);
+  buf.upload(v.data(), bytes, what);
+}
+
+// The kernel trusts the info's counts to index the buffers; refuse a scene whose buffers are
+// shorter before any kernel can read past them.
+void check_prepared(const PreparedScene& s) {
+  const OctSceneInfo& i = s.info;
+  auto need = [](std::uint64_t have, std::uint64_t want, const char* what) {
+    if (have < want)
+      throw Error(fmt::format("cuda: prepared scene is inconsistent: {} has {} entries, the info needs {}",
+                              what, have, want));
+  };
+  need(s.prims.size(), i.prim_count, "prims");
+  need(s.nodes.size(), i.node_count, "nodes");
+  need(s.leaf_prims.size(), static_cast<std::uint64_t>(i.leaf_rows) * i.leaf_count, "leaf_prims");
+  if (i.layout == OCT_LAYOUT_HASH) {
+    need(s.nodes.size(), static_cast<std::uint64_t>(i.hash_slots) * i.hash_bucket, "nodes (hash slots)");
+    if (i.hash_slots == 0 || i.hash_bucket == 0)
+      throw Error("cuda: prepared scene is inconsistent: hash layout with no slots");
+  }
+}
+
+class CudaBackend : public Backend {
+ public:
+  explicit CudaBackend(const BackendOptions& opts) : block_x_(opts.block_x), block_y_(opts.block_y) {
+    validate_block(opts);
+    const cuda_detail::DeviceCount dc = cuda_detail::device_count();
+    if (dc.count == 0) throw BackendUnavailable("cuda: " + no_device_message(dc.reason));
+    device_ = select_device(opts.device, dc.count);
+    props_ = cuda_detail::device_props(device_);
+    try {
+      cuda_detail::set_device(device_);
+    } catch (const Error& e) {
+      throw BackendUnavailable(fmt::format("cuda: {} is not usable: {}", cuda_detail::describe(props_), e.what()));
+    }
+    check_kernel_image(props_);
+    if (block_x_ > static_cast<unsigned>(props_.max_block_dim_x) ||
+        block_y_ > static_cast<unsigned>(props_.max_block_dim_y))
+      throw OptionError("--block", fmt::format("{}x{} exceeds the block dimensions of {} ({}x{})", block_x_,
+                                               block_y_, props_.name, props_.max_block_dim_x,
+                                               props_.max_block_dim_y));
+    timer_ = std::make_unique<cuda_detail::EventTimer>();
+  }
+
+  std::string name() const override { return "cuda"; }
+  std::string device_description() const override { return cuda_detail::describe(props_); }
+  std::uint32_t supported_layouts() const override {
+    return (1u << OCT_LAYOUT_EXHAUSTIVE) | (1u << OCT_LAYOUT_LINEAR) | (1u << OCT_LAYOUT_HASH);
+  }
+  std::uint32_t supported_traversals() const override { return 1u << OCT_TRAVERSAL_BFS; }
+
+  std::unique_ptr<DeviceScene> upload(const PreparedScene& scene) override {
+    check_backend_supports(*this, scene.info);
+    check_prepared(scene);
+    const KernelVariant* v = cuda_detail::choose_variant(scene.info.layout, scene.info.features);
+    if (v == nullptr)
+      throw Error(fmt::format("cuda: no kernel variant was compiled for layout {}", scene.info.layout));
+    check_block_fits(*v);
+    cuda_detail::set_device(device_);
+
+    auto s = std::make_unique<CudaScene>();
+    s->info = scene.info;
+    s->variant = v;
+    s->owner = this;
+#define OCT_X_UPLOAD(type, name)                          \
+  upload_vector(s->name, scene.name, #name);              \
+  s->kg.name = static_cast<const type*>(s->name.get());
+    OCT_SCENE_BUFFERS(OCT_X_UPLOAD)
+#undef OCT_X_UPLOAD
+    // A trace has no lights; keep one zeroed light bound so every pointer is valid.
+    upload_vector(s->lights, std::vector<OctLight>(1, OctLight{}), "lights");
+    s->kg.lights = static_cast<const OctLight*>(s->lights.get());
+    s->kg.info = scene.info;
+    return s;
+  }
+
+  RenderTimings render(DeviceScene& ds, const FrameParams& frame, std::vector<OctPixel>& pixels) override {
+    CudaScene& s = own(ds, "render");
+    const OctFrame& f = frame.frame;
+    if (f.width == 0 || f.height == 0)
+      throw Error(fmt::format("cuda: render: empty image {}x{}", f.width, f.height));
+    if (f.light_count > frame.lights.size())
+      throw Error(fmt::format("cuda: render: the frame names {} lights but {} were given", f.light_count,
+                              frame.lights.size()));
+    cuda_detail::set_device(device_);
+    RenderTimings t;
+
+    const auto t_up = Clock::now();
+    const std::size_t n_lights = std::max<std::size_t>(f.light_count, 1);
+    s.lights.reserve(n_lights * sizeof(OctLight), "lights");
+    s.lights.upload(frame.lights.data(), f.light_count * sizeof(OctLight), "lights");
+    s.kg.lights = static_cast<const OctLight*>(s.lights.get());  // reserve may have moved it
+    const OctKernelGlobals kg = s.kg;
+    const std::size_t n_pixels = static_cast<std::size_t>(f.width) * f.height;
+    s.pixels.reserve(n_pixels * sizeof(OctPixel), "pixels");
+    t.transfer_ms = ms_since(t_up);
+
+    cuda_detail::RenderArgs args{&kg, &f, s.pixels.get(), f.width, f.height, block_x_, block_y_};
+    const std::string what = fmt::format("render kernel (variant {}, {}x{} blocks)", s.variant->name,
+                                         block_x_, block_y_);
+    timer_->start();
+    cuda_detail::check(s.variant->render(args), what.c_str());
+    timer_->stop();
+    t.kernel_ms = timer_->elapsed_ms(what.c_str());
+
+    const auto t_down = Clock::now();
+    pixels.resize(n_pixels);
+    s.pixels.download(pixels.data(), n_pixels * sizeof(OctPixel), "pixels");
+    t.transfer_ms += ms_since(t_down);
+    return t;
+  }
+
+  RenderTimings trace(DeviceScene& ds, const std::vector<OctRay>& rays, std::vector<OctHit>& hits) override {
+    CudaScene& s = own(ds, "trace");
+    RenderTimings t;
+    hits.resize(rays.size());
+    if (rays.empty()) return t;
+    if (rays.size() > std::numeric_limits<std::uint32_t>::max())
+      throw Error(fmt::format("cuda: trace: {} rays exceed the 32-bit ray index", rays.size()));
+    cuda_detail::set_device(device_);
+    const auto count = static_cast<std::uint32_t>(rays.size());
+
+    const auto t_up = Clock::now();
+    upload_vector(s.rays, rays, "rays");
+    s.hits.reserve(rays.size() * sizeof(OctHit), "hits");
+    t.transfer_ms = ms_since(t_up);
+
+    // One-dimensional blocks with as many threads as a render block.
+    cuda_detail::TraceArgs args{&s.kg, s.rays.get(), s.hits.get(), count, block_x_ * block_y_};
+    const std::string what = fmt::format("trace kernel (variant {}, {} threads per block)", s.variant->name,
+                                         args.block);
+    timer_->start();
+    cuda_detail::check(s.variant->trace(args), what.c_str());
+    timer_->stop();
+    t.kernel_ms = timer_->elapsed_ms(what.c_str());
+
+    const auto t_down = Clock::now();
+    s.hits.download(hits.data(), hits.size() * sizeof(OctHit), "hits");
+    t.transfer_ms += ms_since(t_down);
+    return t;
+  }
+
+  std::vector<std::uint32_t> probe_struct_layout() override {
+    cuda_detail::set_device(device_);
+    const std::uint32_t n = cuda_detail::probe_word_count();
+    DeviceBuffer out;
+    out.reserve(n * sizeof(std::uint32_t), "probe output");
+    cuda_detail::check(cuda_detail::probe_launch(static_cast<std::uint32_t*>(out.get()), n),
+                       "probe kernel launch");
+    cuda_detail::synchronize("the probe kernel");
+    std::vector<std::uint32_t> words(n, 0u);
+    out.download(words.data(), n * sizeof(std::uint32_t), "probe output");
+    return words;
+  }
+
+ private:
+  CudaScene& own(DeviceScene& ds, const char* op) {
+    auto* s = dynamic_cast<CudaScene*>(&ds);
+    if (s == nullptr || s->owner != this)
+      throw Error(fmt::format("cuda: {}: the scene was not uploaded by this CUDA backend", op));
+    return *s;
+  }
+
+  // The render kernel's register and local-memory use caps its block size below 1024 on some
+  // devices; refuse such a block up front rather than fail the launch.
+  void check_block_fits(const KernelVariant& v) {
+    auto it = attributes_.find(&v);
+    if (it == attributes_.end()) {
+      cuda_detail::set_device(device_);
+      KernelAttributes a;
+      cuda_detail::check(v.attributes(&a), "cudaFuncGetAttributes");
+      it = attributes_.emplace(&v, a).first;
+    }
+    const unsigned threads = block_x_ * block_y_;
+    const int cap = std::min(it->second.max_threads_render, it->second.max_threads_trace);
+    if (threads > static_cast<unsigned>(cap))
+      throw OptionError("--block", fmt::format("{}x{} = {} threads exceeds the {} threads per block the {} "
+                                               "kernels allow on {}",
+                                               block_x_, block_y_, threads, cap, v.name, props_.name));
+  }
+
+  unsigned block_x_, block_y_;
+  int device_ = 0;
+  cuda_detail::DeviceProps props_;
+  std::unique_ptr<cuda_detail::EventTimer> timer_;
+  std::map<const KernelVariant*, KernelAttributes> attributes_;
+};
+
+}  // namespace
+
+std::unique_ptr<Backend> make_cuda_backend(const BackendOptions& opts) {
+  return std::make_unique<CudaBackend>(opts);
+}
+
+BackendStatus cuda_backend_status(const BackendOptions& opts) {
+  BackendStatus st{"cuda", true, false, ""};
+  const cuda_detail::DeviceCount dc = cuda_detail::device_count();
+  if (dc.count == 0) {
+    st.detail = no_device_message(dc.reason);
+    return st;
+  }
+  try {
+    const int dev = select_device(opts.device, dc.count);
+    const cuda_detail::DeviceProps p = cuda_detail::device_props(dev);
+    cuda_detail::set_device(dev);
+    check_kernel_image(p);
+    st.usable = true;
+    st.detail = cuda_detail::describe(p);
+  } catch (const Error& e) {
+    st.detail = e.what();
+  }
+  return st;
+}
+
+std::vector<std::string> cuda_info_lines() {
+  std::vector<std::string> lines;
+  const cuda_detail::DeviceCount dc = cuda_detail::device_count();
+  if (dc.count == 0) {
+    lines.push_back("CUDA: " + no_device_message(dc.reason) + fmt::format(
+        " (kernels built for architectures {})", OCTRACE_CUDA_ARCHITECTURES_STRING));
+    return lines;
+  }
+  try {
+    for (int i = 0; i < dc.count; ++i) {
+      const cuda_detail::DeviceProps p = cuda_detail::device_props(i);
+      if (i == 0)
+        lines.push_back(fmt::format("CUDA: driver {}.{}, runtime {}.{}, {} device{}, kernels built for "
+                                    "architectures {}",
+                                    p.driver_version / 1000, p.driver_version % 1000 / 10,
+                                    p.runtime_version / 1000, p.runtime_version % 1000 / 10, dc.count,
+                                    dc.count == 1 ? "" : "s", OCTRACE_CUDA_ARCHITECTURES_STRING));
+      lines.push_back(fmt::format("CUDA device {}: {}, {} SMs, {:.1f} GiB, compute capability {}.{}", i,
+                                  p.name, p.sm_count,
+                                  static_cast<double>(p.total_memory) / (1024.0 * 1024.0 * 1024.0), p.major,
+                                  p.minor));
+    }
+  } catch (const Error& e) {
+    lines.push_back(std::string("CUDA: ") + e.what());
+  }
+  return lines;
+}
+
+}  // namespace octrace

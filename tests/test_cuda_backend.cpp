@@ -1,0 +1,289 @@
+// The CUDA backend. On a machine without a CUDA device (CI, this VM) every device test skips with
+// the runtime's reason, and NoDevice proves the backend reports "compiled, but no CUDA device"
+// instead of crashing. Variant choice and option checks need no device and always run.
+#include <cmath>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "cuda_api.h"
+#include "cuda_backend.h"
+#include "launch.h"
+#include "octrace/error.h"
+#include "octrace/kernel_types.h"
+#include "octrace/pipeline.h"
+#include "octrace/registry.h"
+#include "octrace/scenes.h"
+// clang-format off
+#include "kernel/kernel_globals.h"
+#include "kernel/probe.h"
+// clang-format on
+
+namespace octrace {
+namespace {
+
+std::vector<std::uint32_t> host_probe_layout() {
+  std::vector<std::uint32_t> v;
+#define OCT_X_HOST_SIZE(T) v.push_back(static_cast<std::uint32_t>(sizeof(T)));
+  OCT_PROBE_STRUCTS(OCT_X_HOST_SIZE)
+#undef OCT_X_HOST_SIZE
+#define OCT_X_HOST_OFFSET(T, f) v.push_back(static_cast<std::uint32_t>(offsetof(T, f)));
+  OCT_PROBE_FIELDS(OCT_X_HOST_OFFSET)
+#undef OCT_X_HOST_OFFSET
+  return v;
+}
+
+// A triangle in the z = 0 plane around the origin (prim 0) and, optionally, a sphere of radius 0.5
+// at (3, 0, 0) (prim 1), packed for the exhaustive layout by hand so the test needs no octree.
+PreparedScene tiny_scene(bool with_sphere) {
+  PreparedScene p;
+  p.vertices = {float4{-1, -1, 0, 0}, float4{1, -1, 0, 0}, float4{0, 1, 0, 0}};
+  p.prims = {OctPrim{0, 1, 2, OCT_PRIM_TRIANGLE << OCT_PRIM_KIND_SHIFT}};
+  p.spheres = {float4{0, 0, 0, 0}};
+  if (with_sphere) {
+    p.spheres = {float4{3, 0, 0, 0.5f}};
+    p.prims.push_back(OctPrim{0, -1, -1, OCT_PRIM_SPHERE << OCT_PRIM_KIND_SHIFT});
+  }
+  p.materials = {OctMaterial{float4{0.1f, 0.1f, 0.1f, 0}, float4{0.7f, 0.7f, 0.7f, 0},
+                             float4{0.2f, 0.2f, 0.2f, 16.0f}, float4{0, 1.5f, 0, 0}}};
+  p.nodes = {OctNode{}};
+  p.leaf_prims = {-1};
+  OctSceneInfo& i = p.info;
+  i.root_box = float4{1, 0, 0, 2.5f};
+  i.prim_count = static_cast<std::uint32_t>(p.prims.size());
+  i.vertex_count = 3;
+  i.sphere_count = with_sphere ? 1 : 0;
+  i.material_count = 1;
+  i.layout = OCT_LAYOUT_EXHAUSTIVE;
+  i.traversal = OCT_TRAVERSAL_BFS;
+  i.features = OCT_FEATURE_TRIANGLES | OCT_FEATURE_SPECULAR | (with_sphere ? OCT_FEATURE_SPHERES : 0u);
+  return p;
+}
+
+OctRay ray(float ox, float oy, float oz, float dx, float dy, float dz) {
+  return OctRay{float4{ox, oy, oz, 0.0f}, float4{dx, dy, dz, INFINITY}};
+}
+
+FrameParams tiny_frame(std::uint32_t w, std::uint32_t h) {
+  Camera cam;  // eye (0, 0, 5) looking at the origin, 45 degrees
+  return make_frame(cam, {PointLight{glm::vec3(0, 0, 10), glm::vec3(1)}}, glm::vec3(0.25f, 0.5f, 0.75f), w, h);
+}
+
+// --- No device needed -----------------------------------------------------------------------
+
+TEST(CudaBackendNoDevice, ReportsCompiledButNoDevice) {
+  const cuda_detail::DeviceCount dc = cuda_detail::device_count();
+  if (dc.count > 0)
+    GTEST_SKIP() << "cudaGetDeviceCount reports " << dc.count
+                 << " CUDA device(s); this test covers machines without one";
+  ASSERT_FALSE(dc.reason.empty());
+  try {
+    (void)make_cuda_backend(BackendOptions{});
+    FAIL() << "make_cuda_backend succeeded without a CUDA device";
+  } catch (const BackendUnavailable& e) {
+    EXPECT_EQ(std::string(e.what()), "cuda: compiled, but no CUDA device: " + dc.reason);
+  }
+  EXPECT_THROW((void)create_backend("cuda"), BackendUnavailable);
+
+  const BackendStatus st = cuda_backend_status(BackendOptions{});
+  EXPECT_EQ(st.name, "cuda");
+  EXPECT_TRUE(st.compiled);
+  EXPECT_FALSE(st.usable);
+  EXPECT_EQ(st.detail, "compiled, but no CUDA device: " + dc.reason);
+
+  bool listed = false;
+  for (const BackendStatus& s : backend_statuses())
+    if (s.name == "cuda") listed = s.compiled && !s.usable;
+  EXPECT_TRUE(listed) << "backend_statuses() must list cuda as compiled but unusable";
+
+  const auto lines = cuda_info_lines();
+  ASSERT_FALSE(lines.empty());
+  EXPECT_NE(lines[0].find("no CUDA device"), std::string::npos) << lines[0];
+}
+
+TEST(CudaBackendOptions, RejectsImpossibleBlocks) {
+  for (auto [bx, by] : {std::pair{0u, 8u}, std::pair{8u, 0u}, std::pair{64u, 32u}, std::pair{2048u, 1u}}) {
+    BackendOptions o;
+    o.block_x = bx;
+    o.block_y = by;
+    try {
+      (void)make_cuda_backend(o);
+      ADD_FAILURE() << bx << "x" << by << " was accepted";
+    } catch (const OptionError& e) {
+      EXPECT_EQ(std::string(e.what()).rfind("--block", 0), 0u) << e.what();
+    } catch (const BackendUnavailable& e) {
+      ADD_FAILURE() << bx << "x" << by << ": the block must be refused before the device is sought: "
+                    << e.what();
+    }
+  }
+}
+
+TEST(CudaVariants, SmallestCoveringVariantElseGeneric) {
+  std::size_t n = 0;
+  const cuda_detail::KernelVariant* all = cuda_detail::kernel_variants(&n);
+  EXPECT_EQ(n, 9u) << "3 layouts x (generic, triangles, spheres)";
+  const char* names[] = {"exhaustive", "linear", "hash"};
+  for (std::uint32_t layout = 0; layout < OCT_LAYOUT_COUNT; ++layout) {
+    const std::string l = names[layout];
+    auto pick = [&](std::uint32_t features) {
+      const cuda_detail::KernelVariant* v = cuda_detail::choose_variant(layout, features);
+      EXPECT_NE(v, nullptr);
+      if (v == nullptr) return std::string("none");
+      EXPECT_EQ(v->layout, layout);
+      return std::string(v->name);
+    };
+    EXPECT_EQ(pick(OCT_FEATURE_TRIANGLES), l + "_tri");
+    EXPECT_EQ(pick(OCT_FEATURE_TRIANGLES | OCT_FEATURE_SPECULAR), l + "_tri");
+    EXPECT_EQ(pick(OCT_FEATURE_SPHERES | OCT_FEATURE_SPECULAR), l + "_sph");
+    EXPECT_EQ(pick(OCT_FEATURE_TRIANGLES | OCT_FEATURE_SPHERES), l + "_generic");
+    EXPECT_EQ(pick(OCT_FEATURE_TRIANGLES | OCT_FEATURE_SHADOWS), l + "_generic");
+    EXPECT_EQ(pick(OCT_FEATURE_ALL), l + "_generic");
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    EXPECT_NE(all[i].render, nullptr);
+    EXPECT_NE(all[i].trace, nullptr);
+    EXPECT_EQ(all[i].generic, all[i].features == OCT_FEATURE_ALL) << all[i].name;
+  }
+  EXPECT_EQ(cuda_detail::choose_variant(OCT_LAYOUT_COUNT, OCT_FEATURE_TRIANGLES), nullptr);
+  EXPECT_EQ(cuda_detail::probe_word_count(), host_probe_layout().size());
+}
+
+// --- Device tests: skip with the reason when there is no usable device ----------------------
+
+class CudaDevice : public testing::Test {
+ protected:
+  void SetUp() override {
+    const BackendStatus st = cuda_backend_status(BackendOptions{});
+    if (!st.usable) GTEST_SKIP() << "CUDA backend unusable here: " << st.detail;
+    backend_ = make_cuda_backend(BackendOptions{});
+  }
+  std::unique_ptr<Backend> backend_;
+};
+
+TEST_F(CudaDevice, ProbeLayoutEqualsHost) {
+  const auto host = host_probe_layout();
+  EXPECT_EQ(backend_->probe_struct_layout(), host);
+}
+
+TEST_F(CudaDevice, DescribesItself) {
+  EXPECT_EQ(backend_->name(), "cuda");
+  EXPECT_FALSE(backend_->device_description().empty());
+  EXPECT_EQ(backend_->supported_layouts(),
+            (1u << OCT_LAYOUT_EXHAUSTIVE) | (1u << OCT_LAYOUT_LINEAR) | (1u << OCT_LAYOUT_HASH));
+  EXPECT_EQ(backend_->supported_traversals(), 1u << OCT_TRAVERSAL_BFS);
+  const auto lines = cuda_info_lines();
+  ASSERT_GE(lines.size(), 2u);
+  EXPECT_NE(lines[1].find("compute capability"), std::string::npos) << lines[1];
+}
+
+TEST_F(CudaDevice, TracesKnownHits) {
+  auto ds = backend_->upload(tiny_scene(true));
+  const std::vector<OctRay> rays = {ray(0, 0, 5, 0, 0, -1), ray(3, 0, 5, 0, 0, -1), ray(10, 10, 5, 0, 0, -1),
+                                    ray(0, 0, 5, 0, 0, 1)};
+  std::vector<OctHit> hits;
+  const RenderTimings t = backend_->trace(*ds, rays, hits);
+  ASSERT_EQ(hits.size(), rays.size());
+  EXPECT_EQ(hits[0].prim, 0);
+  EXPECT_FLOAT_EQ(hits[0].t, 5.0f);
+  EXPECT_EQ(hits[1].prim, 1);
+  EXPECT_FLOAT_EQ(hits[1].t, 4.5f);
+  EXPECT_EQ(hits[2].prim, -1);
+  EXPECT_TRUE(std::isinf(hits[2].t));
+  EXPECT_EQ(hits[3].prim, -1);
+  EXPECT_GE(t.kernel_ms, 0.0);
+
+  auto tbb = create_backend("tbb");
+  auto tds = tbb->upload(tiny_scene(true));
+  std::vector<OctHit> ref;
+  tbb->trace(*tds, rays, ref);
+  for (std::size_t i = 0; i < rays.size(); ++i) {
+    EXPECT_EQ(hits[i].prim, ref[i].prim) << "ray " << i;
+    EXPECT_EQ(hits[i].t, ref[i].t) << "ray " << i;
+  }
+}
+
+TEST_F(CudaDevice, RendersKnownHit) {
+  auto ds = backend_->upload(tiny_scene(false));  // triangles only: the _tri variant
+  const FrameParams frame = tiny_frame(16, 16);
+  std::vector<OctPixel> pixels;
+  const RenderTimings t = backend_->render(*ds, frame, pixels);
+  ASSERT_EQ(pixels.size(), 256u);
+  const OctPixel& centre = pixels[8 * 16 + 8];
+  EXPECT_EQ(centre.hit.prim, 0);
+  EXPECT_NEAR(centre.hit.t, 5.0f, 0.05f);
+  EXPECT_EQ(centre.rays_primary, 1u);
+  EXPECT_GT(centre.color.x, 0.1f);
+  const OctPixel& corner = pixels[0];
+  EXPECT_EQ(corner.hit.prim, -1);
+  EXPECT_FLOAT_EQ(corner.color.x, 0.25f);
+  EXPECT_FLOAT_EQ(corner.color.y, 0.5f);
+  EXPECT_FLOAT_EQ(corner.color.z, 0.75f);
+  EXPECT_GT(t.kernel_ms, 0.0);
+}
+
+TEST_F(CudaDevice, BlockShapeDoesNotChangeTheImage) {
+  BackendOptions o;
+  o.block_x = 32;
+  o.block_y = 4;
+  auto other = make_cuda_backend(o);
+  const PreparedScene scene = tiny_scene(true);
+  auto a = backend_->upload(scene);
+  auto b = other->upload(scene);
+  const FrameParams frame = tiny_frame(37, 23);  // not a multiple of either block
+  std::vector<OctPixel> pa, pb;
+  backend_->render(*a, frame, pa);
+  other->render(*b, frame, pb);
+  ASSERT_EQ(pa.size(), pb.size());
+  for (std::size_t i = 0; i < pa.size(); ++i) {
+    EXPECT_EQ(pa[i].hit.prim, pb[i].hit.prim) << "pixel " << i;
+    EXPECT_EQ(pa[i].color.x, pb[i].color.x) << "pixel " << i;
+  }
+}
+
+TEST_F(CudaDevice, EveryLayoutMatchesTbb) {
+  const Scene scene = load_scene("builtin:sphere:2");
+  auto tbb = create_backend("tbb");
+  const Camera cam = scene.camera ? *scene.camera : default_camera_for(scene.bounds());
+  const FrameParams frame = make_frame(cam, scene.lights, scene.background, 32, 32);
+  for (Layout layout : all_layouts()) {
+    PipelineOptions o;
+    o.layout = layout;
+    o.octree.max_depth = 4;
+    const PreparedRun run = prepare_run(scene, o);
+    auto ds = backend_->upload(run.prepared);
+    auto tds = tbb->upload(run.prepared);
+    std::vector<OctPixel> a, b;
+    backend_->render(*ds, frame, a);
+    tbb->render(*tds, frame, b);
+    ASSERT_EQ(a.size(), b.size());
+    std::size_t hit = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      hit += a[i].hit.prim >= 0;
+      EXPECT_EQ(a[i].hit.prim, b[i].hit.prim) << layout_name(layout) << " pixel " << i;
+      // Both backends round alike (no contraction, IEEE division and sqrt), so t agrees to the
+      // last bits; FLOAT_EQ allows 4 ulps so that this test is not where a rounding change shows.
+      if (a[i].hit.prim >= 0) EXPECT_FLOAT_EQ(a[i].hit.t, b[i].hit.t) << layout_name(layout) << " pixel " << i;
+    }
+    EXPECT_GT(hit, a.size() / 10) << layout_name(layout);
+  }
+}
+
+TEST_F(CudaDevice, RefusesForeignScene) {
+  auto tbb = create_backend("tbb");
+  auto tds = tbb->upload(tiny_scene(false));
+  std::vector<OctPixel> pixels;
+  EXPECT_THROW(backend_->render(*tds, tiny_frame(8, 8), pixels), Error);
+}
+
+TEST_F(CudaDevice, RejectsUnknownDevice) {
+  BackendOptions o;
+  o.device = "no-such-gpu-name";
+  EXPECT_THROW((void)make_cuda_backend(o), OptionError);
+  o.device = "999";
+  EXPECT_THROW((void)make_cuda_backend(o), OptionError);
+}
+
+}  // namespace
+}  // namespace octrace
