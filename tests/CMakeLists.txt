@@ -12,6 +12,17 @@ target_compile_definitions(octrace_test_support PUBLIC
   OCTRACE_BINARY_DIR="${PROJECT_BINARY_DIR}")
 foreach(src ${OCTRACE_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
+  # Backend-specific tests use their backend's internals, so they exist only when it is built; the
+  # conformance and probe tests still cover every backend and skip, with the reason, when one is
+  # missing.
+  if(name STREQUAL "test_cuda_backend" AND NOT TARGET octrace_backend_cuda)
+    message(STATUS "octrace: CUDA backend not built, so test_cuda_backend is not built")
+    continue()
+  endif()
+  if(name STREQUAL "test_opencl_backend" AND NOT TARGET octrace_backend_opencl)
+    message(STATUS "octrace: OpenCL backend not built, so test_opencl_backend is not built")
+    continue()
+  endif()
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE octrace_test_support GTest::gtest_main)
   # Only tests that run kernels link the backends, so loader and octree tests build on their own.
