@@ -112,10 +112,14 @@ int run_render(const RenderArgs& a) {
     j["nodes_visited_per_ray"] = pixels.empty() ? 0.0 : static_cast<double>(nodes_visited) / pixels.size();
     write_file_atomic(a.stats_json, j.dump(2) + "\n");
   }
-  std::printf("%s: %ux%u, %s/%s/%s, %zu primitives, frame %.2f ms (median of %d), wrote %s\n",
+  std::printf("%s: %ux%u, %s/%s/%s, %zu primitives, build %.1f ms, upload %.1f ms\n",
               scene.source.c_str(), a.view.width, a.view.height, backend->name().c_str(),
-              layout_name(popts.layout), traversal_name(popts.traversal), scene.prim_count(), fs.median,
-              frames, a.output.c_str());
+              layout_name(popts.layout), traversal_name(popts.traversal), scene.prim_count(),
+              run.build_ms, upload_ms);
+  std::printf("frame ms over %d frame%s: min %.2f, median %.2f, max %.2f; %.2f Mrays/s; wrote %s\n",
+              frames, frames == 1 ? "" : "s", fs.min, fs.median, fs.max,
+              fs.median > 0 ? static_cast<double>(total_rays) / (fs.median * 1e3) : 0.0,
+              a.output.c_str());
   return 0;
 }
 

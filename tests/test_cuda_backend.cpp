@@ -15,25 +15,11 @@
 #include "octrace/kernel_types.h"
 #include "octrace/pipeline.h"
 #include "octrace/registry.h"
+#include "octrace/struct_layout.h"
 #include "octrace/scenes.h"
-// clang-format off
-#include "kernel/kernel_globals.h"
-#include "kernel/probe.h"
-// clang-format on
 
 namespace octrace {
 namespace {
-
-std::vector<std::uint32_t> host_probe_layout() {
-  std::vector<std::uint32_t> v;
-#define OCT_X_HOST_SIZE(T) v.push_back(static_cast<std::uint32_t>(sizeof(T)));
-  OCT_PROBE_STRUCTS(OCT_X_HOST_SIZE)
-#undef OCT_X_HOST_SIZE
-#define OCT_X_HOST_OFFSET(T, f) v.push_back(static_cast<std::uint32_t>(offsetof(T, f)));
-  OCT_PROBE_FIELDS(OCT_X_HOST_OFFSET)
-#undef OCT_X_HOST_OFFSET
-  return v;
-}
 
 // A triangle in the z = 0 plane around the origin (prim 0) and, optionally, a sphere of radius 0.5
 // at (3, 0, 0) (prim 1), packed for the exhaustive layout by hand so the test needs no octree.
@@ -147,7 +133,7 @@ TEST(CudaVariants, SmallestCoveringVariantElseGeneric) {
     EXPECT_EQ(all[i].generic, all[i].features == OCT_FEATURE_ALL) << all[i].name;
   }
   EXPECT_EQ(cuda_detail::choose_variant(OCT_LAYOUT_COUNT, OCT_FEATURE_TRIANGLES), nullptr);
-  EXPECT_EQ(cuda_detail::probe_word_count(), host_probe_layout().size());
+  EXPECT_EQ(cuda_detail::probe_word_count(), host_struct_layout().size());
 }
 
 // --- Device tests: skip with the reason when there is no usable device ----------------------
@@ -163,7 +149,7 @@ class CudaDevice : public testing::Test {
 };
 
 TEST_F(CudaDevice, ProbeLayoutEqualsHost) {
-  const auto host = host_probe_layout();
+  const auto host = host_struct_layout();
   EXPECT_EQ(backend_->probe_struct_layout(), host);
 }
 

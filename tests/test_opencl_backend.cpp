@@ -13,13 +13,10 @@
 #include "octrace/kernel_types.h"
 #include "octrace/pipeline.h"
 #include "octrace/registry.h"
+#include "octrace/struct_layout.h"
 #include "octrace/scenes.h"
 #include "opencl_backend.h"
 #include "test_support.h"
-// clang-format off
-#include "kernel/kernel_globals.h"
-#include "kernel/probe.h"
-// clang-format on
 
 namespace octrace {
 namespace {
@@ -38,17 +35,6 @@ std::string read_source_file(const std::string& rel) {
   std::ostringstream ss;
   ss << in.rdbuf();
   return ss.str();
-}
-
-std::vector<std::uint32_t> host_layout() {
-  std::vector<std::uint32_t> v;
-#define OCT_X_HOST_SIZE(T) v.push_back(static_cast<std::uint32_t>(sizeof(T)));
-  OCT_PROBE_STRUCTS(OCT_X_HOST_SIZE)
-#undef OCT_X_HOST_SIZE
-#define OCT_X_HOST_OFFSET(T, f) v.push_back(static_cast<std::uint32_t>(offsetof(T, f)));
-  OCT_PROBE_FIELDS(OCT_X_HOST_OFFSET)
-#undef OCT_X_HOST_OFFSET
-  return v;
 }
 
 float4 f4(float x, float y, float z, float w) { return float4{x, y, z, w}; }
@@ -287,7 +273,7 @@ TEST(OpenclDevice, NonMatchingDeviceIsAClearError) {
 TEST(OpenclProbe, StructLayoutMatchesHost) {
   OCL_DEVICE_OR_SKIP();
   auto b = make_opencl_backend({});
-  const auto host = host_layout();
+  const auto host = host_struct_layout();
   const auto dev = b->probe_struct_layout();
   EXPECT_EQ(dev, host);
 }

@@ -5,24 +5,10 @@
 #include "octrace/error.h"
 #include "octrace/kernel_types.h"
 #include "octrace/registry.h"
-// clang-format off
-#include "kernel/kernel_globals.h"
-#include "kernel/probe.h"
-// clang-format on
+#include "octrace/struct_layout.h"
 
 namespace octrace {
 namespace {
-
-std::vector<std::uint32_t> host_layout() {
-  std::vector<std::uint32_t> v;
-#define OCT_X_HOST_SIZE(T) v.push_back(static_cast<std::uint32_t>(sizeof(T)));
-  OCT_PROBE_STRUCTS(OCT_X_HOST_SIZE)
-#undef OCT_X_HOST_SIZE
-#define OCT_X_HOST_OFFSET(T, f) v.push_back(static_cast<std::uint32_t>(offsetof(T, f)));
-  OCT_PROBE_FIELDS(OCT_X_HOST_OFFSET)
-#undef OCT_X_HOST_OFFSET
-  return v;
-}
 
 class ProbeStructLayout : public testing::TestWithParam<std::string> {};
 
@@ -33,7 +19,7 @@ TEST_P(ProbeStructLayout, MatchesHost) {
   } catch (const BackendUnavailable& e) {
     GTEST_SKIP() << "backend " << GetParam() << " unavailable: " << e.what();
   }
-  const auto host = host_layout();
+  const auto host = host_struct_layout();
   auto dev = b->probe_struct_layout();
   ASSERT_GE(dev.size(), host.size());
   dev.resize(host.size());

@@ -1,6 +1,6 @@
 /* Layout probe: writes sizeof and offsetof of every shared struct field, in a fixed order, so a
  * test can compare each backend's compiler with the host's (DESIGN.md section 3). The order is
- * the contract; core/src/struct_probe.cpp names the entries. */
+ * the contract; core/src/struct_layout.cpp computes the host side. */
 #ifndef OCT_KERNEL_PROBE_H
 #define OCT_KERNEL_PROBE_H
 
