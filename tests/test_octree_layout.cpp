@@ -222,21 +222,7 @@ TEST(ThesisAccounting, SixtyFourFaceExample) {
   // nodes; full tree 512 plus 64 leaves * 6 = 896 indices, against 512 * 6 = 3,072. The thesis
   // takes the full tree as 8^3 = 512 here. The scene below builds a tree of exactly that shape
   // (see OctreeBuild.SixtyFourFaceExampleShape in test_octree.cpp).
-  Scene s;
-  for (int o = 0; o < 8; ++o)
-    for (int sub = 0; sub < 8; ++sub) {
-      glm::vec3 cell;
-      for (int a = 0; a < 3; ++a)
-        cell[a] = static_cast<float>(((o >> a) & 1) ? 6 + ((sub >> a) & 1) : ((sub >> a) & 1));
-      glm::vec3 p = cell + glm::vec3(0.4f), q = cell + glm::vec3(0.6f, 0.4f, 0.5f),
-                r = cell + glm::vec3(0.5f, 0.6f, 0.4f);
-      if (cell == glm::vec3(0.0f)) p = glm::vec3(0.0f);
-      if (cell == glm::vec3(7.0f)) p = glm::vec3(8.0f);
-      const auto base = static_cast<std::uint32_t>(s.vertices.size());
-      s.vertices.insert(s.vertices.end(), {p, q, r});
-      s.triangles.push_back(Triangle{{base, base + 1, base + 2}, 0});
-    }
-  s = with_material(s);
+  const Scene s = make_sixty_four_face_scene();
   const CanonicalOctree t = build_octree(s, OctreeParams{3, 1});
   ASSERT_EQ(t.leaves, 64u);
   ASSERT_EQ(t.empty_leaves, 56u);

@@ -116,6 +116,31 @@ inline Scene make_soup(std::size_t n, std::uint32_t seed, float scale = 1.0f) {
   return with_material(std::move(s));
 }
 
+// A scene shaped like the thesis's 64-face example (section 3.3.3): height 3, 64 leaves, 56 empty
+// leaves and 17 internal nodes. Each root octant holds one level-2 cell, at its outer corner,
+// whose eight level-3 cells hold one small triangle each; the two triangles at the cube's extreme
+// corners touch it, so the bounds are the cube [0, 8]^3.
+inline Scene make_sixty_four_face_scene() {
+  Scene s;
+  for (int o = 0; o < 8; ++o) {
+    for (int sub = 0; sub < 8; ++sub) {
+      glm::vec3 cell;  // lower corner of the level-3 cell, unit size
+      for (int a = 0; a < 3; ++a) {
+        const int upper = (o >> a) & 1, inner = (sub >> a) & 1;
+        cell[a] = static_cast<float>(upper ? 6 + inner : inner);
+      }
+      glm::vec3 p = cell + glm::vec3(0.4f), q = cell + glm::vec3(0.6f, 0.4f, 0.5f),
+                r = cell + glm::vec3(0.5f, 0.6f, 0.4f);
+      if (cell == glm::vec3(0.0f)) p = glm::vec3(0.0f);
+      if (cell == glm::vec3(7.0f)) p = glm::vec3(8.0f);
+      const auto base = static_cast<std::uint32_t>(s.vertices.size());
+      s.vertices.insert(s.vertices.end(), {p, q, r});
+      s.triangles.push_back(Triangle{{base, base + 1, base + 2}, 0});
+    }
+  }
+  return with_material(std::move(s));
+}
+
 // The thesis's benchmark cloud (section 3.2): n points in distinct random cells of a G^3 grid with
 // G = ceil(cbrt(4n)), cell size 1, each a sphere of radius 0.5 centred in its cell, so that
 // neighbours touch.

@@ -127,23 +127,6 @@ void upload_vector(DeviceBuffer& buf, const std::vector<T>& v, const char* what)
 
 // The kernel trusts the info's counts to index the buffers; refuse a scene whose buffers are
 // shorter before any kernel can read past them.
-void check_prepared(const PreparedScene& s) {
-  const OctSceneInfo& i = s.info;
-  auto need = [](std::uint64_t have, std::uint64_t want, const char* what) {
-    if (have < want)
-      throw Error(fmt::format("cuda: prepared scene is inconsistent: {} has {} entries, the info needs {}",
-                              what, have, want));
-  };
-  need(s.prims.size(), i.prim_count, "prims");
-  need(s.nodes.size(), i.node_count, "nodes");
-  need(s.leaf_prims.size(), static_cast<std::uint64_t>(i.leaf_rows) * i.leaf_count, "leaf_prims");
-  if (i.layout == OCT_LAYOUT_HASH) {
-    need(s.nodes.size(), static_cast<std::uint64_t>(i.hash_slots) * i.hash_bucket, "nodes (hash slots)");
-    if (i.hash_slots == 0 || i.hash_bucket == 0)
-      throw Error("cuda: prepared scene is inconsistent: hash layout with no slots");
-  }
-}
-
 class CudaBackend : public Backend {
  public:
   explicit CudaBackend(const BackendOptions& opts) : block_x_(opts.block_x), block_y_(opts.block_y) {
@@ -168,14 +151,12 @@ class CudaBackend : public Backend {
 
   std::string name() const override { return "cuda"; }
   std::string device_description() const override { return cuda_detail::describe(props_); }
-  std::uint32_t supported_layouts() const override {
-    return (1u << OCT_LAYOUT_EXHAUSTIVE) | (1u << OCT_LAYOUT_LINEAR) | (1u << OCT_LAYOUT_HASH);
-  }
-  std::uint32_t supported_traversals() const override { return 1u << OCT_TRAVERSAL_BFS; }
+  std::uint32_t supported_layouts() const override { return kAllLayoutBits; }
+  std::uint32_t supported_traversals() const override { return kAllTraversalBits; }
 
   std::unique_ptr<DeviceScene> upload(const PreparedScene& scene) override {
     check_backend_supports(*this, scene.info);
-    check_prepared(scene);
+    check_prepared_scene(scene, "cuda");
     const KernelVariant* v = cuda_detail::choose_variant(scene.info.layout, scene.info.features);
     if (v == nullptr)
       throw Error(fmt::format("cuda: no kernel variant was compiled for layout {}", scene.info.layout));

@@ -482,14 +482,12 @@ class OpenclBackend final : public Backend {
 
   std::string name() const override { return "opencl"; }
   std::string device_description() const override { return description_; }
-  std::uint32_t supported_layouts() const override {
-    return (1u << OCT_LAYOUT_EXHAUSTIVE) | (1u << OCT_LAYOUT_LINEAR) | (1u << OCT_LAYOUT_HASH);
-  }
-  std::uint32_t supported_traversals() const override { return 1u << OCT_TRAVERSAL_BFS; }
+  std::uint32_t supported_layouts() const override { return kAllLayoutBits; }
+  std::uint32_t supported_traversals() const override { return kAllTraversalBits; }
 
   std::unique_ptr<DeviceScene> upload(const PreparedScene& scene) override {
     check_backend_supports(*this, scene.info);
-    check_scene_sizes(scene);
+    check_prepared_scene(scene, "opencl");
     auto ds = std::make_unique<OpenclDeviceScene>();
     ds->info = scene.info;
     ds->owner = this;
@@ -680,36 +678,6 @@ class OpenclBackend final : public Backend {
 
   // Every count in the scene info must lie within its buffer: the kernel trusts them, and an
   // out-of-range read on a CPU device is a crash, not an error code.
-  static void check_scene_sizes(const PreparedScene& scene) {
-#define OCT_X_NONEMPTY(type, bname)                                                              \
-  if (scene.bname.empty())                                                                       \
-    throw Error("opencl upload: the prepared scene's " #bname                                    \
-                " buffer is empty; prepare_scene gives every buffer at least one element");
-    OCT_SCENE_BUFFERS(OCT_X_NONEMPTY)
-#undef OCT_X_NONEMPTY
-    const OctSceneInfo& i = scene.info;
-    auto within = [](const char* what, std::uint64_t need, std::size_t have) {
-      if (need > have) {
-        throw Error(fmt::format("opencl upload: the scene info asks for {} {} entries but the "
-                                "buffer holds {}",
-                                need, what, have));
-      }
-    };
-    within("prims", i.prim_count, scene.prims.size());
-    within("vertices", i.vertex_count, scene.vertices.size());
-    within("spheres", i.sphere_count, scene.spheres.size());
-    within("materials", i.material_count, scene.materials.size());
-    within("nodes", i.node_count, scene.nodes.size());
-    within("leaf_prims", std::uint64_t{i.leaf_rows} * i.leaf_count, scene.leaf_prims.size());
-    if (i.layout == OCT_LAYOUT_HASH) {
-      if (i.hash_slots == 0 || i.hash_bucket == 0) {
-        throw Error("opencl upload: a hash layout needs hash_slots and hash_bucket above 0");
-      }
-      within("nodes (hash slots x bucket)", std::uint64_t{i.hash_slots} * i.hash_bucket,
-             scene.nodes.size());
-    }
-  }
-
   DeviceEntry entry_;
   BackendOptions opts_;
   DeviceContext& dc_;

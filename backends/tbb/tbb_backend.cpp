@@ -53,13 +53,12 @@ class TbbBackend : public Backend {
   std::string device_description() const override {
     return fmt::format("TBB {} on {} threads", TBB_VERSION_STRING, tbb::info::default_concurrency());
   }
-  std::uint32_t supported_layouts() const override {
-    return (1u << OCT_LAYOUT_EXHAUSTIVE) | (1u << OCT_LAYOUT_LINEAR) | (1u << OCT_LAYOUT_HASH);
-  }
-  std::uint32_t supported_traversals() const override { return 1u << OCT_TRAVERSAL_BFS; }
+  std::uint32_t supported_layouts() const override { return kAllLayoutBits; }
+  std::uint32_t supported_traversals() const override { return kAllTraversalBits; }
 
   std::unique_ptr<DeviceScene> upload(const PreparedScene& scene) override {
     check_backend_supports(*this, scene.info);
+    check_prepared_scene(scene, "tbb");
     return std::make_unique<TbbScene>(scene);
   }
 

@@ -67,6 +67,33 @@ PreparedScene prepare_scene(const Scene& scene, const PackedLayout& layout, std:
   return p;
 }
 
+void check_prepared_scene(const PreparedScene& scene, const std::string& backend) {
+#define OCT_X_NONEMPTY(type, bname)                                                           \
+  if (scene.bname.empty())                                                                    \
+    throw Error(fmt::format("{} upload: the prepared scene's " #bname " buffer is empty; "      \
+                            "prepare_scene gives every buffer at least one element",          \
+                            backend));
+  OCT_SCENE_BUFFERS(OCT_X_NONEMPTY)
+#undef OCT_X_NONEMPTY
+  const OctSceneInfo& i = scene.info;
+  auto within = [&](const char* what, std::uint64_t need, std::size_t have) {
+    if (need > have)
+      throw Error(fmt::format("{} upload: the scene info asks for {} {} entries but the buffer holds {}",
+                              backend, need, what, have));
+  };
+  within("prims", i.prim_count, scene.prims.size());
+  within("vertices", i.vertex_count, scene.vertices.size());
+  within("spheres", i.sphere_count, scene.spheres.size());
+  within("materials", i.material_count, scene.materials.size());
+  within("nodes", i.node_count, scene.nodes.size());
+  within("leaf_prims", std::uint64_t{i.leaf_rows} * i.leaf_count, scene.leaf_prims.size());
+  if (i.layout == OCT_LAYOUT_HASH) {
+    if (i.hash_slots == 0 || i.hash_bucket == 0)
+      throw Error(fmt::format("{} upload: a hash layout needs hash_slots and hash_bucket above 0", backend));
+    within("nodes (hash slots x bucket)", std::uint64_t{i.hash_slots} * i.hash_bucket, scene.nodes.size());
+  }
+}
+
 FrameParams make_frame(const Camera& cam, const std::vector<PointLight>& lights,
                        const glm::vec3& background, std::uint32_t width, std::uint32_t height) {
   constexpr std::uint32_t kMaxSide = 1u << 15;

@@ -24,6 +24,11 @@ struct RenderTimings {
   double transfer_ms = 0.0;  // per-frame uploads and the read-back, when the backend separates them
 };
 
+// Every layout and traversal this build knows, as supported_layouts() / supported_traversals()
+// bit masks; a backend that runs the whole shared kernel supports all of them.
+inline constexpr std::uint32_t kAllLayoutBits = (1u << OCT_LAYOUT_COUNT) - 1u;
+inline constexpr std::uint32_t kAllTraversalBits = (1u << OCT_TRAVERSAL_COUNT) - 1u;
+
 class Backend {
  public:
   virtual ~Backend() = default;

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "octrace/kernel_types.h"
@@ -22,6 +23,11 @@ struct PreparedScene {
 // `features` is normally scene.features(); tests may pass OCT_FEATURE_ALL to force the generic
 // path. Buffers that would be empty get one zeroed element so every backend can bind them.
 PreparedScene prepare_scene(const Scene& scene, const PackedLayout& layout, std::uint32_t features);
+
+// Throws Error naming the backend and the buffer when the info asks for more entries than a
+// buffer holds, or a buffer is empty; every backend's upload calls it, since a CPU device would
+// read out of bounds rather than fail.
+void check_prepared_scene(const PreparedScene& scene, const std::string& backend);
 
 // Per-frame data: the camera basis by the documented convention, and the lights.
 struct FrameParams {
