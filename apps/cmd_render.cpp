@@ -108,6 +108,7 @@ int run_render(const RenderArgs& a) {
                    {"leaf_refs", st.leaf_refs}, {"bytes", st.bytes}};
     j["primitives"] = scene.prim_count();
     j["features"] = run.prepared.info.features;
+    j["kernel_variant"] = device_scene->variant;
     j["queue_overflows"] = overflows;
     j["nodes_visited_per_ray"] = pixels.empty() ? 0.0 : static_cast<double>(nodes_visited) / pixels.size();
     write_file_atomic(a.stats_json, j.dump(2) + "\n");

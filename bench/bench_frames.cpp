@@ -45,6 +45,7 @@ int run(int argc, char** argv) {
   std::size_t validate_rays = 2048;
   std::string csv_path, md_path;
   double max_layout_mb = 4096;
+  std::size_t exhaustive_max_prims = 0;
   app.add_option("--scenes", scenes, "scene specs")->delimiter(',');
   app.add_option("--backends", backends, "backends; the first is the ratio baseline")->delimiter(',');
   app.add_option("--layouts", layouts, "layouts")->delimiter(',');
@@ -55,6 +56,8 @@ int run(int argc, char** argv) {
   app.add_option("--max-prims-per-leaf", max_prims, "for meshes");
   app.add_option("--points-max-prims-per-leaf", points_max_prims, "for point clouds (the thesis used 1)");
   app.add_option("--max-layout-mb", max_layout_mb);
+  app.add_option("--exhaustive-max-prims", exhaustive_max_prims,
+                 "skip the exhaustive layout above this many primitives (0: never skip)");
   app.add_option("--validate-rays", validate_rays, "primary rays checked against the reference first");
   app.add_option("--csv", csv_path, "CSV output");
   app.add_option("--md", md_path, "Markdown table output");
@@ -86,6 +89,11 @@ int run(int argc, char** argv) {
         continue;
       }
       for (const auto& lname : layouts) {
+        if (lname == "exhaustive" && exhaustive_max_prims > 0 && scene.prim_count() > exhaustive_max_prims) {
+          std::fprintf(stderr, "skipping %s exhaustive: %zu primitives > --exhaustive-max-prims %zu\n",
+                       spec.c_str(), scene.prim_count(), exhaustive_max_prims);
+          continue;
+        }
         PipelineOptions o;
         o.layout = parse_layout(lname);
         o.octree.max_depth = max_depth;

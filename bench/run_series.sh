@@ -3,12 +3,15 @@
 # leaf, as the thesis) and the meshes in ../shared/models, 512x512 primary rays, every layout on
 # the given backends. Writes CSV, a Markdown table and a PNG plot under the output folder.
 #   bench/run_series.sh [build-dir] [out-dir] [backends, comma separated] [frames]
+# EXHAUSTIVE_MAX (default 16000) skips the exhaustive layout above that many primitives: on a
+# 2-core CPU the 64k cloud takes about 40 s per exhaustive frame.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build/release}
 out=${2:-bench/results/$(date +%Y%m%d-%H%M%S)}
 backends=${3:-tbb}
 frames=${4:-10}
+exhaustive_max=${EXHAUSTIVE_MAX:-16000}
 mkdir -p "$out"
 bin="$build/bench/bench_frames"
 [ -x "$bin" ] || { echo "run_series: $bin not built (cmake --build --preset release)" >&2; exit 2; }
@@ -16,7 +19,7 @@ bin="$build/bench/bench_frames"
 points=""
 for n in 1000 2000 4000 8000 16000 32000 64000; do points+="builtin:points:$n,"; done
 "$bin" --scenes "${points%,}" --backends "$backends" --frames "$frames" \
-  --csv "$out/points.csv" --md "$out/points.md" 2>&1 | tee "$out/points.log"
+  --exhaustive-max-prims "$exhaustive_max" --csv "$out/points.csv" --md "$out/points.md" 2>&1 | tee "$out/points.log"
 
 meshes=""
 for m in bun_zipper_res4.ply teapot.obj bun_zipper.ply horse.ply; do
@@ -24,6 +27,7 @@ for m in bun_zipper_res4.ply teapot.obj bun_zipper.ply horse.ply; do
 done
 if [ -n "$meshes" ]; then
   "$bin" --scenes "${meshes%,}" --backends "$backends" --frames "$frames" --max-prims-per-leaf 12 \
+    --exhaustive-max-prims "$exhaustive_max" \
     --csv "$out/meshes.csv" --md "$out/meshes.md" 2>&1 | tee "$out/meshes.log"
 fi
 

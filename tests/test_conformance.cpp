@@ -197,6 +197,10 @@ TEST_P(Conformance, SpecialisedVariantRendersLikeGeneric) {
   o.features = OCT_FEATURE_ALL;
   const PreparedRun generic = prepare_run(fx_->scene, o);
   auto gds = backend_->upload(generic.prepared);
+  // A scene of one primitive kind must get a specialised variant, or this test compares the
+  // generic kernel with itself.
+  if (fx_->scene.triangles.empty() != fx_->scene.spheres.empty())
+    EXPECT_NE(ds_->variant, gds->variant) << "both run " << gds->variant;
   std::vector<OctPixel> a, b;
   backend_->render(*ds_, fx_->frame, a);
   backend_->render(*gds, fx_->frame, b);

@@ -124,7 +124,8 @@ TEST(CudaVariants, SmallestCoveringVariantElseGeneric) {
     EXPECT_EQ(pick(OCT_FEATURE_TRIANGLES | OCT_FEATURE_SPECULAR), l + "_tri");
     EXPECT_EQ(pick(OCT_FEATURE_SPHERES | OCT_FEATURE_SPECULAR), l + "_sph");
     EXPECT_EQ(pick(OCT_FEATURE_TRIANGLES | OCT_FEATURE_SPHERES), l + "_generic");
-    EXPECT_EQ(pick(OCT_FEATURE_TRIANGLES | OCT_FEATURE_SHADOWS), l + "_generic");
+    EXPECT_EQ(pick(OCT_FEATURE_TRIANGLES | OCT_FEATURE_SHADOWS), l + "_tri");
+    EXPECT_EQ(pick(OCT_FEATURE_TRIANGLES | OCT_FEATURE_REFLECTION), l + "_generic");
     EXPECT_EQ(pick(OCT_FEATURE_ALL), l + "_generic");
   }
   for (std::size_t i = 0; i < n; ++i) {

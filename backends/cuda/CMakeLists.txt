@@ -46,8 +46,8 @@ set(_octrace_cuda_layout_ids OCT_LAYOUT_EXHAUSTIVE OCT_LAYOUT_LINEAR OCT_LAYOUT_
 set(_octrace_cuda_features generic tri sph)
 set(_octrace_cuda_feature_masks
   ""
-  "OCT_FEATURE_TRIANGLES | OCT_FEATURE_SPECULAR"
-  "OCT_FEATURE_SPHERES | OCT_FEATURE_SPECULAR")
+  "OCT_FEATURE_TRIANGLES | OCT_FEATURE_SPECULAR | OCT_FEATURE_SHADOWS"
+  "OCT_FEATURE_SPHERES | OCT_FEATURE_SPECULAR | OCT_FEATURE_SHADOWS")
 
 set(_octrace_cuda_gen_dir ${CMAKE_CURRENT_BINARY_DIR}/generated)
 set(_octrace_cuda_variant_sources "")

@@ -114,7 +114,7 @@ class CudaScene : public DeviceScene {
   DeviceBuffer pixels;  // render output, kept between frames of the same size or smaller
   DeviceBuffer rays, hits;
   OctKernelGlobals kg{};  // device pointers of the buffers above, and the info
-  const KernelVariant* variant = nullptr;
+  const KernelVariant* kernel = nullptr;
   const void* owner = nullptr;
 };
 
@@ -165,7 +165,8 @@ class CudaBackend : public Backend {
 
     auto s = std::make_unique<CudaScene>();
     s->info = scene.info;
-    s->variant = v;
+    s->kernel = v;
+    s->variant = v->name;
     s->owner = this;
 #define OCT_X_UPLOAD(type, name)                          \
   upload_vector(s->name, scene.name, #name);              \
@@ -201,10 +202,10 @@ class CudaBackend : public Backend {
     t.transfer_ms = ms_since(t_up);
 
     cuda_detail::RenderArgs args{&kg, &f, s.pixels.get(), f.width, f.height, block_x_, block_y_};
-    const std::string what = fmt::format("render kernel (variant {}, {}x{} blocks)", s.variant->name,
+    const std::string what = fmt::format("render kernel (variant {}, {}x{} blocks)", s.kernel->name,
                                          block_x_, block_y_);
     timer_->start();
-    cuda_detail::check(s.variant->render(args), what.c_str());
+    cuda_detail::check(s.kernel->render(args), what.c_str());
     timer_->stop();
     t.kernel_ms = timer_->elapsed_ms(what.c_str());
 
@@ -232,10 +233,10 @@ class CudaBackend : public Backend {
 
     // One-dimensional blocks with as many threads as a render block.
     cuda_detail::TraceArgs args{&s.kg, s.rays.get(), s.hits.get(), count, block_x_ * block_y_};
-    const std::string what = fmt::format("trace kernel (variant {}, {} threads per block)", s.variant->name,
+    const std::string what = fmt::format("trace kernel (variant {}, {} threads per block)", s.kernel->name,
                                          args.block);
     timer_->start();
-    cuda_detail::check(s.variant->trace(args), what.c_str());
+    cuda_detail::check(s.kernel->trace(args), what.c_str());
     timer_->stop();
     t.kernel_ms = timer_->elapsed_ms(what.c_str());
 

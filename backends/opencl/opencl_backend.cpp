@@ -501,6 +501,7 @@ class OpenclBackend final : public Backend {
 
     cl_program program =
         cached_program(dc_, scene.info.layout, scene.info.traversal, scene.info.features);
+    ds->variant = fmt::format("exact: layout {}, features 0x{:x}", scene.info.layout, scene.info.features);
     ds->render_kernel = create_kernel(program, "oct_render");
     ds->trace_kernel = create_kernel(program, "oct_trace");
     for (cl_kernel k : {ds->render_kernel.get(), ds->trace_kernel.get()}) {

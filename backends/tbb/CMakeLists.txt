@@ -2,8 +2,8 @@
 # backend picks the smallest variant whose mask covers the scene.
 set(OCTRACE_TBB_VARIANTS
   "generic:"
-  "triangles:OCT_FEATURES_FIXED=(OCT_FEATURE_TRIANGLES|OCT_FEATURE_SPECULAR)"
-  "spheres:OCT_FEATURES_FIXED=(OCT_FEATURE_SPHERES|OCT_FEATURE_SPECULAR)")
+  "triangles:OCT_FEATURES_FIXED=(OCT_FEATURE_TRIANGLES|OCT_FEATURE_SPECULAR|OCT_FEATURE_SHADOWS)"
+  "spheres:OCT_FEATURES_FIXED=(OCT_FEATURE_SPHERES|OCT_FEATURE_SPECULAR|OCT_FEATURE_SHADOWS)")
 
 add_library(octrace_backend_tbb STATIC tbb_backend.cpp)
 target_include_directories(octrace_backend_tbb PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

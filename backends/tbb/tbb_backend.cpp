@@ -25,11 +25,12 @@ const Variant& pick_variant(std::uint32_t features) {
 
 class TbbScene : public DeviceScene {
  public:
-  explicit TbbScene(const PreparedScene& s) : data(s), variant(&pick_variant(s.info.features)) {
+  explicit TbbScene(const PreparedScene& s) : data(s), kernel(&pick_variant(s.info.features)) {
     info = s.info;
+    variant = kernel->name;
   }
   PreparedScene data;  // the resident copy: host memory is this backend's device memory
-  const Variant* variant;
+  const Variant* kernel;
   std::vector<OctLight> lights;
 
   OctKernelGlobals globals() const {
@@ -68,7 +69,7 @@ class TbbBackend : public Backend {
     pixels.resize(static_cast<std::size_t>(frame.frame.width) * frame.frame.height);
     const OctKernelGlobals kg = s.globals();
     const auto t0 = std::chrono::steady_clock::now();
-    s.variant->render(kg, frame.frame, pixels.data(), tile_w_, tile_h_);
+    s.kernel->render(kg, frame.frame, pixels.data(), tile_w_, tile_h_);
     RenderTimings t;
     t.kernel_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     return t;
@@ -80,7 +81,7 @@ class TbbBackend : public Backend {
     hits.resize(rays.size());
     const OctKernelGlobals kg = s.globals();
     const auto t0 = std::chrono::steady_clock::now();
-    s.variant->trace(kg, rays.data(), static_cast<std::uint32_t>(rays.size()), hits.data());
+    s.kernel->trace(kg, rays.data(), static_cast<std::uint32_t>(rays.size()), hits.data());
     RenderTimings t;
     t.kernel_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     return t;

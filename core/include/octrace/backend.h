@@ -17,6 +17,7 @@ class DeviceScene {
  public:
   virtual ~DeviceScene() = default;
   OctSceneInfo info{};
+  std::string variant;  // which compiled kernel variant runs this scene, for stats and tests
 };
 
 struct RenderTimings {
