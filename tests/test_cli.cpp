@@ -131,6 +131,16 @@ TEST(Cli, MissingBackendIsReportedNotCrashed) {
   EXPECT_FALSE(std::filesystem::exists(dir / "x.png"));
 }
 
+TEST(Cli, SceneWithoutPrimitivesIsAnError) {
+  const auto obj = test::write_scratch("empty.obj", "# nothing\nv 0 0 0\nv 1 0 0\n");
+  const auto png = test::scratch_dir() / "never.png";
+  const Result r = run("render " + obj.string() + " -o " + png.string());
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.out.find(obj.string()), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("no triangles or points"), std::string::npos) << r.out;
+  EXPECT_FALSE(std::filesystem::exists(png));
+}
+
 TEST(Cli, MalformedRaysFileNamesTheFileAndOffset) {
   const auto bad = test::write_scratch("bad.rays", std::string("OCTRAYS1\x05\0\0\0\0\0\0\0", 16) + "short");
   const auto hits = test::scratch_dir() / "hits.bin";

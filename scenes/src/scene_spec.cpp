@@ -87,6 +87,9 @@ Scene load_scene(const std::string& spec) {
     }
   }
   scene.source = spec;
+  // An image of nothing is almost always a mistake (a wrong file, a mesh whose faces failed to
+  // export), so it is reported rather than rendered black.
+  if (scene.prim_count() == 0) throw InputError(spec, 0, "the scene has no triangles or points to render");
   // Framing and lighting are derived from the content only where the scene brings none, so a
   // scene file's own camera and lights are always respected.
   if (!scene.camera) scene.camera = default_camera_for(scene.bounds());
