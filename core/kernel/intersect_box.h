@@ -1,20 +1,21 @@
 /* Ray against an axis-aligned cube given as centre and half-size, the form octree nodes store.
  * Robust per Ize (JCGT 2013) and pbrt-v4: the far distance of each slab is widened by 1 + 2 gamma3
  * so that rounding never makes a ray skip a cell it enters; a NaN from 0 * inf (a ray lying in a
- * slab plane) keeps the previous bound instead of poisoning the interval; -0 directions are
- * handled by the swap on the reciprocal's sign. */
+ * slab plane) keeps the previous bound instead of poisoning the interval, so a ray lying in a
+ * face counts as touching the cube, whatever the sign of its zero direction component. */
 #ifndef OCT_KERNEL_INTERSECT_BOX_H
 #define OCT_KERNEL_INTERSECT_BOX_H
 
 oct_device_inline int box_slab(float lo, float hi, float o, float inv_d,
                                oct_private float *t0, oct_private float *t1) {
-  float tn = (lo - o) * inv_d;
-  float tf = (hi - o) * inv_d;
-  if (tn > tf) {
-    float tmp = tn;
-    tn = tf;
-    tf = tmp;
-  }
+  /* Near and far come from the sign of the reciprocal, not from comparing the two distances: with
+   * a -0 direction component (inv_d = -inf) and the origin exactly on a face, one distance is
+   * 0 * -inf = NaN, a comparison-based swap then leaves the NaN in the wrong slot, and a ray
+   * lying in the shared face of two cells is rejected by both. */
+  float t_lo = (lo - o) * inv_d;
+  float t_hi = (hi - o) * inv_d;
+  float tn = inv_d < 0.0f ? t_hi : t_lo;
+  float tf = inv_d < 0.0f ? t_lo : t_hi;
   tf *= 1.0f + 2.0f * OCT_GAMMA3;
   *t0 = tn > *t0 ? tn : *t0;
   *t1 = tf < *t1 ? tf : *t1;
