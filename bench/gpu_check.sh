@@ -90,13 +90,14 @@ PY
   echo "$backend,$layout,$med,$mn,$mx"
 }
 
-# timed_render BACKEND SCENE_SPEC LABEL LAYOUT: one `octrace render` with --stats-json, one CSV row.
+# timed_render BACKEND SCENE_SPEC LABEL LAYOUT PRIMS_PER_LEAF: one `octrace render` with
+# --stats-json, one CSV row. The thesis used 1 primitive per leaf for its clouds, 12 for meshes.
 timed_render() {
-  local backend="$1" spec="$2" label="$3" layout="$4"
+  local backend="$1" spec="$2" label="$3" layout="$4" per_leaf="$5"
   local json="$OUT/stats/${backend}_${label}_${layout}.json"
   rm -f "$json"
   timeout "$RUN_TIMEOUT" "$EXE" render "$spec" --backend "$backend" --layout "$layout" \
-    --frames "$FRAMES" --width 512 --height 512 --stats-json "$json" \
+    --frames "$FRAMES" --width 512 --height 512 --max-prims-per-leaf "$per_leaf" --stats-json "$json" \
     -o "$RENDERS/${backend}_${label}_${layout}.png" || return $?
   local row
   row="$(json_frame_ms "$json")" || { echo "cannot read frame_ms from $json"; return 1; }
@@ -170,7 +171,7 @@ for backend in $BACKENDS; do
         SKIPPED+=("$backend $label $layout (DEADLINE=${DEADLINE}s)")
         continue
       fi
-      step "time $backend $label $layout" timed_render "$backend" "builtin:points:$n" "$label" "$layout"
+      step "time $backend $label $layout" timed_render "$backend" "builtin:points:$n" "$label" "$layout" 1
     done
   done
   if [ -f "$BUNNY" ]; then
@@ -183,7 +184,7 @@ for backend in $BACKENDS; do
         SKIPPED+=("$backend bunny $layout (DEADLINE=${DEADLINE}s)")
         continue
       fi
-      step "time $backend bunny $layout" timed_render "$backend" "$BUNNY" "bunny" "$layout"
+      step "time $backend bunny $layout" timed_render "$backend" "$BUNNY" "bunny" "$layout" 12
     done
   fi
 done
