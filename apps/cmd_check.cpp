@@ -50,6 +50,14 @@ int run_check(CheckArgs a) {
     tbb::parallel_for(std::size_t{0}, rays.size(), [&](std::size_t i) { exact[i] = ref.closest(rays[i]); });
   }
 
+  // One build per layout, shared by every backend.
+  std::map<Layout, PreparedRun> runs;
+  for (Layout layout : all_layouts()) {
+    SceneOptions so = a.scene;
+    so.layout = layout_name(layout);
+    runs[layout] = prepare_run(scene, pipeline_options(so));
+  }
+
   std::vector<Row> rows;
   std::map<std::string, std::vector<OctPixel>> tbb_images;  // by layout
   const BackendOptions bopts = backend_options(a.scene);
@@ -63,10 +71,7 @@ int run_check(CheckArgs a) {
     }
     auto backend = create_backend(status.name, bopts);
     for (Layout layout : all_layouts()) {
-      SceneOptions so = a.scene;
-      so.layout = layout_name(layout);
-      const PreparedRun run = prepare_run(scene, pipeline_options(so));
-      auto ds = backend->upload(run.prepared);
+      auto ds = backend->upload(runs.at(layout).prepared);
       std::vector<OctPixel> pixels;
       std::vector<double> ms;
       backend->render(*ds, frame, pixels);

@@ -2,7 +2,7 @@
  * of every leaf the ray crosses, with no early exit. The queue is a ring so that its size bounds the
  * frontier, not the whole walk; a ray whose frontier would overflow it is flagged
  * (OCT_PIXEL_QUEUE_OVERFLOW) rather than silently truncated, and the host refuses depths whose
- * worst-case frontier exceeds it (see octree_bfs_queue_fits in core/src). */
+ * worst-case frontier exceeds it (bfs_queue_fits in core/src/octree_layout.cpp). */
 #ifndef OCT_KERNEL_TRAVERSE_BFS_H
 #define OCT_KERNEL_TRAVERSE_BFS_H
 

@@ -2,8 +2,8 @@
  *
  * Rules (DESIGN.md section 3): only uint32_t, int32_t, float and 16-byte aligned float4 fields;
  * no float3, bool, size_t or pointers; links are indices. Every struct has a byte-accounting
- * comment and a static size assert, and tests/test_struct_probe compares these sizes and offsets
- * with what each backend's compiler reports. */
+ * comment and a static size assert, and tests/test_probe_struct_layout.cpp compares these sizes
+ * and offsets with what each backend's compiler reports. */
 #ifndef OCT_KERNEL_TYPES_H
 #define OCT_KERNEL_TYPES_H
 
