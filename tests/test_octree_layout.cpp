@@ -41,8 +41,10 @@ std::vector<std::uint32_t> matrix_column(const PackedLayout& p, std::int32_t col
 void expect_walk_matches(const Scene& s, const CanonicalOctree& t, const PackedLayout& p) {
   const HostKernelScene ks(s, p);
   const OctKernelGlobals* kg = ks.kg();
-  const int root = layout_root(kg);
+  OctNode root_node{};
+  const int root = layout_root(kg, &root_node);
   ASSERT_GE(root, 0);
+  EXPECT_EQ(root_node.key, 1u);
   if (p.layout == Layout::Linear) EXPECT_EQ(root, 0);
   std::vector<std::pair<std::size_t, int>> stack{{0, root}};
   std::set<int> handles;
@@ -71,7 +73,9 @@ void expect_walk_matches(const Scene& s, const CanonicalOctree& t, const PackedL
       EXPECT_EQ(n.prim_list, -1);
     }
     for (std::uint32_t o = 0; o < 8; ++o) {
-      const int ch = layout_child(kg, h, n, o);
+      OctNode cn{};
+      const int ch = layout_child(kg, h, n, o, &cn);
+      if (ch >= 0) EXPECT_EQ(cn.key, layout_node(kg, ch).key) << "child record differs from its slot";
       if (c.kind == OCT_NODE_INTERNAL) {
         ASSERT_GE(ch, 0) << "child " << o << " of key " << c.key << " not found";
         stack.emplace_back(static_cast<std::size_t>(c.children[o]), ch);

@@ -15,20 +15,25 @@ oct_device_inline uint32_t morton_child_key(uint32_t parent_key, uint32_t octant
 
 oct_device_inline uint32_t hash_slot(uint32_t key, uint32_t slots) { return key % slots; }
 
-/* Index in the nodes buffer of the node with `key`, or -1 when the tree has no such node. */
-oct_device_inline int hash_find(oct_private const OctKernelGlobals *kg, uint32_t key) {
+/* Index in the nodes buffer of the node with `key`, or -1 when the tree has no such node; the
+ * record the scan matched is handed back in *found so that callers need not fetch it again. */
+oct_device_inline int hash_find(oct_private const OctKernelGlobals *kg, uint32_t key,
+                                oct_private OctNode *found) {
   uint32_t base = hash_slot(key, kg->info.hash_slots) * kg->info.hash_bucket;
   for (uint32_t j = 0u; j < kg->info.hash_bucket; ++j) {
     OctNode n = oct_fetch(kg, nodes, base + j);
     if (n.kind == OCT_NODE_INVALID) return -1; /* buckets fill from the front */
-    if (n.key == key) return (int)(base + j);
+    if (n.key == key) {
+      *found = n;
+      return (int)(base + j);
+    }
   }
   return -1;
 }
 
 oct_device_inline int hash_child(oct_private const OctKernelGlobals *kg, OctNode parent,
-                                 uint32_t octant) {
-  return hash_find(kg, morton_child_key(parent.key, octant));
+                                 uint32_t octant, oct_private OctNode *child) {
+  return hash_find(kg, morton_child_key(parent.key, octant), child);
 }
 
 #endif

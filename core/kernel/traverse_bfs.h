@@ -13,9 +13,9 @@ oct_device_inline void traverse_bfs(oct_private const OctKernelGlobals *kg,
                                     oct_private OctHitState *hit) {
   int queue[OCT_BFS_QUEUE_SIZE];
   uint32_t head = 0u, count = 0u;
-  int root = layout_root(kg);
+  OctNode node;
+  int root = layout_root(kg, &node);
   if (root < 0) return;
-  OctNode node = layout_node(kg, root);
   float te, tx;
   hit->nodes_visited += 1u;
   if (!box_intersect(node.box, ray, &te, &tx)) return;
@@ -27,9 +27,9 @@ oct_device_inline void traverse_bfs(oct_private const OctKernelGlobals *kg,
   int current = root;
   for (;;) {
     for (uint32_t octant = 0u; octant < 8u; ++octant) {
-      int child = layout_child(kg, current, node, octant);
+      OctNode c;
+      int child = layout_child(kg, current, node, octant, &c);
       if (child < 0) continue;
-      OctNode c = layout_node(kg, child);
       if (c.kind == OCT_NODE_INVALID || c.kind == OCT_NODE_EMPTY_LEAF) continue;
       hit->nodes_visited += 1u;
       if (!box_intersect(c.box, ray, &te, &tx)) continue;
