@@ -1,9 +1,8 @@
 // The octrace subcommands; each registers itself on the app and runs when selected.
 #pragma once
 
-#include <functional>
-
 #include <CLI/CLI.hpp>
+#include <functional>
 
 namespace octrace::cli {
 

@@ -1,9 +1,9 @@
 #include "cli_common.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
-
-#include <fmt/format.h>
 
 #include "octrace/error.h"
 #include "octrace/scenes.h"
@@ -72,14 +72,16 @@ glm::vec3 parse_vec3(const std::string& option, const std::string& text) {
   std::size_t pos = 0;
   for (int i = 0; i < 3; ++i) {
     const std::size_t end = text.find(',', pos);
-    const std::string part = text.substr(pos, end == std::string::npos ? std::string::npos : end - pos);
+    const std::string part =
+        text.substr(pos, end == std::string::npos ? std::string::npos : end - pos);
     std::size_t used = 0;
     try {
       v[i] = std::stof(part, &used);
     } catch (const std::exception&) {
       used = 0;
     }
-    if (part.empty() || used != part.size() || !std::isfinite(v[i]) || (i < 2) == (end == std::string::npos))
+    if (part.empty() || used != part.size() || !std::isfinite(v[i]) ||
+        (i < 2) == (end == std::string::npos))
       throw OptionError(option, fmt::format("'{}' is not three finite numbers x,y,z", text));
     pos = end + 1;
   }
@@ -94,17 +96,6 @@ Camera resolve_camera(const Scene& scene, const ViewOptions& v) {
   if (!v.up.empty()) c.up = parse_vec3("--up", v.up);
   if (v.fov) c.fov_deg = *v.fov;
   return c;
-}
-
-Summary summarize(std::vector<double> v) {
-  Summary s;
-  if (v.empty()) return s;
-  std::sort(v.begin(), v.end());
-  s.min = v.front();
-  s.max = v.back();
-  const std::size_t n = v.size();
-  s.median = n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-  return s;
 }
 
 }  // namespace octrace::cli

@@ -1,11 +1,10 @@
 // Options and steps shared by the octrace subcommands.
 #pragma once
 
+#include <CLI/CLI.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <CLI/CLI.hpp>
 
 #include "octrace/pipeline.h"
 #include "octrace/registry.h"
@@ -39,10 +38,5 @@ PipelineOptions pipeline_options(const SceneOptions& o);
 BackendOptions backend_options(const SceneOptions& o);
 // The scene's camera (or the default framing) with the command-line overrides applied.
 Camera resolve_camera(const Scene& scene, const ViewOptions& v);
-
-struct Summary {
-  double min = 0, median = 0, max = 0;
-};
-Summary summarize(std::vector<double> v);
 
 }  // namespace octrace::cli

@@ -1,18 +1,18 @@
 // `octrace check`: renders one scene on every usable backend and layout and compares each with
 // the double-precision reference and with TBB. Tolerances are in docs/cross-checks.md.
+#include <fmt/format.h>
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <map>
 #include <memory>
 
-#include <fmt/format.h>
-#include <tbb/parallel_for.h>
-
 #include "cli_commands.h"
 #include "cli_common.h"
 #include "octrace/error.h"
+#include "octrace/frame_timing.h"
 #include "octrace/image_io.h"
 #include "octrace/reference.h"
 #include "progress.h"
@@ -40,14 +40,16 @@ int run_check(CheckArgs a) {
   if (a.frames < 1) throw OptionError("--frames", "must be at least 1");
   const Scene scene = load_scene_with_progress(a.scene.scene);
   const Camera cam = resolve_camera(scene, a.view);
-  const FrameParams frame = make_frame(cam, scene.lights, scene.background, a.view.width, a.view.height);
+  const FrameParams frame =
+      make_frame(cam, scene.lights, scene.background, a.view.width, a.view.height);
   const std::vector<OctRay> rays = camera_rays(frame);
 
   const ReferenceTracer ref(scene);
   std::vector<RefHit> exact(rays.size());
   {
     Progress p("reference");
-    tbb::parallel_for(std::size_t{0}, rays.size(), [&](std::size_t i) { exact[i] = ref.closest(rays[i]); });
+    tbb::parallel_for(std::size_t{0}, rays.size(),
+                      [&](std::size_t i) { exact[i] = ref.closest(rays[i]); });
   }
 
   // One build per layout, shared by every backend.
@@ -63,7 +65,8 @@ int run_check(CheckArgs a) {
   const BackendOptions bopts = backend_options(a.scene);
   // TBB first: it is the image baseline of every other row.
   std::vector<BackendStatus> statuses = backend_statuses(bopts);
-  std::stable_partition(statuses.begin(), statuses.end(), [](const BackendStatus& s) { return s.name == "tbb"; });
+  std::stable_partition(statuses.begin(), statuses.end(),
+                        [](const BackendStatus& s) { return s.name == "tbb"; });
   for (const auto& status : statuses) {
     if (!status.usable) {
       std::printf("skipping %s: %s\n", status.name.c_str(), status.detail.c_str());
@@ -73,18 +76,13 @@ int run_check(CheckArgs a) {
     for (Layout layout : all_layouts()) {
       auto ds = backend->upload(runs.at(layout).prepared);
       std::vector<OctPixel> pixels;
-      std::vector<double> ms;
-      backend->render(*ds, frame, pixels);
-      for (int i = 0; i < a.frames; ++i) {
-        const auto t0 = std::chrono::steady_clock::now();
-        backend->render(*ds, frame, pixels);
-        ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
-      }
+      backend->render(*ds, frame, pixels);  // warm-up
+      const FrameTimes times = time_frames(*backend, *ds, frame, a.frames, pixels);
       Row r;
       r.backend = backend->name();
       r.layout = layout_name(layout);
       r.traversal = a.scene.traversal;
-      r.median_ms = summarize(ms).median;
+      r.median_ms = summarize_times(times.frame_ms).median;
       std::vector<HitVerdict> verdicts(rays.size());
       tbb::parallel_for(std::size_t{0}, rays.size(), [&](std::size_t i) {
         verdicts[i] = judge_hit(ref, rays[i], pixels[i].hit, exact[i]);
@@ -107,7 +105,9 @@ int run_check(CheckArgs a) {
 
   std::printf("\n%s, %ux%u, %zu primitives, %zu rays\n", scene.source.c_str(), a.view.width,
               a.view.height, scene.prim_count(), rays.size());
-  std::printf("| backend | layout | traversal | rays differing from reference (mismatch + tie) | max rel t error | PSNR vs TBB (dB) | median frame (ms) | ok |\n");
+  std::printf(
+      "| backend | layout | traversal | rays differing from reference (mismatch + tie) | max rel t "
+      "error | PSNR vs TBB (dB) | median frame (ms) | ok |\n");
   std::printf("|---|---|---|---|---|---|---|---|\n");
   bool all_ok = true;
   for (const auto& r : rows) {
@@ -117,8 +117,10 @@ int run_check(CheckArgs a) {
                 std::isinf(r.psnr) ? "inf" : fmt::format("{:.1f}", r.psnr).c_str(), r.median_ms,
                 r.ok ? "yes" : "NO");
   }
-  std::printf("\ntolerances: 0 mismatches, ties <= %.3g of rays, max rel t error <= %.0e, PSNR >= %.0f dB\n",
-              a.max_tie_fraction, HitTolerance{}.t_rel, a.min_psnr);
+  std::printf(
+      "\ntolerances: 0 mismatches, ties <= %.3g of rays, max rel t error <= %.0e, PSNR >= %.0f "
+      "dB\n",
+      a.max_tie_fraction, HitTolerance{}.t_rel, a.min_psnr);
   return all_ok ? 0 : 1;
 }
 
@@ -128,7 +130,8 @@ std::function<int()> register_check(CLI::App& app) {
   auto args = std::make_shared<CheckArgs>();
   args->view.width = 128;
   args->view.height = 128;
-  CLI::App* sub = app.add_subcommand("check", "cross-check every usable backend and layout against the reference");
+  CLI::App* sub = app.add_subcommand(
+      "check", "cross-check every usable backend and layout against the reference");
   add_scene_options(*sub, args->scene, false);
   sub->add_option("--device", args->scene.device, "OpenCL/CUDA device: index or name substring");
   add_view_options(*sub, args->view);

@@ -13,7 +13,8 @@ std::function<int()> register_info(CLI::App& app) {
     std::printf("octrace %s\n\nbackends (the order --backend auto prefers):\n", OCTRACE_VERSION);
     for (const auto& s : backend_statuses())
       std::printf("  %-7s %-13s %s\n", s.name.c_str(),
-                  s.usable ? "usable" : (s.compiled ? "no device" : "not compiled"), s.detail.c_str());
+                  s.usable ? "usable" : (s.compiled ? "no device" : "not compiled"),
+                  s.detail.c_str());
     std::printf("\ndevices:\n");
     for (const auto& l : backend_info_lines()) std::printf("  %s\n", l.c_str());
     std::printf("\nlayouts: exhaustive linear hash\ntraversals: bfs\n");

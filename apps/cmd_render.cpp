@@ -1,14 +1,15 @@
+#include <fmt/format.h>
+
 #include <chrono>
 #include <cstdio>
 #include <memory>
-
-#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "cli_commands.h"
 #include "cli_common.h"
 #include "octrace/backend.h"
 #include "octrace/error.h"
+#include "octrace/frame_timing.h"
 #include "octrace/image_io.h"
 #include "progress.h"
 
@@ -30,11 +31,13 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
 }
 
 int run_render(const RenderArgs& a) {
-  if (a.frames && *a.frames < 1) throw OptionError("--frames", fmt::format("{} is not a positive count", *a.frames));
+  if (a.frames && *a.frames < 1)
+    throw OptionError("--frames", fmt::format("{} is not a positive count", *a.frames));
   const Scene scene = load_scene_with_progress(a.scene.scene);
   const PipelineOptions popts = pipeline_options(a.scene);
   const Camera cam = resolve_camera(scene, a.view);
-  const FrameParams frame = make_frame(cam, scene.lights, scene.background, a.view.width, a.view.height);
+  const FrameParams frame =
+      make_frame(cam, scene.lights, scene.background, a.view.width, a.view.height);
   auto backend = create_backend(a.scene.backend, backend_options(a.scene));
 
   PreparedRun run;
@@ -47,22 +50,17 @@ int run_render(const RenderArgs& a) {
   const double upload_ms = ms_since(t_up);
 
   std::vector<OctPixel> pixels;
-  std::vector<double> frame_ms, kernel_ms;
   const int frames = a.frames.value_or(1);
   if (a.frames) backend->render(*device_scene, frame, pixels);  // warm-up, not timed
+  FrameTimes times;
   {
     Progress p("rendering", static_cast<std::size_t>(frames));
-    for (int i = 0; i < frames; ++i) {
-      const auto t0 = std::chrono::steady_clock::now();
-      const RenderTimings t = backend->render(*device_scene, frame, pixels);
-      frame_ms.push_back(ms_since(t0));
-      kernel_ms.push_back(t.kernel_ms);
-      p.update(static_cast<std::size_t>(i + 1));
-    }
+    times = time_frames(*backend, *device_scene, frame, frames, pixels,
+                        [&](int i) { p.update(static_cast<std::size_t>(i + 1)); });
   }
 
-  std::uint64_t hit_pixels = 0, primary = 0, shadow = 0, reflection = 0, refraction = 0, overflows = 0,
-                nodes_visited = 0;
+  std::uint64_t hit_pixels = 0, primary = 0, shadow = 0, reflection = 0, refraction = 0,
+                overflows = 0, nodes_visited = 0;
   for (const auto& px : pixels) {
     hit_pixels += px.hit.prim >= 0;
     primary += px.rays_primary;
@@ -73,7 +71,8 @@ int run_render(const RenderArgs& a) {
     nodes_visited += px.hit.nodes_visited;
   }
   if (overflows)
-    std::fprintf(stderr, "warning: %llu rays overflowed the bfs queue; their hits may be incomplete\n",
+    std::fprintf(stderr,
+                 "warning: %llu rays overflowed the bfs queue; their hits may be incomplete\n",
                  static_cast<unsigned long long>(overflows));
 
   write_png(a.output, pixels, a.view.width, a.view.height);
@@ -83,7 +82,7 @@ int run_render(const RenderArgs& a) {
     write_hits(a.hits, hits, a.view.width, a.view.height);
   }
 
-  const Summary fs = summarize(frame_ms), ks = summarize(kernel_ms);
+  const TimeSummary fs = summarize_times(times.frame_ms), ks = summarize_times(times.kernel_ms);
   const std::uint64_t total_rays = primary + shadow + reflection + refraction;
   const auto& st = run.prepared.layout_stats;
   if (!a.stats_json.empty()) {
@@ -102,15 +101,20 @@ int run_render(const RenderArgs& a) {
     j["kernel_ms"] = {{"min", ks.min}, {"median", ks.median}, {"max", ks.max}};
     j["mrays"] = fs.median > 0 ? static_cast<double>(total_rays) / (fs.median * 1e3) : 0.0;
     j["hit_pixels"] = hit_pixels;
-    j["rays"] = {{"primary", primary}, {"shadow", shadow}, {"reflection", reflection}, {"refraction", refraction}};
-    j["octree"] = {{"nodes", st.nodes},         {"used_nodes", st.used_nodes}, {"leaves", st.leaves},
-                   {"empty_leaves", st.empty_leaves}, {"internal", st.internal}, {"depth", st.depth},
+    j["rays"] = {{"primary", primary},
+                 {"shadow", shadow},
+                 {"reflection", reflection},
+                 {"refraction", refraction}};
+    j["octree"] = {{"nodes", st.nodes},         {"used_nodes", st.used_nodes},
+                   {"leaves", st.leaves},       {"empty_leaves", st.empty_leaves},
+                   {"internal", st.internal},   {"depth", st.depth},
                    {"leaf_refs", st.leaf_refs}, {"bytes", st.bytes}};
     j["primitives"] = scene.prim_count();
     j["features"] = run.prepared.info.features;
     j["kernel_variant"] = device_scene->variant;
     j["queue_overflows"] = overflows;
-    j["nodes_visited_per_ray"] = pixels.empty() ? 0.0 : static_cast<double>(nodes_visited) / pixels.size();
+    j["nodes_visited_per_ray"] =
+        pixels.empty() ? 0.0 : static_cast<double>(nodes_visited) / pixels.size();
     write_file_atomic(a.stats_json, j.dump(2) + "\n");
   }
   std::printf("%s: %ux%u, %s/%s/%s, %zu primitives, build %.1f ms, upload %.1f ms\n",

@@ -1,9 +1,8 @@
 // octrace: the command line tool. Every error a user can cause ends here as a message and a
 // non-zero exit; nothing is written when a command fails.
+#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
-
-#include <CLI/CLI.hpp>
 
 #include "cli_commands.h"
 #include "octrace/error.h"

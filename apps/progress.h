@@ -3,10 +3,10 @@
 // known hand-written piece.
 #pragma once
 
+#include <unistd.h>
+
 #include <cstdio>
 #include <string>
-
-#include <unistd.h>
 
 namespace octrace::cli {
 

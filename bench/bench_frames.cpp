@@ -3,18 +3,18 @@
 // warmed up, timed over --frames frames, and reported as median, min and max. Ratios compare
 // configurations measured in this same run (against the first backend, same scene and layout; and
 // against the exhaustive layout, same scene and backend).
-#include <chrono>
+#include <fmt/format.h>
+#include <tbb/parallel_for.h>
+
+#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <fstream>
 #include <map>
 #include <string>
 #include <vector>
 
-#include <CLI/CLI.hpp>
-#include <fmt/format.h>
-#include <tbb/parallel_for.h>
-
 #include "octrace/error.h"
+#include "octrace/frame_timing.h"
 #include "octrace/image_io.h"
 #include "octrace/pipeline.h"
 #include "octrace/reference.h"
@@ -32,14 +32,10 @@ struct Row {
   std::size_t validated = 0, ties = 0;
 };
 
-std::vector<double> sorted(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v;
-}
-
 int run(int argc, char** argv) {
   CLI::App app{"octrace frame-time benchmark"};
-  std::vector<std::string> scenes{"builtin:points:16000"}, backends{"tbb"}, layouts{"exhaustive", "linear", "hash"};
+  std::vector<std::string> scenes{"builtin:points:16000"}, backends{"tbb"},
+      layouts{"exhaustive", "linear", "hash"};
   unsigned width = 512, height = 512;
   int frames = 10, max_depth = 7, max_prims = 8, points_max_prims = 1;
   std::size_t validate_rays = 2048;
@@ -47,18 +43,21 @@ int run(int argc, char** argv) {
   double max_layout_mb = 4096;
   std::size_t exhaustive_max_prims = 0;
   app.add_option("--scenes", scenes, "scene specs")->delimiter(',');
-  app.add_option("--backends", backends, "backends; the first is the ratio baseline")->delimiter(',');
+  app.add_option("--backends", backends, "backends; the first is the ratio baseline")
+      ->delimiter(',');
   app.add_option("--layouts", layouts, "layouts")->delimiter(',');
   app.add_option("--width", width);
   app.add_option("--height", height);
   app.add_option("--frames", frames, "timed frames per configuration");
   app.add_option("--max-depth", max_depth);
   app.add_option("--max-prims-per-leaf", max_prims, "for meshes");
-  app.add_option("--points-max-prims-per-leaf", points_max_prims, "for point clouds (the thesis used 1)");
+  app.add_option("--points-max-prims-per-leaf", points_max_prims,
+                 "for point clouds (the thesis used 1)");
   app.add_option("--max-layout-mb", max_layout_mb);
   app.add_option("--exhaustive-max-prims", exhaustive_max_prims,
                  "skip the exhaustive layout above this many primitives (0: never skip)");
-  app.add_option("--validate-rays", validate_rays, "primary rays checked against the reference first");
+  app.add_option("--validate-rays", validate_rays,
+                 "primary rays checked against the reference first");
   app.add_option("--csv", csv_path, "CSV output");
   app.add_option("--md", md_path, "Markdown table output");
   CLI11_PARSE(app, argc, argv);
@@ -73,7 +72,8 @@ int run(int argc, char** argv) {
     const auto all_rays = camera_rays(frame);
     // An even sample across the image, judged against the brute-force reference.
     std::vector<std::size_t> sample;
-    const std::size_t stride = std::max<std::size_t>(1, all_rays.size() / std::max<std::size_t>(1, validate_rays));
+    const std::size_t stride =
+        std::max<std::size_t>(1, all_rays.size() / std::max<std::size_t>(1, validate_rays));
     for (std::size_t i = stride / 2; i < all_rays.size(); i += stride) sample.push_back(i);
     const ReferenceTracer ref(scene);
     std::vector<RefHit> exact(sample.size());
@@ -89,8 +89,10 @@ int run(int argc, char** argv) {
         continue;
       }
       for (const auto& lname : layouts) {
-        if (lname == "exhaustive" && exhaustive_max_prims > 0 && scene.prim_count() > exhaustive_max_prims) {
-          std::fprintf(stderr, "skipping %s exhaustive: %zu primitives > --exhaustive-max-prims %zu\n",
+        if (lname == "exhaustive" && exhaustive_max_prims > 0 &&
+            scene.prim_count() > exhaustive_max_prims) {
+          std::fprintf(stderr,
+                       "skipping %s exhaustive: %zu primitives > --exhaustive-max-prims %zu\n",
                        spec.c_str(), scene.prim_count(), exhaustive_max_prims);
           continue;
         }
@@ -114,24 +116,22 @@ int run(int argc, char** argv) {
         for (std::size_t k = 0; k < sample.size(); ++k) {
           const HitVerdict v = judge_hit(ref, all_rays[sample[k]], pixels[sample[k]].hit, exact[k]);
           if (v == HitVerdict::Mismatch)
-            throw Error(fmt::format("validation failed: {} {} {}: pixel {} hits prim {} t {}, reference {} t {}",
-                                    spec, bname, lname, sample[k], pixels[sample[k]].hit.prim,
-                                    pixels[sample[k]].hit.t, exact[k].prim, exact[k].t));
+            throw Error(fmt::format(
+                "validation failed: {} {} {}: pixel {} hits prim {} t {}, reference {} t {}", spec,
+                bname, lname, sample[k], pixels[sample[k]].hit.prim, pixels[sample[k]].hit.t,
+                exact[k].prim, exact[k].t));
           r.ties += v == HitVerdict::Tie;
         }
         r.validated = sample.size();
-        std::vector<double> ms;
-        for (int i = 0; i < frames; ++i) {
-          const auto t0 = std::chrono::steady_clock::now();
-          backend->render(*ds, frame, pixels);
-          ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
-        }
-        const auto s = sorted(ms);
-        r.min = s.front();
-        r.max = s.back();
-        r.median = s.size() % 2 ? s[s.size() / 2] : 0.5 * (s[s.size() / 2 - 1] + s[s.size() / 2]);
-        std::fprintf(stderr, "%s %s %s: median %.2f ms (min %.2f, max %.2f), %zu rays validated, %zu ties\n",
-                     spec.c_str(), bname.c_str(), lname.c_str(), r.median, r.min, r.max, r.validated, r.ties);
+        const TimeSummary s =
+            summarize_times(time_frames(*backend, *ds, frame, frames, pixels).frame_ms);
+        r.min = s.min;
+        r.max = s.max;
+        r.median = s.median;
+        std::fprintf(
+            stderr, "%s %s %s: median %.2f ms (min %.2f, max %.2f), %zu rays validated, %zu ties\n",
+            spec.c_str(), bname.c_str(), lname.c_str(), r.median, r.min, r.max, r.validated,
+            r.ties);
         rows.push_back(r);
       }
     }
@@ -143,20 +143,27 @@ int run(int argc, char** argv) {
     return nullptr;
   };
   auto ratio = [](const Row* base, const Row& r) {
-    return base && base->median > 0 ? fmt::format("{:.3f}", r.median / base->median) : std::string("");
+    return base && base->median > 0 ? fmt::format("{:.3f}", r.median / base->median)
+                                    : std::string("");
   };
-  std::string csv = "scene,primitives,backend,layout,build_ms,layout_bytes,median_ms,min_ms,max_ms,validated_rays,ties,ratio_vs_" +
-                    backends.front() + ",ratio_vs_exhaustive\n";
-  std::string md = fmt::format("| scene | prims | backend | layout | median ms | min ms | max ms | / {} | / exhaustive | layout MiB | build ms |\n|---|---:|---|---|---:|---:|---:|---:|---:|---:|---:|\n",
-                               backends.front());
+  std::string csv =
+      "scene,primitives,backend,layout,build_ms,layout_bytes,median_ms,min_ms,max_ms,validated_"
+      "rays,ties,ratio_vs_" +
+      backends.front() + ",ratio_vs_exhaustive\n";
+  std::string md = fmt::format(
+      "| scene | prims | backend | layout | median ms | min ms | max ms | / {} | / exhaustive | "
+      "layout MiB | build ms |\n|---|---:|---|---|---:|---:|---:|---:|---:|---:|---:|\n",
+      backends.front());
   for (const auto& r : rows) {
     const std::string rb = ratio(find(r.scene, backends.front(), r.layout), r);
     const std::string re = ratio(find(r.scene, r.backend, "exhaustive"), r);
-    csv += fmt::format("{},{},{},{},{:.3f},{},{:.3f},{:.3f},{:.3f},{},{},{},{}\n", r.scene, r.prims, r.backend,
-                       r.layout, r.build_ms, r.layout_bytes, r.median, r.min, r.max, r.validated, r.ties, rb, re);
-    md += fmt::format("| {} | {} | {} | {} | {:.2f} | {:.2f} | {:.2f} | {} | {} | {:.2f} | {:.1f} |\n", r.scene,
-                      r.prims, r.backend, r.layout, r.median, r.min, r.max, rb, re,
-                      static_cast<double>(r.layout_bytes) / (1024.0 * 1024.0), r.build_ms);
+    csv += fmt::format("{},{},{},{},{:.3f},{},{:.3f},{:.3f},{:.3f},{},{},{},{}\n", r.scene, r.prims,
+                       r.backend, r.layout, r.build_ms, r.layout_bytes, r.median, r.min, r.max,
+                       r.validated, r.ties, rb, re);
+    md += fmt::format(
+        "| {} | {} | {} | {} | {:.2f} | {:.2f} | {:.2f} | {} | {} | {:.2f} | {:.1f} |\n", r.scene,
+        r.prims, r.backend, r.layout, r.median, r.min, r.max, rb, re,
+        static_cast<double>(r.layout_bytes) / (1024.0 * 1024.0), r.build_ms);
   }
   if (!csv_path.empty()) write_file_atomic(csv_path, csv);
   if (!md_path.empty()) write_file_atomic(md_path, md);

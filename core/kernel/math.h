@@ -65,6 +65,4 @@ oct_device_inline float oct_difference_of_products(float a, float b, float c, fl
   return dop + err;
 }
 
-oct_device_inline float oct_clamp01(float v) { return v < 0.0f ? 0.0f : (v > 1.0f ? 1.0f : v); }
-
 #endif
