@@ -12,6 +12,7 @@ endif()
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(octrace_options)
 include(octrace_dependencies)
+include(octrace_kernel_variants)
 
 add_subdirectory(core)
 add_subdirectory(scenes)

@@ -1,7 +1,8 @@
-file(GLOB OCTRACE_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+file(GLOB_RECURSE OCTRACE_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(octrace_core STATIC ${OCTRACE_CORE_SOURCES})
 # core/include holds the public host API; core/ itself makes the shared kernel headers reachable
-# as "kernel/...".
-target_include_directories(octrace_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR})
+# as "kernel/..." (the kernel's one include root); the generated folder holds the variant list.
+target_include_directories(octrace_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR}
+                                               ${OCTRACE_GENERATED_INCLUDE_DIR})
 target_link_libraries(octrace_core PUBLIC glm::glm fmt::fmt PRIVATE PNG::PNG)
 target_compile_options(octrace_core PRIVATE ${OCTRACE_HOST_FP_FLAGS} -Wall -Wextra)

@@ -12,6 +12,7 @@
 #include "cuda_backend.h"
 #include "launch.h"
 #include "octrace/error.h"
+#include "octrace/kernel_variants.h"
 #include "octrace/kernel_types.h"
 #include "octrace/pipeline.h"
 #include "octrace/registry.h"
@@ -34,8 +35,9 @@ PreparedScene tiny_scene(bool with_sphere) {
   }
   p.materials = {OctMaterial{float4{0.1f, 0.1f, 0.1f, 0}, float4{0.7f, 0.7f, 0.7f, 0},
                              float4{0.2f, 0.2f, 0.2f, 16.0f}, float4{0, 1.5f, 0, 0}}};
-  p.nodes = {OctNode{}};
-  p.leaf_prims = {-1};
+  p.linear_nodes = {OctLinearNode{}};
+  p.hash_nodes = {OctHashNode{}};
+  p.leaf_matrix = {-1};
   OctSceneInfo& i = p.info;
   i.root_box = float4{1, 0, 0, 2.5f};
   i.prim_count = static_cast<std::uint32_t>(p.prims.size());
@@ -106,34 +108,15 @@ TEST(CudaBackendOptions, RejectsImpossibleBlocks) {
   }
 }
 
-TEST(CudaVariants, SmallestCoveringVariantElseGeneric) {
+TEST(CudaVariants, TableFollowsTheVariantList) {
   std::size_t n = 0;
-  const cuda_detail::KernelVariant* all = cuda_detail::kernel_variants(&n);
-  EXPECT_EQ(n, 9u) << "3 layouts x (generic, triangles, spheres)";
-  const char* names[] = {"exhaustive", "linear", "hash"};
-  for (std::uint32_t layout = 0; layout < OCT_LAYOUT_COUNT; ++layout) {
-    const std::string l = names[layout];
-    auto pick = [&](std::uint32_t features) {
-      const cuda_detail::KernelVariant* v = cuda_detail::choose_variant(layout, features);
-      EXPECT_NE(v, nullptr);
-      if (v == nullptr) return std::string("none");
-      EXPECT_EQ(v->layout, layout);
-      return std::string(v->name);
-    };
-    EXPECT_EQ(pick(OCT_FEATURE_TRIANGLES), l + "_tri");
-    EXPECT_EQ(pick(OCT_FEATURE_TRIANGLES | OCT_FEATURE_SPECULAR), l + "_tri");
-    EXPECT_EQ(pick(OCT_FEATURE_SPHERES | OCT_FEATURE_SPECULAR), l + "_sph");
-    EXPECT_EQ(pick(OCT_FEATURE_TRIANGLES | OCT_FEATURE_SPHERES), l + "_generic");
-    EXPECT_EQ(pick(OCT_FEATURE_TRIANGLES | OCT_FEATURE_SHADOWS), l + "_tri");
-    EXPECT_EQ(pick(OCT_FEATURE_TRIANGLES | OCT_FEATURE_REFLECTION), l + "_generic");
-    EXPECT_EQ(pick(OCT_FEATURE_ALL), l + "_generic");
-  }
+  const cuda_detail::KernelVariantFns* fns = cuda_detail::kernel_variant_fns(&n);
+  ASSERT_EQ(n, kernel_variants().size()) << "one compiled entry per variant of the list";
   for (std::size_t i = 0; i < n; ++i) {
-    EXPECT_NE(all[i].render, nullptr);
-    EXPECT_NE(all[i].trace, nullptr);
-    EXPECT_EQ(all[i].generic, all[i].features == OCT_FEATURE_ALL) << all[i].name;
+    EXPECT_NE(fns[i].render, nullptr) << kernel_variants()[i].name;
+    EXPECT_NE(fns[i].trace, nullptr) << kernel_variants()[i].name;
+    EXPECT_NE(fns[i].attributes, nullptr) << kernel_variants()[i].name;
   }
-  EXPECT_EQ(cuda_detail::choose_variant(OCT_LAYOUT_COUNT, OCT_FEATURE_TRIANGLES), nullptr);
   EXPECT_EQ(cuda_detail::probe_word_count(), host_struct_layout().size());
 }
 

@@ -10,20 +10,7 @@
 #include "octrace/prepared_scene.h"
 #include "octrace/scene.h"
 
-#include "kernel/kernel_globals.h"
-#define oct_fetch(kg, buffer, index) ((kg)->buffer[(index)])
-#include "kernel/math.h"
-#include "kernel/ray.h"
-#include "kernel/intersect_box.h"
-#include "kernel/intersect_triangle.h"
-#include "kernel/intersect_sphere.h"
-#include "kernel/primitives.h"
-#include "kernel/layout_linear.h"
-#include "kernel/layout_hash.h"
-#include "kernel/layout.h"
-#include "kernel/traverse_exhaustive.h"
-#include "kernel/traverse_bfs.h"
-#include "kernel/trace.h"
+#include "octrace/host_kernel.h"
 
 namespace octrace::octree_test {
 

@@ -24,9 +24,9 @@ using namespace octree_test;
 std::vector<std::uint32_t> matrix_column(const PackedLayout& p, std::int32_t col) {
   std::vector<std::uint32_t> out;
   bool ended = false;
-  for (std::uint32_t r = 0; r < p.leaf_rows; ++r) {
-    const std::int32_t id =
-        p.leaf_prims.at(static_cast<std::size_t>(r) * p.leaf_count + static_cast<std::size_t>(col));
+  for (std::uint32_t r = 0; r < p.matrix_params.rows; ++r) {
+    const std::int32_t id = p.leaf_matrix.at(static_cast<std::size_t>(r) * p.matrix_params.columns +
+                                             static_cast<std::size_t>(col));
     if (id < 0) ended = true;
     if (ended) {
       EXPECT_EQ(id, -1) << "column " << col << " row " << r << " after the end of the list";
@@ -37,14 +37,34 @@ std::vector<std::uint32_t> matrix_column(const PackedLayout& p, std::int32_t col
   return out;
 }
 
-// Walks the packed layout from layout_root with layout_child, alongside the canonical tree.
+// The layout's node records, whichever layout it is: both thesis layouts store the thesis record,
+// so the tests read them through one view.
+struct RecordView {
+  float4 box;
+  std::uint32_t key;
+  std::int32_t leaf, kind, level;
+};
+
+std::vector<RecordView> records(const PackedLayout& p) {
+  std::vector<RecordView> out;
+  auto add = [&](const auto& v) {
+    for (const auto& n : v) out.push_back(RecordView{n.box, n.key, n.leaf, n.kind, n.level});
+  };
+  if (p.layout == Layout::Linear) add(p.linear_nodes);
+  if (p.layout == Layout::Hash) add(p.hash_nodes);
+  return out;
+}
+
+// Walks the packed layout from layout_root with layout_child, alongside the canonical tree, through
+// the kernel's layout interface (octree/layout.h).
 void expect_walk_matches(const Scene& s, const CanonicalOctree& t, const PackedLayout& p) {
   const HostKernelScene ks(s, p);
   const OctKernelGlobals* kg = ks.kg();
-  OctNode root_node{};
-  const int root = layout_root(kg, &root_node);
-  ASSERT_GE(root, 0);
-  EXPECT_EQ(root_node.key, 1u);
+  const std::vector<RecordView> recs = records(p);
+  OctNodeRef root_node{};
+  ASSERT_TRUE(layout_root(kg, &root_node));
+  const int root = root_node.handle;
+  EXPECT_EQ(recs.at(static_cast<std::size_t>(root)).key, 1u);
   if (p.layout == Layout::Linear) EXPECT_EQ(root, 0);
   std::vector<std::pair<std::size_t, int>> stack{{0, root}};
   std::set<int> handles;
@@ -56,7 +76,12 @@ void expect_walk_matches(const Scene& s, const CanonicalOctree& t, const PackedL
     ++visited;
     ASSERT_TRUE(handles.insert(h).second) << "two nodes at handle " << h;
     const OctreeNode& c = t.nodes[i];
-    const OctNode n = layout_node(kg, h);
+    OctNodeRef ref{};
+    layout_node(kg, h, &ref);
+    const RecordView& n = recs.at(static_cast<std::size_t>(h));
+    ASSERT_EQ(ref.kind, n.kind);
+    ASSERT_EQ(ref.leaf, n.leaf);
+    ASSERT_EQ(ref.box.w, n.box.w);
     ASSERT_EQ(n.kind, c.kind) << "handle " << h;
     EXPECT_EQ(n.key, c.key);
     EXPECT_EQ(n.level, c.level);
@@ -65,34 +90,45 @@ void expect_walk_matches(const Scene& s, const CanonicalOctree& t, const PackedL
     EXPECT_EQ(n.box.z, c.centre.z);
     EXPECT_EQ(n.box.w, c.half);
     if (c.kind == OCT_NODE_LEAF) {
-      ASSERT_GE(n.prim_list, 0);
-      ASSERT_LT(static_cast<std::uint32_t>(n.prim_list), p.leaf_count);
-      EXPECT_TRUE(columns.insert(n.prim_list).second) << "column " << n.prim_list << " shared";
-      EXPECT_EQ(matrix_column(p, n.prim_list), leaf_list(t, c)) << "leaf key " << c.key;
+      ASSERT_GE(n.leaf, 0);
+      ASSERT_LT(static_cast<std::uint32_t>(n.leaf), p.matrix_params.columns);
+      EXPECT_TRUE(columns.insert(n.leaf).second) << "column " << n.leaf << " shared";
+      EXPECT_EQ(matrix_column(p, n.leaf), leaf_list(t, c)) << "leaf key " << c.key;
+      // The layout interface hands out the same list.
+      std::vector<std::uint32_t> via_interface;
+      for (std::uint32_t k = 0;; ++k) {
+        const int id = layout_leaf_prim(kg, &ref, k);
+        if (id < 0) break;
+        via_interface.push_back(static_cast<std::uint32_t>(id));
+      }
+      EXPECT_EQ(via_interface, leaf_list(t, c));
     } else {
-      EXPECT_EQ(n.prim_list, -1);
+      EXPECT_EQ(n.leaf, -1);
     }
     for (std::uint32_t o = 0; o < 8; ++o) {
-      OctNode cn{};
-      const int ch = layout_child(kg, h, n, o, &cn);
-      if (ch >= 0) EXPECT_EQ(cn.key, layout_node(kg, ch).key) << "child record differs from its slot";
+      OctNodeRef cn{};
+      const bool found = layout_child(kg, &ref, o, &cn) != 0;
+      const int ch = found ? cn.handle : -1;
+      if (found)
+        EXPECT_EQ(cn.key, recs.at(static_cast<std::size_t>(ch)).key)
+            << "child record differs from its slot";
       if (c.kind == OCT_NODE_INTERNAL) {
-        ASSERT_GE(ch, 0) << "child " << o << " of key " << c.key << " not found";
+        ASSERT_TRUE(found) << "child " << o << " of key " << c.key << " not found";
         stack.emplace_back(static_cast<std::size_t>(c.children[o]), ch);
-      } else if (ch >= 0) {
+      } else if (found) {
         // Below a leaf the linear array may have slots; they must be unused.
         EXPECT_EQ(p.layout, Layout::Linear);
-        EXPECT_EQ(layout_node(kg, ch).kind, OCT_NODE_INVALID);
+        EXPECT_EQ(recs.at(static_cast<std::size_t>(ch)).kind, OCT_NODE_INVALID);
       }
     }
   }
   EXPECT_EQ(visited, t.nodes.size());
   EXPECT_EQ(columns.size(), t.leaves);
   std::size_t used = 0;
-  for (const OctNode& n : p.nodes) {
+  for (const RecordView& n : recs) {
     if (n.kind == OCT_NODE_INVALID) {
       EXPECT_EQ(n.key, 0u);
-      EXPECT_EQ(n.prim_list, -1);
+      EXPECT_EQ(n.leaf, -1);
     } else {
       ++used;
     }
@@ -101,17 +137,19 @@ void expect_walk_matches(const Scene& s, const CanonicalOctree& t, const PackedL
 }
 
 void expect_stats(const CanonicalOctree& t, const PackedLayout& p) {
-  EXPECT_EQ(p.leaf_rows, std::max<std::uint32_t>(1u, t.max_leaf_prims));
-  EXPECT_EQ(p.leaf_count, t.leaves);
-  EXPECT_EQ(p.leaf_prims.size(), static_cast<std::size_t>(p.leaf_rows) * p.leaf_count);
-  EXPECT_EQ(p.stats.nodes, p.nodes.size());
+  EXPECT_EQ(p.matrix_params.rows, std::max<std::uint32_t>(1u, t.max_leaf_prims));
+  EXPECT_EQ(p.matrix_params.columns, t.leaves);
+  EXPECT_EQ(p.leaf_matrix.size(),
+            static_cast<std::size_t>(p.matrix_params.rows) * p.matrix_params.columns);
+  const std::size_t nodes = records(p).size();
+  EXPECT_EQ(p.stats.nodes, nodes);
   EXPECT_EQ(p.stats.used_nodes, t.nodes.size());
   EXPECT_EQ(p.stats.leaves, t.leaves);
   EXPECT_EQ(p.stats.empty_leaves, t.empty_leaves);
   EXPECT_EQ(p.stats.internal, t.internal);
   EXPECT_EQ(p.stats.leaf_refs, t.leaf_prims.size());
-  EXPECT_EQ(p.stats.matrix_entries, p.leaf_prims.size());
-  EXPECT_EQ(p.stats.bytes, p.nodes.size() * 32 + p.leaf_prims.size() * 4);
+  EXPECT_EQ(p.stats.matrix_entries, p.leaf_matrix.size());
+  EXPECT_EQ(p.stats.bytes, nodes * 32 + p.leaf_matrix.size() * 4);
   EXPECT_EQ(p.stats.depth, t.depth);
   EXPECT_EQ(p.max_depth, t.depth);
   EXPECT_EQ(p.root_box.x, t.centre.x);
@@ -119,38 +157,39 @@ void expect_stats(const CanonicalOctree& t, const PackedLayout& p) {
 }
 
 void expect_linear_shape(const CanonicalOctree& t, const PackedLayout& p) {
-  ASSERT_EQ(p.nodes.size(), linear_node_count(t.depth));
+  ASSERT_EQ(p.linear_nodes.size(), linear_node_count(t.depth));
+  EXPECT_EQ(p.linear_params.node_count, p.linear_nodes.size());
   // Level L of a full tree occupies indices (8^L - 1)/7 .. (8^(L+1) - 1)/7 - 1, and leaves get
   // their columns in array order (thesis Figure 12).
   std::int32_t last_column = -1;
-  for (std::size_t i = 0; i < p.nodes.size(); ++i) {
-    const OctNode& n = p.nodes[i];
+  for (std::size_t i = 0; i < p.linear_nodes.size(); ++i) {
+    const OctLinearNode& n = p.linear_nodes[i];
     if (n.kind == OCT_NODE_INVALID) continue;
     EXPECT_GE(i, linear_node_count(n.level - 1));
     EXPECT_LT(i, linear_node_count(n.level));
     if (n.kind == OCT_NODE_LEAF) {
-      EXPECT_EQ(n.prim_list, last_column + 1);
-      last_column = n.prim_list;
+      EXPECT_EQ(n.leaf, last_column + 1);
+      last_column = n.leaf;
     }
   }
 }
 
 void expect_hash_shape(const PackedLayout& p, std::uint32_t bucket) {
-  EXPECT_EQ(p.hash_bucket, bucket);
-  ASSERT_GE(p.hash_slots, 2u);
-  for (std::uint32_t d = 2; d * d <= p.hash_slots; ++d)
-    ASSERT_NE(p.hash_slots % d, 0u) << "m not prime";
-  ASSERT_EQ(p.nodes.size(), static_cast<std::size_t>(p.hash_slots) * bucket);
-  for (std::uint32_t s = 0; s < p.hash_slots; ++s) {
+  const std::uint32_t slots = p.hash_params.slots;
+  EXPECT_EQ(p.hash_params.bucket, bucket);
+  ASSERT_GE(slots, 2u);
+  for (std::uint32_t d = 2; d * d <= slots; ++d) ASSERT_NE(slots % d, 0u) << "m not prime";
+  ASSERT_EQ(p.hash_nodes.size(), static_cast<std::size_t>(slots) * bucket);
+  for (std::uint32_t s = 0; s < slots; ++s) {
     bool free_seen = false;
     for (std::uint32_t j = 0; j < bucket; ++j) {
-      const OctNode& n = p.nodes[static_cast<std::size_t>(s) * bucket + j];
+      const OctHashNode& n = p.hash_nodes[static_cast<std::size_t>(s) * bucket + j];
       if (n.kind == OCT_NODE_INVALID) {
         free_seen = true;
         continue;
       }
       EXPECT_FALSE(free_seen) << "slot " << s << ": an entry after a free one is unreachable";
-      EXPECT_EQ(n.key % p.hash_slots, s);
+      EXPECT_EQ(n.key % slots, s);
     }
   }
 }
@@ -287,7 +326,7 @@ TEST(Layouts, SmallBucketsGrowTheTable) {
   const CanonicalOctree t = build_octree(s, OctreeParams{6, 2});
   check_all_layouts(s, t, 1);
   const PackedLayout p = pack_layout(t, Layout::Hash, LayoutLimits{2ull << 30, 1});
-  EXPECT_GE(p.hash_slots, t.nodes.size());
+  EXPECT_GE(p.hash_params.slots, t.nodes.size());
   check_all_layouts(s, t, 2);
   check_all_layouts(s, t, 16);
 }
@@ -296,10 +335,10 @@ TEST(Layouts, SingleNodeTrees) {
   const CanonicalOctree empty = build_octree(Scene{}, OctreeParams{});
   check_all_layouts(Scene{}, empty);
   const PackedLayout lin = pack_layout(empty, Layout::Linear, LayoutLimits{});
-  ASSERT_EQ(lin.nodes.size(), 1u);
-  EXPECT_EQ(lin.nodes[0].kind, OCT_NODE_EMPTY_LEAF);
-  EXPECT_EQ(lin.leaf_count, 0u);
-  EXPECT_EQ(lin.leaf_rows, 1u);
+  ASSERT_EQ(lin.linear_nodes.size(), 1u);
+  EXPECT_EQ(lin.linear_nodes[0].kind, OCT_NODE_EMPTY_LEAF);
+  EXPECT_EQ(lin.matrix_params.columns, 0u);
+  EXPECT_EQ(lin.matrix_params.rows, 1u);
 
   const Scene s = make_soup(5, 2);
   const CanonicalOctree leaf = build_octree(s, OctreeParams{6, 8});
@@ -312,8 +351,9 @@ TEST(Layouts, ExhaustiveHasNoNodes) {
   const CanonicalOctree t = build_octree(s, OctreeParams{5, 4});
   const PackedLayout p = pack_layout(t, Layout::Exhaustive, LayoutLimits{});
   EXPECT_EQ(p.layout, Layout::Exhaustive);
-  EXPECT_TRUE(p.nodes.empty());
-  EXPECT_TRUE(p.leaf_prims.empty());
+  EXPECT_TRUE(p.linear_nodes.empty());
+  EXPECT_TRUE(p.hash_nodes.empty());
+  EXPECT_TRUE(p.leaf_matrix.empty());
   EXPECT_EQ(p.stats.bytes, 0u);
   EXPECT_EQ(p.root_box.x, t.centre.x);
   EXPECT_EQ(p.root_box.y, t.centre.y);

@@ -112,8 +112,9 @@ void expect_bfs_matches_exhaustive(const Scene& s, const CanonicalOctree& t, std
   const HostKernelScene reference(s, flat);
   const std::vector<TestRay> rays = make_rays(s, t, n_rays, seed);
   std::vector<OctHitState> wants;
+  std::uint32_t traced = 0;
   for (const TestRay& r : rays)
-    wants.push_back(trace_closest(reference.kg(), v3(r.org), v3(r.dir), 0.0f, OCT_INFINITY));
+    wants.push_back(trace_closest(reference.kg(), v3(r.org), v3(r.dir), 0.0f, OCT_INFINITY, &traced));
   for (Layout layout : {Layout::Linear, Layout::Hash}) {
     SCOPED_TRACE(layout_name(layout));
     const PackedLayout p = pack_layout(t, layout, LayoutLimits{});
@@ -122,7 +123,7 @@ void expect_bfs_matches_exhaustive(const Scene& s, const CanonicalOctree& t, std
     for (std::size_t i = 0; i < rays.size(); ++i) {
       const TestRay& r = rays[i];
       const OctHitState& want = wants[i];
-      const OctHitState got = trace_closest(scene.kg(), v3(r.org), v3(r.dir), 0.0f, OCT_INFINITY);
+      const OctHitState got = trace_closest(scene.kg(), v3(r.org), v3(r.dir), 0.0f, OCT_INFINITY, &traced);
       hits += want.prim >= 0 ? 1 : 0;
       overflows += (got.flags & OCT_PIXEL_QUEUE_OVERFLOW) ? 1 : 0;
       if (got.prim != want.prim || got.t != want.t) {
@@ -133,6 +134,8 @@ void expect_bfs_matches_exhaustive(const Scene& s, const CanonicalOctree& t, std
     }
     EXPECT_EQ(mismatches, 0u);
     EXPECT_EQ(overflows, 0u);
+    EXPECT_EQ(traced, static_cast<std::uint32_t>(rays.size()) * (layout == Layout::Linear ? 2u : 3u))
+        << "trace_closest counts every ray it traces";
     EXPECT_GT(hits, rays.size() / 10)
         << "the rays hardly hit anything; the test would prove little";
   }

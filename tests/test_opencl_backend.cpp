@@ -53,25 +53,26 @@ PreparedScene tiny_scene(std::uint32_t layout, std::uint32_t features) {
   m.diffuse = f4(0.7f, 0.6f, 0.5f, 0);
   m.specular = f4(0.2f, 0.2f, 0.2f, 16.0f);
   s.materials = {m};
-  OctNode root{};
+  OctLinearNode root{};
   root.box = f4(1, 0, 0, 3);
   root.key = 1;
-  root.prim_list = 0;
+  root.leaf = 0;
   root.kind = OCT_NODE_LEAF;
   root.level = 0;
-  s.nodes = {root};
-  s.leaf_prims = {0, 1};  // 2 rows x 1 column
+  s.linear_nodes = {root};
+  s.hash_nodes = {OctHashNode{root.box, root.key, root.leaf, root.kind, root.level}};
+  s.leaf_matrix = {0, 1};  // 2 rows x 1 column
   OctSceneInfo& i = s.info;
   i.root_box = root.box;
   i.prim_count = 2;
   i.vertex_count = 3;
   i.sphere_count = 1;
   i.material_count = 1;
-  i.node_count = 1;
-  i.hash_slots = 1;
-  i.hash_bucket = 1;
-  i.leaf_count = 1;
-  i.leaf_rows = 2;
+  i.linear.node_count = 1;
+  i.hash.slots = 1;
+  i.hash.bucket = 1;
+  i.leaf_matrix.columns = 1;
+  i.leaf_matrix.rows = 2;
   i.layout = layout;
   i.traversal = OCT_TRAVERSAL_BFS;
   i.features = features;
@@ -123,12 +124,13 @@ TEST(OpenclSource, EmbeddedTextIsTheFlattenedTree) {
   EXPECT_EQ(runtime.hash.rfind("fnv1a64:", 0), 0u);
   // Every shared header is inlined, no #include "..." is left, and compat comes first.
   EXPECT_EQ(embedded.text.find("#include \""), std::string::npos);
-  for (const char* h : {"core/kernel/types.h", "core/kernel/traverse_bfs.h", "core/kernel/entry.h",
-                        "core/kernel/probe.h", "backends/opencl/kernel/globals.h"}) {
+  for (const char* h : {"core/kernel/base/shared_types.h", "core/kernel/octree/traverse_bfs.h",
+                        "core/kernel/entry/entry.h", "core/kernel/entry/probe.h",
+                        "backends/opencl/kernel/globals.h"}) {
     EXPECT_NE(embedded.text.find(std::string("#line 1 \"") + h + "\""), std::string::npos) << h;
   }
   EXPECT_LT(embedded.text.find("#pragma OPENCL FP_CONTRACT OFF"),
-            embedded.text.find("core/kernel/types.h"));
+            embedded.text.find("core/kernel/base/shared_types.h"));
 }
 
 TEST(OpenclSource, EnvironmentVariableSelectsRuntimeFlattening) {
@@ -436,7 +438,7 @@ TEST(OpenclUpload, RefusesBuffersOverTheAllocationLimit) {
   OCL_DEVICE_OR_SKIP();
   auto b = make_opencl_backend({});
   PreparedScene s = tiny_scene(OCT_LAYOUT_EXHAUSTIVE, kTinyFeatures);
-  s.nodes.resize(4);  // 128 bytes
+  s.linear_nodes.resize(4);  // 128 bytes
   ocl::set_max_alloc_override(64);
   try {
     b->upload(s);

@@ -24,7 +24,7 @@ TEST_P(ProbeStructLayout, MatchesHost) {
   ASSERT_GE(dev.size(), host.size());
   dev.resize(host.size());
   EXPECT_EQ(dev, host);
-  EXPECT_EQ(host[0], sizeof(OctNode)) << "OCT_PROBE_STRUCTS must start with OctNode";
+  EXPECT_EQ(host[0], sizeof(OctLinearNode)) << "OCT_PROBE_STRUCTS must start with OctLinearNode";
 }
 
 INSTANTIATE_TEST_SUITE_P(AllBackends, ProbeStructLayout, testing::Values("tbb", "opencl", "cuda"));

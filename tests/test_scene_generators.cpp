@@ -8,7 +8,7 @@
 
 #include <gtest/gtest.h>
 
-#include "kernel/features.h"
+#include "octrace/kernel_types.h"
 #include "octrace/error.h"
 #include "octrace/scenes.h"
 #include "test_support.h"

@@ -24,9 +24,7 @@
 #include "launch.h"
 #include "octrace/error.h"
 #include "octrace/kernel_types.h"
-// clang-format off
-#include "kernel/kernel_globals.h"
-// clang-format on
+#include "octrace/kernel_variants.h"
 
 #ifndef OCTRACE_CUDA_ARCHITECTURES_STRING
 #define OCTRACE_CUDA_ARCHITECTURES_STRING "unknown"
@@ -38,12 +36,7 @@ namespace {
 
 using cuda_detail::DeviceBuffer;
 using cuda_detail::KernelAttributes;
-using cuda_detail::KernelVariant;
-
-static_assert(sizeof(OctKernelGlobals) == cuda_detail::kKernelGlobalsBytes,
-              "OctKernelGlobals changed: update kKernelGlobalsBytes in backends/cuda/launch.h");
-static_assert(offsetof(OctKernelGlobals, info) == cuda_detail::kKernelGlobalsInfoOffset,
-              "OctKernelGlobals changed: update kKernelGlobalsInfoOffset in backends/cuda/launch.h");
+using cuda_detail::KernelVariantFns;
 
 constexpr unsigned kMaxThreadsPerBlock = 1024;  // every CUDA device since compute capability 2.0
 
@@ -94,7 +87,7 @@ int select_device(const std::string& spec, int count) {
 // for the embedded PTX) has no image, which is unusable rather than an error mid-render.
 void check_kernel_image(const cuda_detail::DeviceProps& p) {
   std::size_t n = 0;
-  const KernelVariant* v = cuda_detail::kernel_variants(&n);
+  const KernelVariantFns* v = cuda_detail::kernel_variant_fns(&n);
   KernelAttributes attrs;
   const int rc = n > 0 ? v[0].attributes(&attrs) : 0;
   if (rc != 0)
@@ -114,7 +107,7 @@ class CudaScene : public DeviceScene {
   DeviceBuffer pixels;  // render output, kept between frames of the same size or smaller
   DeviceBuffer rays, hits;
   OctKernelGlobals kg{};  // device pointers of the buffers above, and the info
-  const KernelVariant* kernel = nullptr;
+  const KernelVariantFns* kernel = nullptr;
   const void* owner = nullptr;
 };
 
@@ -157,16 +150,19 @@ class CudaBackend : public Backend {
   std::unique_ptr<DeviceScene> upload(const PreparedScene& scene) override {
     check_backend_supports(*this, scene.info);
     check_prepared_scene(scene, "cuda");
-    const KernelVariant* v = cuda_detail::choose_variant(scene.info.layout, scene.info.features);
-    if (v == nullptr)
-      throw Error(fmt::format("cuda: no kernel variant was compiled for layout {}", scene.info.layout));
-    check_block_fits(*v);
+    const std::size_t chosen = choose_kernel_variant(scene.info);
+    std::size_t n = 0;
+    const KernelVariantFns* fns = cuda_detail::kernel_variant_fns(&n);
+    if (chosen >= n)
+      throw Error(fmt::format("cuda: the variant table has {} entries, the variant list more", n));
+    const KernelVariantFns* v = &fns[chosen];
+    check_block_fits(*v, kernel_variants()[chosen].name);
     cuda_detail::set_device(device_);
 
     auto s = std::make_unique<CudaScene>();
     s->info = scene.info;
     s->kernel = v;
-    s->variant = v->name;
+    s->variant = kernel_variants()[chosen].name;
     s->owner = this;
 #define OCT_X_UPLOAD(type, name)                          \
   upload_vector(s->name, scene.name, #name);              \
@@ -201,11 +197,12 @@ class CudaBackend : public Backend {
     s.pixels.reserve(n_pixels * sizeof(OctPixel), "pixels");
     t.transfer_ms = ms_since(t_up);
 
-    cuda_detail::RenderArgs args{&kg, &f, s.pixels.get(), f.width, f.height, block_x_, block_y_};
-    const std::string what = fmt::format("render kernel (variant {}, {}x{} blocks)", s.kernel->name,
+    const std::string what = fmt::format("render kernel (variant {}, {}x{} blocks)", s.variant,
                                          block_x_, block_y_);
     timer_->start();
-    cuda_detail::check(s.kernel->render(args), what.c_str());
+    cuda_detail::check(s.kernel->render(kg, f, static_cast<OctPixel*>(s.pixels.get()),
+                                        cuda_detail::LaunchShape{block_x_, block_y_}),
+                       what.c_str());
     timer_->stop();
     t.kernel_ms = timer_->elapsed_ms(what.c_str());
 
@@ -232,11 +229,13 @@ class CudaBackend : public Backend {
     t.transfer_ms = ms_since(t_up);
 
     // One-dimensional blocks with as many threads as a render block.
-    cuda_detail::TraceArgs args{&s.kg, s.rays.get(), s.hits.get(), count, block_x_ * block_y_};
-    const std::string what = fmt::format("trace kernel (variant {}, {} threads per block)", s.kernel->name,
-                                         args.block);
+    const std::string what = fmt::format("trace kernel (variant {}, {} threads per block)", s.variant,
+                                         block_x_ * block_y_);
     timer_->start();
-    cuda_detail::check(s.kernel->trace(args), what.c_str());
+    cuda_detail::check(s.kernel->trace(s.kg, static_cast<const OctRay*>(s.rays.get()), count,
+                                       static_cast<OctHit*>(s.hits.get()),
+                                       cuda_detail::LaunchShape{block_x_, block_y_}),
+                       what.c_str());
     timer_->stop();
     t.kernel_ms = timer_->elapsed_ms(what.c_str());
 
@@ -269,7 +268,7 @@ class CudaBackend : public Backend {
 
   // The render kernel's register and local-memory use caps its block size below 1024 on some
   // devices; refuse such a block up front rather than fail the launch.
-  void check_block_fits(const KernelVariant& v) {
+  void check_block_fits(const KernelVariantFns& v, const char* name) {
     auto it = attributes_.find(&v);
     if (it == attributes_.end()) {
       cuda_detail::set_device(device_);
@@ -282,14 +281,14 @@ class CudaBackend : public Backend {
     if (threads > static_cast<unsigned>(cap))
       throw OptionError("--block", fmt::format("{}x{} = {} threads exceeds the {} threads per block the {} "
                                                "kernels allow on {}",
-                                               block_x_, block_y_, threads, cap, v.name, props_.name));
+                                               block_x_, block_y_, threads, cap, name, props_.name));
   }
 
   unsigned block_x_, block_y_;
   int device_ = 0;
   cuda_detail::DeviceProps props_;
   std::unique_ptr<cuda_detail::EventTimer> timer_;
-  std::map<const KernelVariant*, KernelAttributes> attributes_;
+  std::map<const KernelVariantFns*, KernelAttributes> attributes_;
 };
 
 }  // namespace

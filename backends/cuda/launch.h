@@ -1,34 +1,28 @@
-// The seam between the host backend and the nvcc-compiled entry files. The host's shared structs
-// use kernel_compat_host.h's float4 and the device's use CUDA's, and the two definitions cannot meet
-// in one translation unit, so this header uses neither: kernel arguments cross as bytes (the probe
-// test proves both compilers lay them out alike) and results come back as cudaError_t values in an
-// int, which cuda_api.h turns into exceptions.
+// The seam between the host backend (g++) and the nvcc-compiled entry files. Both sides name the
+// same shared structs, octrace::OctKernelGlobals and friends: the host defines them with
+// octrace::float4 (octrace/kernel_types.h), an entry file with CUDA's float4 (the kernel is included
+// inside namespace octrace there), and the two float4s have the same bytes, which the probe test
+// checks field by field on the device. So the launchers take the structs by reference, typed, and
+// pass them to the kernels by value; nothing crosses as void* or is copied by a magic size.
+// Results come back as cudaError_t values in an int, which cuda_api.h turns into exceptions.
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
 
+namespace octrace {
+struct OctKernelGlobals;
+struct OctFrame;
+struct OctPixel;
+struct OctRay;
+struct OctHit;
+}  // namespace octrace
+
 namespace octrace::cuda_detail {
 
-// sizeof(OctKernelGlobals): seven 8-byte buffer pointers padded to 64, then the 80-byte
-// OctSceneInfo. Both sides static_assert it, so a new buffer or info field cannot slip through.
-inline constexpr std::size_t kKernelGlobalsBytes = 144;
-inline constexpr std::size_t kKernelGlobalsInfoOffset = 64;
-
-struct RenderArgs {
-  const void* kg;     // an OctKernelGlobals of device pointers, kKernelGlobalsBytes
-  const void* frame;  // an OctFrame, passed by value to the kernel
-  void* pixels;       // device OctPixel[width * height]
-  std::uint32_t width, height;
-  std::uint32_t block_x, block_y;
-};
-
-struct TraceArgs {
-  const void* kg;
-  const void* rays;  // device OctRay[count]
-  void* hits;        // device OctHit[count]
-  std::uint32_t count;
-  std::uint32_t block;  // threads per block
+struct LaunchShape {
+  std::uint32_t block_x = 8, block_y = 8;  // threads per block: block_x x block_y (render),
+                                           // block_x * block_y (trace)
 };
 
 struct KernelAttributes {
@@ -38,25 +32,19 @@ struct KernelAttributes {
   int registers_render = 0;
 };
 
-// One compiled variant: a layout fixed at build time and either a fixed feature mask or the
-// generic run-time mask. Each function returns a cudaError_t; the launches return
-// cudaGetLastError() after the launch, without synchronising.
-struct KernelVariant {
-  const char* name;        // e.g. "linear_tri"
-  std::uint32_t layout;    // OCT_LAYOUT_*
-  std::uint32_t features;  // the fixed mask; OCT_FEATURE_ALL for the generic variant
-  bool generic;            // reads the scene's mask at run time; covers every scene
-  int (*render)(const RenderArgs& args);
-  int (*trace)(const TraceArgs& args);
+// One compiled variant, one per entry of octrace::kernel_variants() and in its order. Each
+// function returns a cudaError_t; the launches return cudaGetLastError() after the launch, without
+// synchronising. `pixels`, `rays` and `hits` are device pointers.
+struct KernelVariantFns {
+  int (*render)(const OctKernelGlobals& kg, const OctFrame& frame, OctPixel* pixels,
+                LaunchShape shape);
+  int (*trace)(const OctKernelGlobals& kg, const OctRay* rays, std::uint32_t count, OctHit* hits,
+               LaunchShape shape);
   int (*attributes)(KernelAttributes* out);
 };
 
-// Every compiled variant (generated from backends/cuda/CMakeLists.txt's lists).
-const KernelVariant* kernel_variants(std::size_t* count);
-
-// The variant for a layout: the compiled fixed mask with the fewest bits that covers `features`
-// (features & ~mask == 0), else the layout's generic variant; nullptr when the layout has none.
-const KernelVariant* choose_variant(std::uint32_t layout, std::uint32_t features);
+// The table, generated from the variant list (cuda_variants.cpp).
+const KernelVariantFns* kernel_variant_fns(std::size_t* count);
 
 // Runs kernel/probe.h's entry_probe in one thread into device memory `out` of `capacity` words;
 // returns cudaErrorInvalidValue when capacity is smaller than probe_word_count().

@@ -14,7 +14,7 @@ message(STATUS "OpenCL backend: ${OpenCL_LIBRARIES} (headers ${OpenCL_INCLUDE_DI
 # The program source is entry.cl with every #include inlined, embedded at build time; the step
 # reruns when the entry file, any shared kernel header or any file here changes.
 include(embed_kernel_source)
-file(GLOB OCTRACE_OPENCL_KERNEL_DEPS CONFIGURE_DEPENDS
+file(GLOB_RECURSE OCTRACE_OPENCL_KERNEL_DEPS CONFIGURE_DEPENDS
      ${PROJECT_SOURCE_DIR}/core/kernel/*.h
      ${CMAKE_CURRENT_SOURCE_DIR}/kernel/*)
 set(OCTRACE_OPENCL_GEN_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated)

@@ -8,6 +8,7 @@
 #include <tbb/version.h>
 
 #include "octrace/error.h"
+#include "octrace/kernel_variants.h"
 #include "tbb_entry.h"
 
 namespace octrace {
@@ -16,21 +17,16 @@ namespace {
 
 using tbb_kernel::Variant;
 
-// The smallest compiled variant whose fixed mask covers every feature the scene asks for.
-const Variant& pick_variant(std::uint32_t features) {
-  for (const Variant* v : {&tbb_kernel::variant_triangles(), &tbb_kernel::variant_spheres()})
-    if ((features & ~v->features) == 0) return *v;
-  return tbb_kernel::variant_generic();
-}
-
 class TbbScene : public DeviceScene {
  public:
-  explicit TbbScene(const PreparedScene& s) : data(s), kernel(&pick_variant(s.info.features)) {
+  explicit TbbScene(const PreparedScene& s) : data(s) {
+    const std::size_t chosen = choose_kernel_variant(s.info);
+    kernel = &tbb_kernel::variants()[chosen];
     info = s.info;
-    variant = kernel->name;
+    variant = kernel_variants()[chosen].name;
   }
   PreparedScene data;  // the resident copy: host memory is this backend's device memory
-  const Variant* kernel;
+  const Variant* kernel = nullptr;
   std::vector<OctLight> lights;
 
   OctKernelGlobals globals() const {
@@ -89,7 +85,8 @@ class TbbBackend : public Backend {
 
   std::vector<std::uint32_t> probe_struct_layout() override {
     std::vector<std::uint32_t> out(256, 0);
-    tbb_kernel::variant_generic().probe(out.data());
+    // Struct layout does not depend on the variant; any compiled one answers.
+    tbb_kernel::variants().front().probe(out.data());
     return out;
   }
 

@@ -1,11 +1,15 @@
 // The TBB entry file: compat + globals + the shared kernel, wrapped in tbb::parallel_for over image
-// tiles (8x8 by default, the thesis's Annex C block). Compiled once per feature variant with
-// OCT_TBB_VARIANT and, except for the generic copy, OCT_FEATURES_FIXED defined by CMake.
+// tiles (8x8 by default, the thesis's Annex C block). Compiled once per variant of
+// cmake/octrace_kernel_variants.cmake, with OCT_TBB_VARIANT, OCT_LAYOUT_FIXED, OCT_TRAVERSAL_FIXED
+// and (except for a generic mask) OCT_FEATURES_FIXED defined by CMake.
 #include "kernel/compat.h"
 #include "kernel/globals.h"
+
+namespace octrace {
 // clang-format off
 #include "kernel/kernel.h"
 // clang-format on
+}  // namespace octrace
 
 #include <tbb/blocked_range.h>
 #include <tbb/blocked_range2d.h>
@@ -16,27 +20,21 @@
 #ifndef OCT_TBB_VARIANT
 #error "OCT_TBB_VARIANT must name the variant"
 #endif
-#ifdef OCT_FEATURES_FIXED
-#define OCT_TBB_MASK (OCT_FEATURES_FIXED)
-#else
-#define OCT_TBB_MASK OCT_FEATURE_ALL
-#endif
 #define OCT_TBB_CAT2(a, b) a##b
 #define OCT_TBB_CAT(a, b) OCT_TBB_CAT2(a, b)
-#define OCT_TBB_STR2(a) #a
-#define OCT_TBB_STR(a) OCT_TBB_STR2(a)
 
 namespace octrace::tbb_kernel {
 namespace {
 
 void render(const OctKernelGlobals& kg, const OctFrame& frame, OctPixel* out, unsigned tile_w,
             unsigned tile_h) {
-  tbb::parallel_for(tbb::blocked_range2d<std::uint32_t>(0, frame.height, tile_h, 0, frame.width, tile_w),
-                    [&](const tbb::blocked_range2d<std::uint32_t>& r) {
-                      for (std::uint32_t y = r.rows().begin(); y != r.rows().end(); ++y)
-                        for (std::uint32_t x = r.cols().begin(); x != r.cols().end(); ++x)
-                          entry_render_pixel(&kg, frame, x, y, out);
-                    });
+  tbb::parallel_for(
+      tbb::blocked_range2d<std::uint32_t>(0, frame.height, tile_h, 0, frame.width, tile_w),
+      [&](const tbb::blocked_range2d<std::uint32_t>& r) {
+        for (std::uint32_t y = r.rows().begin(); y != r.rows().end(); ++y)
+          for (std::uint32_t x = r.cols().begin(); x != r.cols().end(); ++x)
+            entry_render_pixel(&kg, frame, x, y, out);
+      });
 }
 
 void trace(const OctKernelGlobals& kg, const OctRay* rays, std::uint32_t count, OctHit* out) {
@@ -52,7 +50,7 @@ void probe(std::uint32_t* out) { entry_probe(out); }
 }  // namespace
 
 const Variant& OCT_TBB_CAT(variant_, OCT_TBB_VARIANT)() {
-  static const Variant v{OCT_TBB_STR(OCT_TBB_VARIANT), OCT_TBB_MASK, render, trace, probe};
+  static const Variant v{render, trace, probe};
   return v;
 }
 

@@ -1,12 +1,8 @@
 // Camera rays on the host through the kernel's own camera code, so that checks against the
 // reference trace exactly the rays the kernel traced.
-#include "octrace/kernel_types.h"
+#include "octrace/host_kernel.h"
 #include "octrace/prepared_scene.h"
 #include "octrace/reference.h"
-// clang-format off
-#include "kernel/math.h"
-#include "kernel/camera.h"
-// clang-format on
 
 namespace octrace {
 

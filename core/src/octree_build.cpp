@@ -26,10 +26,8 @@
 #include "octrace/error.h"
 
 // The kernel's own Morton rule (and its depth limit), so that host and device keys cannot drift
-// apart. The layout header reads buffers through oct_fetch; plain loads, as on the TBB backend.
-#include "kernel/kernel_globals.h"
-#define oct_fetch(kg, buffer, index) ((kg)->buffer[(index)])
-#include "kernel/layout_hash.h"
+// apart.
+#include "octrace/host_kernel.h"
 
 namespace octrace {
 

@@ -38,8 +38,9 @@ PreparedScene prepare_scene(const Scene& scene, const PackedLayout& layout, std:
     p.materials.push_back(OctMaterial{f4(m.ambient), f4(m.diffuse, m.reflectivity),
                                       f4(m.specular, m.shininess),
                                       float4{m.transparency, m.ior, 0.0f, 0.0f}});
-  p.nodes = layout.nodes;
-  p.leaf_prims = layout.leaf_prims;
+#define OCT_X_COPY_LAYOUT_BUFFER(type, name) p.name = layout.name;
+  OCT_LAYOUT_BUFFERS(OCT_X_COPY_LAYOUT_BUFFER)
+#undef OCT_X_COPY_LAYOUT_BUFFER
 
   OctSceneInfo& info = p.info;
   info.root_box = layout.root_box;
@@ -47,23 +48,18 @@ PreparedScene prepare_scene(const Scene& scene, const PackedLayout& layout, std:
   info.vertex_count = static_cast<std::uint32_t>(scene.vertices.size());
   info.sphere_count = static_cast<std::uint32_t>(scene.spheres.size());
   info.material_count = static_cast<std::uint32_t>(scene.materials.size());
-  info.node_count = static_cast<std::uint32_t>(layout.nodes.size());
-  info.hash_slots = layout.hash_slots;
-  info.hash_bucket = layout.hash_bucket;
-  info.leaf_count = layout.leaf_count;
-  info.leaf_rows = layout.leaf_rows;
+  info.linear = layout.linear_params;
+  info.hash = layout.hash_params;
+  info.leaf_matrix = layout.matrix_params;
   info.layout = static_cast<std::uint32_t>(layout.layout);
   info.traversal = OCT_TRAVERSAL_BFS;
   info.features = features;
   info.max_depth = static_cast<std::uint32_t>(layout.max_depth);
   p.layout_stats = layout.stats;
 
-  never_empty(p.vertices);
-  never_empty(p.spheres);
-  never_empty(p.prims);
-  never_empty(p.materials);
-  never_empty(p.nodes);
-  never_empty(p.leaf_prims);
+#define OCT_X_NEVER_EMPTY(type, name) never_empty(p.name);
+  OCT_SCENE_BUFFERS(OCT_X_NEVER_EMPTY)
+#undef OCT_X_NEVER_EMPTY
   return p;
 }
 
@@ -85,12 +81,14 @@ void check_prepared_scene(const PreparedScene& scene, const std::string& backend
   within("vertices", i.vertex_count, scene.vertices.size());
   within("spheres", i.sphere_count, scene.spheres.size());
   within("materials", i.material_count, scene.materials.size());
-  within("nodes", i.node_count, scene.nodes.size());
-  within("leaf_prims", std::uint64_t{i.leaf_rows} * i.leaf_count, scene.leaf_prims.size());
+  within("linear_nodes", i.linear.node_count, scene.linear_nodes.size());
+  within("leaf_matrix", std::uint64_t{i.leaf_matrix.rows} * i.leaf_matrix.columns,
+         scene.leaf_matrix.size());
   if (i.layout == OCT_LAYOUT_HASH) {
-    if (i.hash_slots == 0 || i.hash_bucket == 0)
-      throw Error(fmt::format("{} upload: a hash layout needs hash_slots and hash_bucket above 0", backend));
-    within("nodes (hash slots x bucket)", std::uint64_t{i.hash_slots} * i.hash_bucket, scene.nodes.size());
+    if (i.hash.slots == 0 || i.hash.bucket == 0)
+      throw Error(fmt::format("{} upload: a hash layout needs slots and bucket above 0", backend));
+    within("hash_nodes (slots x bucket)", std::uint64_t{i.hash.slots} * i.hash.bucket,
+           scene.hash_nodes.size());
   }
 }
 

@@ -2,11 +2,7 @@
 
 #include <cstddef>
 
-#include "octrace/kernel_types.h"
-// clang-format off
-#include "kernel/kernel_globals.h"
-#include "kernel/probe.h"
-// clang-format on
+#include "octrace/host_kernel.h"
 
 namespace octrace {
 

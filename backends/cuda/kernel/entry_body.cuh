@@ -1,34 +1,35 @@
 /* The CUDA entry body, included once per kernel variant by the files CMake generates from
- * entry_variant.cu.in (each defines OCT_CUDA_VARIANT, OCT_LAYOUT_FIXED and, unless generic,
- * OCT_FEATURES_FIXED first). Thin on purpose (DESIGN.md section 3): compat + globals + the shared
- * kernel, then __global__ wrappers that compute a thread's pixel or ray and call the shared entry
- * bodies, and host launchers behind the byte-level seam of launch.h. One thread per pixel in
+ * entry_variant.cu.in (each defines OCT_CUDA_VARIANT, OCT_LAYOUT_FIXED, OCT_TRAVERSAL_FIXED and,
+ * unless generic, OCT_FEATURES_FIXED first). Thin on purpose (DESIGN.md section 3): compat +
+ * globals + the shared kernel (inside namespace octrace, as on the host, so the launchers of
+ * launch.h take the same typed structs), then __global__ wrappers that compute a thread's pixel or
+ * ray and call the shared entry bodies. One thread per pixel in
  * block_x x block_y blocks, 8x8 by default (thesis Annex C). */
 #ifndef OCT_CUDA_VARIANT
 #error "OCT_CUDA_VARIANT must name the variant (see backends/cuda/kernel/entry_variant.cu.in)"
 #endif
 
 #include "compat.h"
+
+namespace octrace {
 #include "globals.h"
 /* clang-format off */
 #include "kernel/kernel.h"
 /* clang-format on */
-
-#include <cstring>
+} /* namespace octrace */
 
 #include "../launch.h"
 
-static_assert(sizeof(OctKernelGlobals) == octrace::cuda_detail::kKernelGlobalsBytes,
-              "OctKernelGlobals changed: update kKernelGlobalsBytes in backends/cuda/launch.h");
-static_assert(offsetof(OctKernelGlobals, info) == octrace::cuda_detail::kKernelGlobalsInfoOffset,
-              "OctKernelGlobals changed: update kKernelGlobalsInfoOffset in backends/cuda/launch.h");
-
 #define OCT_CUDA_CAT2(a, b) a##b
 #define OCT_CUDA_CAT(a, b) OCT_CUDA_CAT2(a, b)
-#define OCT_CUDA_STR2(a) #a
-#define OCT_CUDA_STR(a) OCT_CUDA_STR2(a)
 
 namespace {
+
+using octrace::OctFrame;
+using octrace::OctHit;
+using octrace::OctKernelGlobals;
+using octrace::OctPixel;
+using octrace::OctRay;
 
 /* The globals struct arrives by value in the kernel's parameter space; __grid_constant__ lets the
  * shared code take its address without a per-thread copy. */
@@ -36,37 +37,34 @@ __global__ void oct_cuda_render(const __grid_constant__ OctKernelGlobals kg, con
                                 OctPixel *out) {
   const uint32_t x = blockIdx.x * blockDim.x + threadIdx.x;
   const uint32_t y = blockIdx.y * blockDim.y + threadIdx.y;
-  entry_render_pixel(&kg, frame, x, y, out);
+  octrace::entry_render_pixel(&kg, frame, x, y, out);
 }
 
 __global__ void oct_cuda_trace(const __grid_constant__ OctKernelGlobals kg, const OctRay *rays,
                                uint32_t count, OctHit *out) {
   const uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
-  if (i < count) entry_trace_ray(&kg, rays, i, out);
+  if (i < count) octrace::entry_trace_ray(&kg, rays, i, out);
 }
 
 } /* namespace */
 
 namespace octrace::cuda_detail {
 
-int OCT_CUDA_CAT(render_, OCT_CUDA_VARIANT)(const RenderArgs &a) {
-  OctKernelGlobals kg;
-  OctFrame frame;
-  std::memcpy(&kg, a.kg, sizeof kg);
-  std::memcpy(&frame, a.frame, sizeof frame);
-  const dim3 block(a.block_x, a.block_y);
-  const dim3 grid((a.width + a.block_x - 1u) / a.block_x, (a.height + a.block_y - 1u) / a.block_y);
-  oct_cuda_render<<<grid, block>>>(kg, frame, static_cast<OctPixel *>(a.pixels));
+int OCT_CUDA_CAT(render_, OCT_CUDA_VARIANT)(const OctKernelGlobals &kg, const OctFrame &frame,
+                                            OctPixel *pixels, LaunchShape shape) {
+  const dim3 block(shape.block_x, shape.block_y);
+  const dim3 grid((frame.width + shape.block_x - 1u) / shape.block_x,
+                  (frame.height + shape.block_y - 1u) / shape.block_y);
+  oct_cuda_render<<<grid, block>>>(kg, frame, pixels);
   return static_cast<int>(cudaGetLastError());
 }
 
-int OCT_CUDA_CAT(trace_, OCT_CUDA_VARIANT)(const TraceArgs &a) {
-  OctKernelGlobals kg;
-  std::memcpy(&kg, a.kg, sizeof kg);
-  const dim3 block(a.block);
-  const dim3 grid((a.count + a.block - 1u) / a.block);
-  oct_cuda_trace<<<grid, block>>>(kg, static_cast<const OctRay *>(a.rays), a.count,
-                                  static_cast<OctHit *>(a.hits));
+int OCT_CUDA_CAT(trace_, OCT_CUDA_VARIANT)(const OctKernelGlobals &kg, const OctRay *rays,
+                                           uint32_t count, OctHit *hits, LaunchShape shape) {
+  const uint32_t threads = shape.block_x * shape.block_y;
+  const dim3 block(threads);
+  const dim3 grid((count + threads - 1u) / threads);
+  oct_cuda_trace<<<grid, block>>>(kg, rays, count, hits);
   return static_cast<int>(cudaGetLastError());
 }
 

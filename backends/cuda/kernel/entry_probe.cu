@@ -3,10 +3,13 @@
  * shared structs with the host's. Layout and features do not change struct layout, so the probe is
  * compiled once, generic. */
 #include "compat.h"
+
+namespace octrace {
 #include "globals.h"
 /* clang-format off */
 #include "kernel/kernel.h"
 /* clang-format on */
+} /* namespace octrace */
 
 #include "../launch.h"
 
@@ -20,7 +23,7 @@ constexpr uint32_t kProbeWords =
 #undef OCT_CUDA_COUNT_FIELD
 
 __global__ void oct_cuda_probe(uint32_t *out) {
-  if (blockIdx.x == 0 && threadIdx.x == 0) entry_probe(out);
+  if (blockIdx.x == 0 && threadIdx.x == 0) octrace::entry_probe(out);
 }
 
 } /* namespace */

@@ -1,12 +1,16 @@
-// Host C++ view of the shared kernel language: kernel functions get internal linkage (each TBB
-// variant compiles them with different feature constants, so they must not merge), the qualifiers vanish, float4 is a 16-byte aligned
-// struct, and the scalar math maps to <cmath>. The host uses it to pack the shared structs, and the
-// TBB backend's kernel/compat.h is this file, because TBB runs the kernel as host C++.
+// Host C++ view of the shared kernel language, for code that compiles kernel functions: the TBB
+// backend (its kernel/compat.h is this file, because TBB runs the kernel as host C++) and
+// octrace/host_kernel.h. Kernel functions get internal linkage (each TBB variant compiles them
+// with different constants, so they must not merge), the qualifiers vanish, float4 is
+// octrace::float4 (the kernel is included inside namespace octrace), and the scalar math maps to
+// <cmath>. No public header includes this file.
 #pragma once
 
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+
+#include "octrace/float4.h"
 
 #define oct_device_inline static inline
 #define oct_global
@@ -14,10 +18,6 @@
 #define OCT_STATIC_ASSERT(cond, name) static_assert(cond, #name)
 #define OCT_INFINITY INFINITY
 #define oct_offsetof(T, f) offsetof(T, f)
-
-struct alignas(16) float4 {
-  float x, y, z, w;
-};
 
 inline float oct_sqrtf(float v) { return std::sqrt(v); }
 inline float oct_fabsf(float v) { return std::fabs(v); }

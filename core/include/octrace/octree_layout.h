@@ -1,12 +1,14 @@
 // Device layouts converted from the canonical octree: exhaustive (no structure), linear and hash
-// (thesis sections 3.3.2 and 3.3.3), each packed into the shared OctNode records plus the leaf
-// primitive matrix.
+// (thesis sections 3.3.2 and 3.3.3), each packed into its own records (core/kernel/octree/<layout>/
+// format.h) plus the thesis's leaf primitive matrix. One conversion per layout, each in its own file
+// under core/src/layouts/.
 #pragma once
 
 #include <cstdint>
 #include <string>
 #include <vector>
 
+#include "octrace/kernel_types.h"
 #include "octrace/octree.h"
 
 namespace octrace {
@@ -30,23 +32,27 @@ struct LayoutLimits {
 };
 
 struct LayoutStats {
-  std::uint64_t nodes = 0;         // records in the nodes buffer (including INVALID slots)
+  std::uint64_t nodes = 0;         // records in the layout's node buffer (including INVALID slots)
   std::uint64_t used_nodes = 0;    // records that hold a tree node
   std::uint64_t leaves = 0;
   std::uint64_t empty_leaves = 0;
   std::uint64_t internal = 0;
   std::uint64_t leaf_refs = 0;     // primitive references over all leaves
   std::uint64_t matrix_entries = 0;  // leaf_rows * leaf_count, padding included
-  std::uint64_t bytes = 0;         // nodes buffer plus leaf primitive matrix
+  std::uint64_t bytes = 0;         // node buffer plus leaf primitive matrix
   int depth = 0;
 };
 
+// The buffers of every layout (OCT_LAYOUT_BUFFERS: linear_nodes, hash_nodes, leaf_matrix) and
+// their parameters; a conversion fills only its own layout's, the rest stay empty.
 struct PackedLayout {
   Layout layout = Layout::Exhaustive;
-  std::vector<OctNode> nodes;
-  std::vector<std::int32_t> leaf_prims;  // leaf_rows x leaf_count, row-major, -1 padded
-  std::uint32_t leaf_rows = 0, leaf_count = 0;
-  std::uint32_t hash_slots = 0, hash_bucket = 0;
+#define OCT_X_LAYOUT_VECTOR(type, name) std::vector<type> name;
+  OCT_LAYOUT_BUFFERS(OCT_X_LAYOUT_VECTOR)
+#undef OCT_X_LAYOUT_VECTOR
+  OctLinearParams linear_params{};
+  OctHashParams hash_params{};
+  OctLeafMatrixParams matrix_params{};  // rows x columns of leaf_matrix, row-major, -1 padded
   float4 root_box{0, 0, 0, 0};
   int max_depth = 0;
   LayoutStats stats;

@@ -1,0 +1,66 @@
+# The one list of kernel variants compiled ahead of time (DESIGN.md section 6): every layout x
+# traversal x feature mask below. The TBB and CUDA backends compile one translation unit per entry
+# (backends/tbb/CMakeLists.txt, backends/cuda/CMakeLists.txt), and the host's chooser
+# (core/src/kernel_variants.cpp) reads the same entries from the generated
+# <build>/generated/octrace/kernel_variant_list.inc, so a backend and the chooser cannot disagree.
+# OpenCL compiles the scene's exact key at run time instead and uses none of these.
+#
+# A feature mask names the bits a variant may use; `generic` reads the scene's mask at run time and
+# covers every scene. The chooser takes, per layout and traversal, the covering mask with the
+# fewest bits, else the generic one.
+set(OCTRACE_VARIANT_LAYOUTS exhaustive linear hash)
+set(OCTRACE_VARIANT_TRAVERSALS bfs)
+set(OCTRACE_VARIANT_MASKS
+  "generic="
+  "tri=OCT_FEATURE_TRIANGLES|OCT_FEATURE_SPECULAR|OCT_FEATURE_SHADOWS"
+  "sph=OCT_FEATURE_SPHERES|OCT_FEATURE_SPECULAR|OCT_FEATURE_SHADOWS")
+
+# OCTRACE_KERNEL_VARIANTS: one "name@LAYOUT_ID@TRAVERSAL_ID@mask" entry per variant (mask empty
+# for generic), e.g. "linear_bfs_tri@OCT_LAYOUT_LINEAR@OCT_TRAVERSAL_BFS@OCT_FEATURE_TRIANGLES|...";
+# octrace_variant_parts() splits one.
+set(OCTRACE_KERNEL_VARIANTS "")
+set(_oct_variant_inc "")
+foreach(_layout IN LISTS OCTRACE_VARIANT_LAYOUTS)
+  string(TOUPPER "${_layout}" _layout_up)
+  foreach(_traversal IN LISTS OCTRACE_VARIANT_TRAVERSALS)
+    string(TOUPPER "${_traversal}" _traversal_up)
+    foreach(_entry IN LISTS OCTRACE_VARIANT_MASKS)
+      string(FIND "${_entry}" "=" _eq)
+      string(SUBSTRING "${_entry}" 0 ${_eq} _mask_name)
+      math(EXPR _mask_at "${_eq} + 1")
+      string(SUBSTRING "${_entry}" ${_mask_at} -1 _mask)
+      set(_name "${_layout}_${_traversal}_${_mask_name}")
+      list(APPEND OCTRACE_KERNEL_VARIANTS
+           "${_name}@OCT_LAYOUT_${_layout_up}@OCT_TRAVERSAL_${_traversal_up}@${_mask}")
+      if(_mask STREQUAL "")
+        string(APPEND _oct_variant_inc
+               "OCT_KERNEL_VARIANT(${_name}, OCT_LAYOUT_${_layout_up}, OCT_TRAVERSAL_${_traversal_up}, OCT_FEATURE_ALL, 1)\n")
+      else()
+        string(APPEND _oct_variant_inc
+               "OCT_KERNEL_VARIANT(${_name}, OCT_LAYOUT_${_layout_up}, OCT_TRAVERSAL_${_traversal_up}, (${_mask}), 0)\n")
+      endif()
+    endforeach()
+  endforeach()
+endforeach()
+
+set(OCTRACE_GENERATED_INCLUDE_DIR ${PROJECT_BINARY_DIR}/generated)
+file(CONFIGURE OUTPUT ${OCTRACE_GENERATED_INCLUDE_DIR}/octrace/kernel_variant_list.inc
+     CONTENT "/* Generated from cmake/octrace_kernel_variants.cmake; do not edit.\n * OCT_KERNEL_VARIANT(name, layout, traversal, feature mask, generic) */\n${_oct_variant_inc}"
+     @ONLY)
+
+# octrace_variant_parts(<entry> <name var> <layout var> <traversal var> <mask var>)
+function(octrace_variant_parts entry name_var layout_var traversal_var mask_var)
+  string(REPLACE "@" ";" _parts "${entry}")
+  list(GET _parts 0 _n)
+  list(GET _parts 1 _l)
+  list(GET _parts 2 _t)
+  list(LENGTH _parts _len)
+  set(_m "")
+  if(_len GREATER 3)
+    list(GET _parts 3 _m)
+  endif()
+  set(${name_var} "${_n}" PARENT_SCOPE)
+  set(${layout_var} "${_l}" PARENT_SCOPE)
+  set(${traversal_var} "${_t}" PARENT_SCOPE)
+  set(${mask_var} "${_m}" PARENT_SCOPE)
+endfunction()

@@ -1,0 +1,28 @@
+/* The one list of device buffers: X(type, name). It drives the kernel globals struct, host
+ * uploads, CUDA parameters and OpenCL kernel arguments. Geometry first, then each layout's own
+ * buffers (listed in its format.h), then the per-frame lights. A buffer that the scene's layout
+ * does not use is bound with one zeroed element. */
+#ifndef OCT_KERNEL_BASE_BUFFER_LIST_H
+#define OCT_KERNEL_BASE_BUFFER_LIST_H
+
+#include "kernel/base/shared_types.h"
+
+#define OCT_GEOMETRY_BUFFERS(X) \
+  X(float4, vertices)           \
+  X(float4, spheres)            \
+  X(OctPrim, prims)             \
+  X(OctMaterial, materials)
+
+/* Every layout's buffers. A new layout appends its OCT_<NAME>_BUFFERS here. */
+#define OCT_LAYOUT_BUFFERS(X) \
+  OCT_LINEAR_BUFFERS(X)       \
+  OCT_HASH_BUFFERS(X)         \
+  OCT_LEAF_MATRIX_BUFFERS(X)
+
+#define OCT_SCENE_BUFFERS(X) OCT_GEOMETRY_BUFFERS(X) OCT_LAYOUT_BUFFERS(X)
+
+#define OCT_FRAME_BUFFERS(X) X(OctLight, lights)
+
+#define OCT_ALL_BUFFERS(X) OCT_SCENE_BUFFERS(X) OCT_FRAME_BUFFERS(X)
+
+#endif

@@ -1,0 +1,147 @@
+/* Shared structs: the bytes that cross between host and device, apart from each layout's own
+ * records (octree/<layout>/format.h).
+ *
+ * Rules (DESIGN.md section 3): only uint32_t, int32_t, float and 16-byte aligned float4 fields;
+ * no float3, bool, size_t or pointers; links are indices. Every struct has a byte-accounting
+ * comment and a static size assert, and tests/test_probe_struct_layout.cpp compares these sizes
+ * and offsets with what each backend's compiler reports (entry/probe.h). */
+#ifndef OCT_KERNEL_BASE_SHARED_TYPES_H
+#define OCT_KERNEL_BASE_SHARED_TYPES_H
+
+#include "kernel/base/ids.h"
+#include "kernel/octree/hash/format.h"
+#include "kernel/octree/leaf_matrix/format.h"
+#include "kernel/octree/linear/format.h"
+
+/* Primitive kinds, stored in the top four bits of OctPrim.meta. */
+#define OCT_PRIM_TRIANGLE 0u
+#define OCT_PRIM_SPHERE 1u
+#define OCT_PRIM_KIND_SHIFT 28
+#define OCT_PRIM_MATERIAL_MASK 0x0fffffffu
+
+/* Pixel flags. */
+#define OCT_PIXEL_QUEUE_OVERFLOW 1u
+
+/* One primitive. A triangle names three vertices; a sphere names its entry in the spheres buffer
+ * in v0 and stores -1 in v1 and v2.
+ *   bytes 0..11 v0, v1, v2  vertex indices (triangle) or sphere index (sphere)
+ *   bytes 12..15 meta       bits 0..27 material index, bits 28..31 OCT_PRIM_* kind
+ * 16 bytes. */
+typedef struct OctPrim {
+  int32_t v0;
+  int32_t v1;
+  int32_t v2;
+  uint32_t meta;
+} OctPrim;
+OCT_STATIC_ASSERT(sizeof(OctPrim) == 16, oct_prim_size);
+
+/* Phong material plus the Whitted terms the effects issue uses.
+ *   bytes  0..15 ambient   rgb, w unused
+ *   bytes 16..31 diffuse   rgb, w = reflectivity
+ *   bytes 32..47 specular  rgb, w = shininess exponent
+ *   bytes 48..63 transmit  x = transparency, y = index of refraction, z, w unused
+ * 64 bytes. */
+typedef struct OctMaterial {
+  float4 ambient;
+  float4 diffuse;
+  float4 specular;
+  float4 transmit;
+} OctMaterial;
+OCT_STATIC_ASSERT(sizeof(OctMaterial) == 64, oct_material_size);
+
+/* Point light. bytes 0..15 position xyz (w unused); 16..31 colour rgb (w unused). 32 bytes. */
+typedef struct OctLight {
+  float4 position;
+  float4 color;
+} OctLight;
+OCT_STATIC_ASSERT(sizeof(OctLight) == 32, oct_light_size);
+
+/* Everything about the resident scene that is not a buffer; uploaded once with it. Each layout
+ * keeps its own parameters in its own 16-byte block, so a new layout adds a block and leaves the
+ * others alone.
+ *   bytes  0..15 root_box   centre xyz and half-size of the root cube
+ *   bytes 16..31 prim_count, vertex_count, sphere_count, material_count
+ *   bytes 32..47 layout, traversal, features (OCT_LAYOUT_*, OCT_TRAVERSAL_*, OCT_FEATURE_* bits),
+ *                max_depth
+ *   bytes 48..63 linear      OctLinearParams (octree/linear/format.h)
+ *   bytes 64..79 hash        OctHashParams (octree/hash/format.h)
+ *   bytes 80..95 leaf_matrix OctLeafMatrixParams (octree/leaf_matrix/format.h)
+ * 96 bytes. */
+typedef struct OctSceneInfo {
+  float4 root_box;
+  uint32_t prim_count;
+  uint32_t vertex_count;
+  uint32_t sphere_count;
+  uint32_t material_count;
+  uint32_t layout;
+  uint32_t traversal;
+  uint32_t features;
+  uint32_t max_depth;
+  OctLinearParams linear;
+  OctHashParams hash;
+  OctLeafMatrixParams leaf_matrix;
+} OctSceneInfo;
+OCT_STATIC_ASSERT(sizeof(OctSceneInfo) == 96, oct_scene_info_size);
+
+/* Per-frame parameters: the camera basis (computed once on the host by the documented
+ * convention, docs/camera.md) and the light count. Only this struct and the lights cross per frame.
+ *   bytes  0..15 eye        xyz, w unused
+ *   bytes 16..31 forward    unit, w unused
+ *   bytes 32..47 right      unit, w unused
+ *   bytes 48..63 up         true up, unit, w unused
+ *   bytes 64..79 background rgb, w unused
+ *   bytes 80..95 scale_x = tan(fov/2)*W/H, scale_y = tan(fov/2), width, height
+ *   bytes 96..111 light_count, pad0, pad1, pad2
+ * 112 bytes. */
+typedef struct OctFrame {
+  float4 eye;
+  float4 forward;
+  float4 right;
+  float4 up;
+  float4 background;
+  float scale_x;
+  float scale_y;
+  uint32_t width;
+  uint32_t height;
+  uint32_t light_count;
+  uint32_t pad0;
+  uint32_t pad1;
+  uint32_t pad2;
+} OctFrame;
+OCT_STATIC_ASSERT(sizeof(OctFrame) == 112, oct_frame_size);
+
+/* A ray of `octrace trace`: bytes 0..15 origin xyz and tmin (w); 16..31 direction xyz and tmax
+ * (w). The direction need not be unit; t is measured in units of it. 32 bytes. */
+typedef struct OctRay {
+  float4 org_tmin;
+  float4 dir_tmax;
+} OctRay;
+OCT_STATIC_ASSERT(sizeof(OctRay) == 32, oct_ray_size);
+
+/* Closest hit of one ray: prim (-1 for a miss), t, and the nodes the traversal visited, plus
+ * flags (OCT_PIXEL_*). 16 bytes. */
+typedef struct OctHit {
+  int32_t prim;
+  float t;
+  uint32_t nodes_visited;
+  uint32_t flags;
+} OctHit;
+OCT_STATIC_ASSERT(sizeof(OctHit) == 16, oct_hit_size);
+
+/* One rendered pixel.
+ *   bytes  0..15 color  linear rgb, w = 1
+ *   bytes 16..31 hit    closest primary hit (OctHit)
+ *   bytes 32..47 rays   primary, shadow, reflection, refraction rays traced for this pixel,
+ *                       counted by the trace calls themselves (integrator/trace.h)
+ * 48 bytes. Per-pixel counters avoid atomics and are summed on the host. */
+typedef struct OctPixel {
+  float4 color;
+  OctHit hit;
+  uint32_t rays_primary;
+  uint32_t rays_shadow;
+  uint32_t rays_reflection;
+  uint32_t rays_refraction;
+} OctPixel;
+OCT_STATIC_ASSERT(sizeof(OctPixel) == 48, oct_pixel_size);
+
+#endif

@@ -1,0 +1,58 @@
+/* Entry bodies shared by every backend: each backend's entry file wraps these in a __kernel, a
+ * __global__ or a tbb::parallel_for over tiles, and does nothing else. */
+#ifndef OCT_KERNEL_ENTRY_ENTRY_H
+#define OCT_KERNEL_ENTRY_ENTRY_H
+
+#include "kernel/base/kernel_globals.h"
+#include "kernel/base/vec3.h"
+#include "kernel/camera/camera.h"
+#include "kernel/integrator/shade.h"
+#include "kernel/integrator/trace.h"
+
+/* One pixel of a frame: primary ray, closest hit, Phong shading. */
+oct_device_inline void entry_render_pixel(oct_private const OctKernelGlobals *kg, OctFrame frame,
+                                          uint32_t x, uint32_t y, oct_global OctPixel *out) {
+  if (x >= frame.width || y >= frame.height) return;
+  OctVec3 org = vec3_from_float4(frame.eye);
+  OctVec3 dir = camera_ray_dir(frame, x, y);
+  OctPixel px;
+  px.rays_primary = 0u;
+  px.rays_shadow = 0u;
+  px.rays_reflection = 0u;
+  px.rays_refraction = 0u;
+  OctHitState hit = trace_closest(kg, org, dir, 0.0f, OCT_INFINITY, &px.rays_primary);
+  OctVec3 color = vec3_from_float4(frame.background);
+  if (hit.prim >= 0) {
+    OctVec3 pos = vec3_add(org, vec3_scale(dir, hit.t));
+    color = shade_phong(kg, frame, hit.prim, pos, dir);
+  }
+  px.color.x = color.x;
+  px.color.y = color.y;
+  px.color.z = color.z;
+  px.color.w = 1.0f;
+  px.hit.prim = hit.prim;
+  px.hit.t = hit.prim >= 0 ? hit.t : OCT_INFINITY;
+  px.hit.nodes_visited = hit.nodes_visited;
+  px.hit.flags = hit.flags;
+  out[y * frame.width + x] = px;
+}
+
+/* One ray of a user-supplied set (octrace trace, conformance tests); i must be below the set's
+ * size, which the backend's wrapper checks. */
+oct_device_inline void entry_trace_ray(oct_private const OctKernelGlobals *kg,
+                                       oct_global const OctRay *rays, uint32_t i,
+                                       oct_global OctHit *out) {
+  OctRay r = rays[i];
+  uint32_t traced = 0u;
+  OctHitState hit = trace_closest(kg, vec3_make(r.org_tmin.x, r.org_tmin.y, r.org_tmin.z),
+                                  vec3_make(r.dir_tmax.x, r.dir_tmax.y, r.dir_tmax.z), r.org_tmin.w,
+                                  r.dir_tmax.w, &traced);
+  OctHit h;
+  h.prim = hit.prim;
+  h.t = hit.prim >= 0 ? hit.t : OCT_INFINITY;
+  h.nodes_visited = hit.nodes_visited;
+  h.flags = hit.flags;
+  out[i] = h;
+}
+
+#endif

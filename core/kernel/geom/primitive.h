@@ -1,0 +1,55 @@
+/* Fetching a primitive and testing it against the ray; the one place that knows how triangles and
+ * spheres are stored (thesis Annex B, with the fixed t > 0.001 replaced by the ray's own range). */
+#ifndef OCT_KERNEL_GEOM_PRIMITIVE_H
+#define OCT_KERNEL_GEOM_PRIMITIVE_H
+
+#include "kernel/base/kernel_globals.h"
+#include "kernel/base/variant.h"
+#include "kernel/base/vec3.h"
+#include "kernel/geom/hit.h"
+#include "kernel/geom/ray.h"
+#include "kernel/geom/sphere.h"
+#include "kernel/geom/triangle.h"
+
+oct_device_inline uint32_t prim_kind(OctPrim p) { return p.meta >> OCT_PRIM_KIND_SHIFT; }
+oct_device_inline uint32_t prim_material(OctPrim p) { return p.meta & OCT_PRIM_MATERIAL_MASK; }
+
+/* Distance to primitive `id` or a negative value for a miss. */
+oct_device_inline float prim_intersect(oct_private const OctKernelGlobals *kg,
+                                       oct_private const OctRayState *ray, int id) {
+  OctPrim p = oct_fetch(kg, prims, id);
+  if (prim_kind(p) == OCT_PRIM_SPHERE) {
+    if (!OCT_HAS_FEATURE(&kg->info, OCT_FEATURE_SPHERES)) return -1.0f;
+    return sphere_intersect(ray, oct_fetch(kg, spheres, p.v0));
+  }
+  if (!OCT_HAS_FEATURE(&kg->info, OCT_FEATURE_TRIANGLES)) return -1.0f;
+  return triangle_intersect(ray, vec3_from_float4(oct_fetch(kg, vertices, p.v0)),
+                            vec3_from_float4(oct_fetch(kg, vertices, p.v1)),
+                            vec3_from_float4(oct_fetch(kg, vertices, p.v2)));
+}
+
+oct_device_inline void prim_test(oct_private const OctKernelGlobals *kg,
+                                 oct_private const OctRayState *ray, int id,
+                                 oct_private OctHitState *hit) {
+  float t = prim_intersect(kg, ray, id);
+  if (t >= 0.0f) hit_offer(hit, id, t);
+}
+
+/* Geometric normal at a hit, facing against the ray. */
+oct_device_inline OctVec3 prim_normal(oct_private const OctKernelGlobals *kg, int id, OctVec3 pos,
+                                      OctVec3 dir) {
+  OctPrim p = oct_fetch(kg, prims, id);
+  OctVec3 n;
+  if (prim_kind(p) == OCT_PRIM_SPHERE) {
+    n = vec3_sub(pos, vec3_from_float4(oct_fetch(kg, spheres, p.v0)));
+  } else {
+    OctVec3 a = vec3_from_float4(oct_fetch(kg, vertices, p.v0));
+    OctVec3 b = vec3_from_float4(oct_fetch(kg, vertices, p.v1));
+    OctVec3 c = vec3_from_float4(oct_fetch(kg, vertices, p.v2));
+    n = vec3_cross(vec3_sub(b, a), vec3_sub(c, a));
+  }
+  n = vec3_normalize(n);
+  return vec3_dot(n, dir) > 0.0f ? vec3_scale(n, -1.0f) : n;
+}
+
+#endif

@@ -1,0 +1,38 @@
+/* Watertight ray-triangle test (Woop, Benthin, Wald, JCGT 2(1), 2013). Edge functions depend only
+ * on the edge's two vertices after the per-ray shear, and are computed as differences of products
+ * (Kahan), so neighbouring triangles agree on the sign along a shared edge whether or not the
+ * compiler fuses multiply-adds: no cracks and no leaks between them.
+ *
+ * Returns the distance t in (tmin, tmax) or a negative value for a miss. Degenerate (zero-area)
+ * triangles have det == 0 and are never hit. */
+#ifndef OCT_KERNEL_GEOM_TRIANGLE_H
+#define OCT_KERNEL_GEOM_TRIANGLE_H
+
+#include "kernel/base/vec3.h"
+#include "kernel/geom/ray.h"
+
+oct_device_inline float triangle_intersect(oct_private const OctRayState *ray, OctVec3 p0,
+                                           OctVec3 p1, OctVec3 p2) {
+  OctVec3 a = vec3_sub(p0, ray->org);
+  OctVec3 b = vec3_sub(p1, ray->org);
+  OctVec3 c = vec3_sub(p2, ray->org);
+  float az = vec3_get(a, ray->kz), bz = vec3_get(b, ray->kz), cz = vec3_get(c, ray->kz);
+  float ax = vec3_get(a, ray->kx) - ray->sx * az;
+  float ay = vec3_get(a, ray->ky) - ray->sy * az;
+  float bx = vec3_get(b, ray->kx) - ray->sx * bz;
+  float by = vec3_get(b, ray->ky) - ray->sy * bz;
+  float cx = vec3_get(c, ray->kx) - ray->sx * cz;
+  float cy = vec3_get(c, ray->ky) - ray->sy * cz;
+  float u = oct_difference_of_products(cx, by, cy, bx);
+  float v = oct_difference_of_products(ax, cy, ay, cx);
+  float w = oct_difference_of_products(bx, ay, by, ax);
+  if ((u < 0.0f || v < 0.0f || w < 0.0f) && (u > 0.0f || v > 0.0f || w > 0.0f)) return -1.0f;
+  float det = u + v + w;
+  if (det == 0.0f) return -1.0f;
+  float t_scaled = u * (ray->sz * az) + v * (ray->sz * bz) + w * (ray->sz * cz);
+  float t = t_scaled / det;
+  if (!(t > ray->tmin && t < ray->tmax)) return -1.0f;
+  return t;
+}
+
+#endif

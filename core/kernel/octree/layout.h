@@ -1,0 +1,53 @@
+/* The layout interface every traversal is written against, and the one place that asks which
+ * layout the scene uses (OCT_LAYOUT_IS, a compile-time constant in a variant with a fixed layout):
+ *   layout_is_flat   the exhaustive layout: no tree, every primitive is tested
+ *   layout_root      the root node
+ *   layout_child     the child of a node in an octant (bit 0 x, bit 1 y, bit 2 z: set means the
+ *                    upper half)
+ *   layout_node      a node again from the handle a queue or stack kept
+ *   layout_leaf_prim the i-th primitive of a leaf's list, -1 past its end
+ * The node's box travels in OctNodeRef.box. A new layout adds one arm to each function. */
+#ifndef OCT_KERNEL_OCTREE_LAYOUT_H
+#define OCT_KERNEL_OCTREE_LAYOUT_H
+
+#include "kernel/base/kernel_globals.h"
+#include "kernel/base/variant.h"
+#include "kernel/octree/hash/access.h"
+#include "kernel/octree/linear/access.h"
+#include "kernel/octree/node_ref.h"
+
+oct_device_inline int layout_is_flat(oct_private const OctKernelGlobals *kg) {
+  return OCT_LAYOUT_IS(kg, OCT_LAYOUT_EXHAUSTIVE);
+}
+
+/* 1 and the root in *out, or 0 when the layout holds no node. */
+oct_device_inline int layout_root(oct_private const OctKernelGlobals *kg,
+                                  oct_private OctNodeRef *out) {
+  if (OCT_LAYOUT_IS(kg, OCT_LAYOUT_HASH)) return hash_root(kg, out);
+  return linear_root(kg, out);
+}
+
+/* 1 and the child in *out, or 0 when the layout has no node there. */
+oct_device_inline int layout_child(oct_private const OctKernelGlobals *kg,
+                                   oct_private const OctNodeRef *node, uint32_t octant,
+                                   oct_private OctNodeRef *out) {
+  if (OCT_LAYOUT_IS(kg, OCT_LAYOUT_HASH)) return hash_child(kg, node, octant, out);
+  return linear_child(kg, node, octant, out);
+}
+
+oct_device_inline void layout_node(oct_private const OctKernelGlobals *kg, int handle,
+                                   oct_private OctNodeRef *out) {
+  if (OCT_LAYOUT_IS(kg, OCT_LAYOUT_HASH)) {
+    hash_node(kg, handle, out);
+  } else {
+    linear_node(kg, handle, out);
+  }
+}
+
+oct_device_inline int layout_leaf_prim(oct_private const OctKernelGlobals *kg,
+                                       oct_private const OctNodeRef *leaf, uint32_t i) {
+  if (OCT_LAYOUT_IS(kg, OCT_LAYOUT_HASH)) return hash_leaf_prim(kg, leaf, i);
+  return linear_leaf_prim(kg, leaf, i);
+}
+
+#endif

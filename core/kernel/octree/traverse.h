@@ -1,0 +1,26 @@
+/* The one place that picks the traversal (OCT_TRAVERSAL_IS, a compile-time constant in a variant
+ * with a fixed traversal). The exhaustive layout has no tree, so it has one way to be traced. */
+#ifndef OCT_KERNEL_OCTREE_TRAVERSE_H
+#define OCT_KERNEL_OCTREE_TRAVERSE_H
+
+#include "kernel/base/kernel_globals.h"
+#include "kernel/base/variant.h"
+#include "kernel/geom/hit.h"
+#include "kernel/geom/ray.h"
+#include "kernel/octree/layout.h"
+#include "kernel/octree/traverse_bfs.h"
+#include "kernel/octree/traverse_exhaustive.h"
+
+oct_device_inline void traverse_closest(oct_private const OctKernelGlobals *kg,
+                                        oct_private const OctRayState *ray,
+                                        oct_private OctHitState *hit) {
+  if (layout_is_flat(kg)) {
+    traverse_exhaustive(kg, ray, hit);
+  } else {
+    /* OCT_TRAVERSAL_BFS is the only tree traversal so far; the next one adds an
+     * OCT_TRAVERSAL_IS arm here. */
+    traverse_bfs(kg, ray, hit);
+  }
+}
+
+#endif
