@@ -1,4 +1,5 @@
 find_package(GTest REQUIRED)
+include(octrace_kernel_checks)
 include(GoogleTest)
 
 # One executable per tests/test_*.cpp. Tests find the real models in ../shared/models relative to
