@@ -175,7 +175,7 @@ TEST_F(CudaDevice, TracesKnownHits) {
 }
 
 TEST_F(CudaDevice, RendersKnownHit) {
-  auto ds = backend_->upload(tiny_scene(false));  // triangles only: the _tri variant
+  auto ds = backend_->upload(tiny_scene(false));  // triangles only: a triangles-only variant
   const FrameParams frame = tiny_frame(16, 16);
   std::vector<OctPixel> pixels;
   const RenderTimings t = backend_->render(*ds, frame, pixels);

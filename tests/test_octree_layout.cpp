@@ -1,4 +1,4 @@
-// The device layouts (core/src/octree_layout.cpp): walking the packed linear and hash layouts with
+// The device layouts (core/src/layouts/): walking the packed linear and hash layouts with
 // the kernel's own rules reaches exactly the canonical tree, the leaf primitive matrix holds each
 // leaf's list, sizes follow the thesis's accounting (Table 1, the 64-face example), and a linear
 // layout that would not fit is refused before it is allocated.

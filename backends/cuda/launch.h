@@ -46,7 +46,7 @@ struct KernelVariantFns {
 // The table, generated from the variant list (cuda_variants.cpp).
 const KernelVariantFns* kernel_variant_fns(std::size_t* count);
 
-// Runs kernel/probe.h's entry_probe in one thread into device memory `out` of `capacity` words;
+// Runs core/kernel/entry/probe.h's entry_probe in one thread into device memory `out` of `capacity` words;
 // returns cudaErrorInvalidValue when capacity is smaller than probe_word_count().
 int probe_launch(std::uint32_t* out, std::uint32_t capacity);
 std::uint32_t probe_word_count();

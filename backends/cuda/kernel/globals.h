@@ -3,7 +3,7 @@
  *
  * The scene buffers are read-only for the whole launch, so loads of the types __ldg has overloads
  * for (float4 vertices and spheres, int32_t leaf lists) take the read-only data path explicitly.
- * __ldg has no overloads for the shared structs (OctPrim, OctNode, OctMaterial, OctLight); those are
+ * __ldg has no overloads for the shared structs (OctPrim, OctLinearNode, OctHashNode, OctMaterial, OctLight); those are
  * plain loads. On sm_80 and sm_90 global loads are cached in the unified L1 either way, so the
  * difference is small; the explicit form documents that the data never changes during a launch.
  * Read by nvcc only, after compat.h and before core/kernel/kernel.h. */

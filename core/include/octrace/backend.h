@@ -45,7 +45,7 @@ class Backend {
                                std::vector<OctPixel>& pixels) = 0;
   virtual RenderTimings trace(DeviceScene& scene, const std::vector<OctRay>& rays,
                               std::vector<OctHit>& hits) = 0;
-  // sizeof / offsetof values as the device compiler lays the shared structs out (kernel/probe.h).
+  // sizeof / offsetof values as the device compiler lays the shared structs out (core/kernel/entry/probe.h).
   virtual std::vector<std::uint32_t> probe_struct_layout() = 0;
 };
 

@@ -1,4 +1,4 @@
-// A scene packed into the shared device buffers (core/kernel/buffers.h), ready for any backend's
+// A scene packed into the shared device buffers (core/kernel/base/buffer_list.h), ready for any backend's
 // upload: one std::vector per buffer of OCT_SCENE_BUFFERS, plus the scene info.
 #pragma once
 

@@ -51,7 +51,7 @@ HitVerdict judge_hit(const ReferenceTracer& ref, const OctRay& ray, const OctHit
 HitVerdict judge_hit(const ReferenceTracer& ref, const OctRay& ray, const OctHit& hit,
                      const RefHit& exact, const HitTolerance& tol = {});
 
-// Primary rays of a frame exactly as the kernel forms them (core/kernel/camera.h, run on the
+// Primary rays of a frame exactly as the kernel forms them (core/kernel/camera/camera.h, run on the
 // host), row order, top row first, tmin 0 and tmax infinity.
 struct FrameParams;
 std::vector<OctRay> camera_rays(const FrameParams& frame);

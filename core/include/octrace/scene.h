@@ -83,7 +83,7 @@ class Scene {
 
   Bounds bounds() const;
 
-  // OCT_FEATURE_* bits derived from content (core/kernel/features.h).
+  // OCT_FEATURE_* bits derived from content (core/kernel/base/feature_bits.h).
   std::uint32_t features() const;
 
   // Throws InputError (file = source) on a NaN or Inf coordinate, a non-positive or non-finite

@@ -1,5 +1,5 @@
 // The shared structs' sizes and field offsets as the host compiler lays them out, in the order of
-// core/kernel/probe.h; every backend's probe kernel must report the same values.
+// core/kernel/entry/probe.h; every backend's probe kernel must report the same values.
 #pragma once
 
 #include <cstdint>
