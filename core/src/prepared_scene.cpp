@@ -1,5 +1,6 @@
 #include "octrace/prepared_scene.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -34,6 +35,9 @@ PreparedScene prepare_scene(const Scene& scene, const PackedLayout& layout, std:
   for (std::size_t i = 0; i < scene.spheres.size(); ++i)
     p.prims.push_back(OctPrim{static_cast<std::int32_t>(i), -1, -1,
                               (OCT_PRIM_SPHERE << OCT_PRIM_KIND_SHIFT) | scene.spheres[i].material});
+  // Shading normals per triangle corner (docs/shading.md); none yet from the loaders, so every
+  // primitive shades with its geometric normal.
+  p.prim_normals.assign(scene.prim_count(), OctPrimNormals{-1, -1, -1, -1});
   for (const auto& m : scene.materials)
     p.materials.push_back(OctMaterial{f4(m.ambient), f4(m.diffuse, m.reflectivity),
                                       f4(m.specular, m.shininess),
@@ -78,6 +82,14 @@ void check_prepared_scene(const PreparedScene& scene, const std::string& backend
                               backend, need, what, have));
   };
   within("prims", i.prim_count, scene.prims.size());
+  within("prim_normals", i.prim_count, scene.prim_normals.size());
+  for (std::size_t k = 0; k < std::min<std::size_t>(i.prim_count, scene.prim_normals.size()); ++k) {
+    const OctPrimNormals& n = scene.prim_normals[k];
+    for (std::int32_t idx : {n.n0, n.n1, n.n2})
+      if (idx < -1 || (idx >= 0 && static_cast<std::size_t>(idx) >= scene.normals.size()))
+        throw Error(fmt::format("{} upload: primitive {} names normal {} of {}", backend, k, idx,
+                                scene.normals.size()));
+  }
   within("vertices", i.vertex_count, scene.vertices.size());
   within("spheres", i.sphere_count, scene.spheres.size());
   within("materials", i.material_count, scene.materials.size());
@@ -127,6 +139,8 @@ FrameParams make_frame(const Camera& cam, const std::vector<PointLight>& lights,
   f.width = width;
   f.height = height;
   f.light_count = static_cast<std::uint32_t>(lights.size());
+  f.max_bounces = kDefaultMaxBounces;
+  f.min_weight = kDefaultMinWeight;
   for (const auto& l : lights) fp.lights.push_back(OctLight{f4(l.position), f4(l.color)});
   if (fp.lights.empty()) fp.lights.push_back(OctLight{});
   return fp;

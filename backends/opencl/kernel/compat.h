@@ -39,5 +39,8 @@ typedef int int32_t;
 /* The scalar relational builtins return int 1 or 0, the convention the shared code expects. */
 #define oct_isfinite(v) isfinite(v)
 #define oct_isnan(v) isnan(v)
+/* Reinterpreting the bits of a float (next-float rounding of ray origins). */
+#define oct_float_as_uint(v) as_uint(v)
+#define oct_uint_as_float(v) as_float(v)
 
 #endif

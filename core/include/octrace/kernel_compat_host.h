@@ -6,6 +6,7 @@
 // <cmath>. No public header includes this file.
 #pragma once
 
+#include <bit>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -25,3 +26,5 @@ inline float oct_fmaf(float a, float b, float c) { return std::fma(a, b, c); }
 inline float oct_powf(float a, float b) { return std::pow(a, b); }
 inline int oct_isfinite(float v) { return std::isfinite(v) ? 1 : 0; }
 inline int oct_isnan(float v) { return std::isnan(v) ? 1 : 0; }
+inline std::uint32_t oct_float_as_uint(float v) { return std::bit_cast<std::uint32_t>(v); }
+inline float oct_uint_as_float(std::uint32_t v) { return std::bit_cast<float>(v); }

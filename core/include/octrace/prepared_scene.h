@@ -29,7 +29,13 @@ PreparedScene prepare_scene(const Scene& scene, const PackedLayout& layout, std:
 // read out of bounds rather than fail.
 void check_prepared_scene(const PreparedScene& scene, const std::string& backend);
 
-// Per-frame data: the camera basis by the documented convention, and the lights.
+// Path limits of docs/shading.md: secondary generations after the primary hit, and the weight a
+// secondary ray must exceed to be traced.
+inline constexpr std::uint32_t kDefaultMaxBounces = 5;
+inline constexpr float kDefaultMinWeight = 1e-3f;
+
+// Per-frame data: the camera basis by the documented convention, the lights and the path limits
+// (frame.max_bounces, frame.min_weight; make_frame sets the defaults above).
 struct FrameParams {
   OctFrame frame{};
   std::vector<OctLight> lights;

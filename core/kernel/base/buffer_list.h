@@ -7,10 +7,12 @@
 
 #include "kernel/base/shared_types.h"
 
-#define OCT_GEOMETRY_BUFFERS(X) \
-  X(float4, vertices)           \
-  X(float4, spheres)            \
-  X(OctPrim, prims)             \
+#define OCT_GEOMETRY_BUFFERS(X)   \
+  X(float4, vertices)             \
+  X(float4, spheres)              \
+  X(OctPrim, prims)               \
+  X(OctPrimNormals, prim_normals) \
+  X(float4, normals)              \
   X(OctMaterial, materials)
 
 /* Every layout's buffers. A new layout appends its OCT_<NAME>_BUFFERS here. */

@@ -19,6 +19,9 @@
 #define OCT_PRIM_KIND_SHIFT 28
 #define OCT_PRIM_MATERIAL_MASK 0x0fffffffu
 
+/* The most secondary generations a path may have; bounds the path stack (integrator/path.h). */
+#define OCT_MAX_BOUNCES_LIMIT 16
+
 /* Pixel flags. */
 #define OCT_PIXEL_QUEUE_OVERFLOW 1u
 
@@ -35,7 +38,20 @@ typedef struct OctPrim {
 } OctPrim;
 OCT_STATIC_ASSERT(sizeof(OctPrim) == 16, oct_prim_size);
 
-/* Phong material plus the Whitted terms the effects issue uses.
+/* Per-corner shading normals of one primitive: indices into the normals buffer, -1 where a
+ * corner has none (then the primitive shades with its geometric normal). Spheres store -1.
+ *   bytes 0..11 n0, n1, n2   normal index of corner v0, v1, v2
+ *   bytes 12..15 pad
+ * 16 bytes. */
+typedef struct OctPrimNormals {
+  int32_t n0;
+  int32_t n1;
+  int32_t n2;
+  int32_t pad;
+} OctPrimNormals;
+OCT_STATIC_ASSERT(sizeof(OctPrimNormals) == 16, oct_prim_normals_size);
+
+/* Phong material plus the Whitted terms (docs/shading.md).
  *   bytes  0..15 ambient   rgb, w unused
  *   bytes 16..31 diffuse   rgb, w = reflectivity
  *   bytes 32..47 specular  rgb, w = shininess exponent
@@ -84,14 +100,17 @@ typedef struct OctSceneInfo {
 OCT_STATIC_ASSERT(sizeof(OctSceneInfo) == 96, oct_scene_info_size);
 
 /* Per-frame parameters: the camera basis (computed once on the host by the documented
- * convention, docs/camera.md) and the light count. Only this struct and the lights cross per frame.
+ * convention, docs/camera.md), the light count and the path limits (docs/shading.md). Only this
+ * struct and the lights cross per frame.
  *   bytes  0..15 eye        xyz, w unused
  *   bytes 16..31 forward    unit, w unused
  *   bytes 32..47 right      unit, w unused
  *   bytes 48..63 up         true up, unit, w unused
  *   bytes 64..79 background rgb, w unused
  *   bytes 80..95 scale_x = tan(fov/2)*W/H, scale_y = tan(fov/2), width, height
- *   bytes 96..111 light_count, pad0, pad1, pad2
+ *   bytes 96..111 light_count; max_bounces (secondary generations after the primary hit, at most
+ *                 OCT_MAX_BOUNCES_LIMIT); min_weight (the contribution cut-off: a secondary ray
+ *                 whose weight is not above it is not traced); pad
  * 112 bytes. */
 typedef struct OctFrame {
   float4 eye;
@@ -104,9 +123,9 @@ typedef struct OctFrame {
   uint32_t width;
   uint32_t height;
   uint32_t light_count;
+  uint32_t max_bounces;
+  float min_weight;
   uint32_t pad0;
-  uint32_t pad1;
-  uint32_t pad2;
 } OctFrame;
 OCT_STATIC_ASSERT(sizeof(OctFrame) == 112, oct_frame_size);
 

@@ -6,10 +6,10 @@
 #include "kernel/base/kernel_globals.h"
 #include "kernel/base/vec3.h"
 #include "kernel/camera/camera.h"
-#include "kernel/integrator/shade.h"
+#include "kernel/integrator/path.h"
 #include "kernel/integrator/trace.h"
 
-/* One pixel of a frame: primary ray, closest hit, Phong shading. */
+/* One pixel of a frame: the Whitted path of its primary ray (integrator/path.h). */
 oct_device_inline void entry_render_pixel(oct_private const OctKernelGlobals *kg, OctFrame frame,
                                           uint32_t x, uint32_t y, oct_global OctPixel *out) {
   if (x >= frame.width || y >= frame.height) return;
@@ -20,12 +20,8 @@ oct_device_inline void entry_render_pixel(oct_private const OctKernelGlobals *kg
   px.rays_shadow = 0u;
   px.rays_reflection = 0u;
   px.rays_refraction = 0u;
-  OctHitState hit = trace_closest(kg, org, dir, 0.0f, OCT_INFINITY, &px.rays_primary);
-  OctVec3 color = vec3_from_float4(frame.background);
-  if (hit.prim >= 0) {
-    OctVec3 pos = vec3_add(org, vec3_scale(dir, hit.t));
-    color = shade_phong(kg, frame, hit.prim, pos, dir);
-  }
+  OctHitState hit = hit_init();
+  OctVec3 color = path_radiance(kg, frame, org, dir, &hit, &px);
   px.color.x = color.x;
   px.color.y = color.y;
   px.color.z = color.z;

@@ -13,6 +13,7 @@
   X(OctHashNode, level) X(OctHashParams, slots) X(OctHashParams, bucket)                        \
   X(OctLeafMatrixParams, rows) X(OctLeafMatrixParams, columns)                                  \
   X(OctPrim, v0) X(OctPrim, v1) X(OctPrim, v2) X(OctPrim, meta)                                 \
+  X(OctPrimNormals, n0) X(OctPrimNormals, n1) X(OctPrimNormals, n2)                             \
   X(OctMaterial, ambient) X(OctMaterial, diffuse) X(OctMaterial, specular)                      \
   X(OctMaterial, transmit)                                                                      \
   X(OctLight, position) X(OctLight, color)                                                      \
@@ -22,7 +23,8 @@
   X(OctSceneInfo, linear) X(OctSceneInfo, hash) X(OctSceneInfo, leaf_matrix)                    \
   X(OctFrame, eye) X(OctFrame, forward) X(OctFrame, right) X(OctFrame, up)                      \
   X(OctFrame, background) X(OctFrame, scale_x) X(OctFrame, scale_y) X(OctFrame, width)          \
-  X(OctFrame, height) X(OctFrame, light_count)                                                  \
+  X(OctFrame, height) X(OctFrame, light_count) X(OctFrame, max_bounces)                        \
+  X(OctFrame, min_weight)                                                                       \
   X(OctRay, org_tmin) X(OctRay, dir_tmax)                                                       \
   X(OctHit, prim) X(OctHit, t) X(OctHit, nodes_visited) X(OctHit, flags)                        \
   X(OctPixel, color) X(OctPixel, hit) X(OctPixel, rays_primary) X(OctPixel, rays_shadow)        \
@@ -30,7 +32,7 @@
 
 #define OCT_PROBE_STRUCTS(X) \
   X(OctLinearNode) X(OctLinearParams) X(OctHashNode) X(OctHashParams) X(OctLeafMatrixParams) \
-  X(OctPrim) X(OctMaterial) X(OctLight) X(OctSceneInfo) X(OctFrame) X(OctRay) \
+  X(OctPrim) X(OctPrimNormals) X(OctMaterial) X(OctLight) X(OctSceneInfo) X(OctFrame) X(OctRay) \
   X(OctHit) X(OctPixel)
 
 /* out receives first every struct's size, then every field's offset. */

@@ -3,16 +3,18 @@
  * (Kahan), so neighbouring triangles agree on the sign along a shared edge whether or not the
  * compiler fuses multiply-adds: no cracks and no leaks between them.
  *
- * Returns the distance t in (tmin, tmax) or a negative value for a miss. Degenerate (zero-area)
- * triangles have det == 0 and are never hit. */
+ * Degenerate (zero-area) triangles have det == 0 and are never hit. */
 #ifndef OCT_KERNEL_GEOM_TRIANGLE_H
 #define OCT_KERNEL_GEOM_TRIANGLE_H
 
 #include "kernel/base/vec3.h"
 #include "kernel/geom/ray.h"
 
-oct_device_inline float triangle_intersect(oct_private const OctRayState *ray, OctVec3 p0,
-                                           OctVec3 p1, OctVec3 p2) {
+/* The sheared edge functions u, v, w (the scaled barycentrics of p0, p1, p2) and the scaled
+ * distance t * det. Returns 0 when the ray misses the triangle's interior and edges. */
+oct_device_inline int triangle_edges(oct_private const OctRayState *ray, OctVec3 p0, OctVec3 p1,
+                                     OctVec3 p2, oct_private float *u, oct_private float *v,
+                                     oct_private float *w, oct_private float *t_scaled) {
   OctVec3 a = vec3_sub(p0, ray->org);
   OctVec3 b = vec3_sub(p1, ray->org);
   OctVec3 c = vec3_sub(p2, ray->org);
@@ -23,16 +25,35 @@ oct_device_inline float triangle_intersect(oct_private const OctRayState *ray, O
   float by = vec3_get(b, ray->ky) - ray->sy * bz;
   float cx = vec3_get(c, ray->kx) - ray->sx * cz;
   float cy = vec3_get(c, ray->ky) - ray->sy * cz;
-  float u = oct_difference_of_products(cx, by, cy, bx);
-  float v = oct_difference_of_products(ax, cy, ay, cx);
-  float w = oct_difference_of_products(bx, ay, by, ax);
-  if ((u < 0.0f || v < 0.0f || w < 0.0f) && (u > 0.0f || v > 0.0f || w > 0.0f)) return -1.0f;
+  *u = oct_difference_of_products(cx, by, cy, bx);
+  *v = oct_difference_of_products(ax, cy, ay, cx);
+  *w = oct_difference_of_products(bx, ay, by, ax);
+  if ((*u < 0.0f || *v < 0.0f || *w < 0.0f) && (*u > 0.0f || *v > 0.0f || *w > 0.0f)) return 0;
+  *t_scaled = *u * (ray->sz * az) + *v * (ray->sz * bz) + *w * (ray->sz * cz);
+  return 1;
+}
+
+/* The distance t in (tmin, tmax), or a negative value for a miss. */
+oct_device_inline float triangle_intersect(oct_private const OctRayState *ray, OctVec3 p0,
+                                           OctVec3 p1, OctVec3 p2) {
+  float u, v, w, t_scaled;
+  if (!triangle_edges(ray, p0, p1, p2, &u, &v, &w, &t_scaled)) return -1.0f;
   float det = u + v + w;
   if (det == 0.0f) return -1.0f;
-  float t_scaled = u * (ray->sz * az) + v * (ray->sz * bz) + w * (ray->sz * cz);
   float t = t_scaled / det;
   if (!(t > ray->tmin && t < ray->tmax)) return -1.0f;
   return t;
+}
+
+/* Barycentric coordinates (b0, b1, b2) of the ray's crossing of the triangle's plane, from the
+ * same edge functions the hit was found with; (1/3, 1/3, 1/3) if the ray no longer meets it. */
+oct_device_inline OctVec3 triangle_barycentrics(oct_private const OctRayState *ray, OctVec3 p0,
+                                                OctVec3 p1, OctVec3 p2) {
+  float u, v, w, t_scaled;
+  if (!triangle_edges(ray, p0, p1, p2, &u, &v, &w, &t_scaled) || u + v + w == 0.0f)
+    return vec3_make(1.0f / 3.0f, 1.0f / 3.0f, 1.0f / 3.0f);
+  float inv = 1.0f / (u + v + w);
+  return vec3_make(u * inv, v * inv, w * inv);
 }
 
 #endif

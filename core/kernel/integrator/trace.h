@@ -1,4 +1,5 @@
-/* Closest hit of one ray through the scene's layout and traversal. Every call is one traced ray
+/* The two ray queries of the integrator, through the scene's layout and traversal: the closest hit
+ * and occlusion (any hit, with an early exit at the first blocker). Every call is one traced ray
  * and bumps the caller's counter for that ray type (an OctPixel field), so the ray counts in the
  * stats are counts of rays actually traced, not values written beside them. */
 #ifndef OCT_KERNEL_INTEGRATOR_TRACE_H
@@ -17,8 +18,20 @@ oct_device_inline OctHitState trace_closest(oct_private const OctKernelGlobals *
   *ray_counter += 1u;
   if (!ray_is_valid(org, dir, tmin, tmax)) return hit;
   OctRayState ray = ray_setup(org, dir, tmin, tmax);
-  traverse_closest(kg, &ray, &hit);
+  traverse(kg, &ray, &hit, 0);
   return hit;
+}
+
+/* 1 when some primitive is hit in (tmin, tmax). */
+oct_device_inline int trace_occluded(oct_private const OctKernelGlobals *kg, OctVec3 org,
+                                     OctVec3 dir, float tmin, float tmax,
+                                     oct_private uint32_t *ray_counter) {
+  OctHitState hit = hit_init();
+  *ray_counter += 1u;
+  if (!ray_is_valid(org, dir, tmin, tmax)) return 0;
+  OctRayState ray = ray_setup(org, dir, tmin, tmax);
+  traverse(kg, &ray, &hit, 1);
+  return hit.prim >= 0;
 }
 
 #endif

@@ -17,6 +17,7 @@
 #include "kernel/octree/node_ref.h"
 
 oct_device_inline int layout_is_flat(oct_private const OctKernelGlobals *kg) {
+  (void)kg; /* unused where the variant fixes the layout */
   return OCT_LAYOUT_IS(kg, OCT_LAYOUT_EXHAUSTIVE);
 }
 

@@ -1,4 +1,5 @@
-/* Testing every primitive of a leaf against the ray, through the layout's leaf list. */
+/* Testing the primitives of a leaf against the ray, through the layout's leaf list. With any_hit
+ * (an occlusion query) the test stops at the first primitive hit in the ray's range. */
 #ifndef OCT_KERNEL_OCTREE_LEAF_TEST_H
 #define OCT_KERNEL_OCTREE_LEAF_TEST_H
 
@@ -11,11 +12,13 @@
 
 oct_device_inline void leaf_test(oct_private const OctKernelGlobals *kg,
                                  oct_private const OctRayState *ray,
-                                 oct_private const OctNodeRef *leaf, oct_private OctHitState *hit) {
+                                 oct_private const OctNodeRef *leaf, oct_private OctHitState *hit,
+                                 int any_hit) {
   for (uint32_t i = 0u;; ++i) {
     int id = layout_leaf_prim(kg, leaf, i);
     if (id < 0) break;
     prim_test(kg, ray, id, hit);
+    if (any_hit && hit->prim >= 0) return;
   }
 }
 

@@ -11,15 +11,17 @@
 #include "kernel/octree/traverse_bfs.h"
 #include "kernel/octree/traverse_exhaustive.h"
 
-oct_device_inline void traverse_closest(oct_private const OctKernelGlobals *kg,
-                                        oct_private const OctRayState *ray,
-                                        oct_private OctHitState *hit) {
+/* The closest hit (any_hit = 0) or any hit (any_hit = 1, an occlusion query) in the ray's range.
+ * Callers pass a constant, so each use compiles to one of the two walks. */
+oct_device_inline void traverse(oct_private const OctKernelGlobals *kg,
+                                oct_private const OctRayState *ray, oct_private OctHitState *hit,
+                                int any_hit) {
   if (layout_is_flat(kg)) {
-    traverse_exhaustive(kg, ray, hit);
+    traverse_exhaustive(kg, ray, hit, any_hit);
   } else {
     /* OCT_TRAVERSAL_BFS is the only tree traversal so far; the next one adds an
      * OCT_TRAVERSAL_IS arm here. */
-    traverse_bfs(kg, ray, hit);
+    traverse_bfs(kg, ray, hit, any_hit);
   }
 }
 

@@ -3,7 +3,10 @@
  * frontier, not the whole walk; a ray whose frontier would overflow it is flagged
  * (OCT_PIXEL_QUEUE_OVERFLOW) rather than silently truncated, and the host refuses depths whose
  * worst-case frontier exceeds it (bfs_queue_fits in core/src/layouts/layout_common.cpp). The queue
- * holds node handles only (4 bytes each), so its private memory stays 4 KiB per ray. */
+ * holds node handles only (4 bytes each), so its private memory stays 4 KiB per ray.
+ *
+ * With any_hit (an occlusion query: shadow rays) the walk ends at the first primitive hit in the
+ * ray's range, wherever it lies; without it, it is the thesis's walk unchanged. */
 #ifndef OCT_KERNEL_OCTREE_TRAVERSE_BFS_H
 #define OCT_KERNEL_OCTREE_TRAVERSE_BFS_H
 
@@ -19,7 +22,7 @@
 
 oct_device_inline void traverse_bfs(oct_private const OctKernelGlobals *kg,
                                     oct_private const OctRayState *ray,
-                                    oct_private OctHitState *hit) {
+                                    oct_private OctHitState *hit, int any_hit) {
   int queue[OCT_BFS_QUEUE_SIZE];
   uint32_t head = 0u, count = 0u;
   OctNodeRef node;
@@ -28,7 +31,7 @@ oct_device_inline void traverse_bfs(oct_private const OctKernelGlobals *kg,
   hit->nodes_visited += 1u;
   if (!box_intersect(node.box, ray, &te, &tx)) return;
   if (node.kind == OCT_NODE_LEAF) {
-    leaf_test(kg, ray, &node, hit);
+    leaf_test(kg, ray, &node, hit, any_hit);
     return;
   }
   if (node.kind != OCT_NODE_INTERNAL) return;
@@ -40,7 +43,8 @@ oct_device_inline void traverse_bfs(oct_private const OctKernelGlobals *kg,
       hit->nodes_visited += 1u;
       if (!box_intersect(c.box, ray, &te, &tx)) continue;
       if (c.kind == OCT_NODE_LEAF) {
-        leaf_test(kg, ray, &c, hit);
+        leaf_test(kg, ray, &c, hit, any_hit);
+        if (any_hit && hit->prim >= 0) return;
       } else if (count < (uint32_t)OCT_BFS_QUEUE_SIZE) {
         queue[(head + count) % (uint32_t)OCT_BFS_QUEUE_SIZE] = c.handle;
         count += 1u;
