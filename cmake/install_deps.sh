@@ -8,7 +8,7 @@ packages=(
   libtbb-dev libglm-dev libfmt-dev libcli11-dev nlohmann-json3-dev libtinyobjloader-dev libpng-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   ocl-icd-opencl-dev opencl-headers pocl-opencl-icd clinfo
-  gnuplot-nox
+  gnuplot-nox clang-format
 )
 
 missing=()

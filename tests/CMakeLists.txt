@@ -36,3 +36,9 @@ foreach(src ${OCTRACE_TEST_SOURCES})
   gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES
                        PROPERTIES ENVIRONMENT "OCTRACE_EXE=$<TARGET_FILE:octrace>")
 endforeach()
+
+# Formatting is part of the suite: every tracked C, C++, CUDA and OpenCL source must be unchanged
+# by clang-format 14 (cmake/check_format.sh lists the files that are not). Without clang-format
+# the test fails and says so. `ctest -LE format` leaves it out while working.
+add_test(NAME clang_format COMMAND bash ${PROJECT_SOURCE_DIR}/cmake/check_format.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(clang_format PROPERTIES LABELS format)
