@@ -207,7 +207,7 @@ TEST_F(CudaDevice, RendersKnownHit) {
   EXPECT_FLOAT_EQ(corner.color.x, 0.25f);
   EXPECT_FLOAT_EQ(corner.color.y, 0.5f);
   EXPECT_FLOAT_EQ(corner.color.z, 0.75f);
-  EXPECT_GT(t.kernel_ms, 0.0);
+  EXPECT_GE(t.kernel_ms, 0.0);  // a sanity check; elapsed time is never asserted (DESIGN.md 8)
 }
 
 TEST_F(CudaDevice, BlockShapeDoesNotChangeTheImage) {

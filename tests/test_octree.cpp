@@ -237,21 +237,18 @@ TEST(OctreeBuild, CoincidentTrianglesTerminateWithBoundedDepth) {
                 glm::vec3(0.4f, 0.8f, 0.6f)};
   for (int i = 0; i < 1000; ++i) s.triangles.push_back(Triangle{{0, 1, 2}, 0});
   s = with_material(s);
-  const auto t0 = std::chrono::steady_clock::now();
   const CanonicalOctree t = build_octree(s, OctreeParams{10, 8});
-  const double ms =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   expect_well_formed(t);
   expect_conservative_descent(s, t);
   std::size_t futile = 0;
   expect_leaf_sizes(s, t, &futile);
   EXPECT_GT(futile, 0u);
   // The copies separate nowhere, so the tree stops as soon as they straddle a split plane: a few
-  // levels, not max_depth with the surface's cells all holding 1000 references.
+  // levels, not max_depth with the surface's cells all holding 1000 references. These sizes bound
+  // the work, so no clock is needed; a hang is CTest's timeout.
   EXPECT_LE(t.depth, 3);
   EXPECT_LT(t.nodes.size(), 200u);
   EXPECT_LT(t.leaf_prims.size(), 20000u);
-  EXPECT_LT(ms, 5000.0);
 
   // Coincident spheres, and a tight cluster of distinct ones that must still be separated.
   Scene balls;

@@ -330,8 +330,8 @@ TEST(OpenclRender, RendersATinySceneAndReusesFrameBuffers) {
     std::vector<OctPixel> px;
     const RenderTimings t = b->render(*scene, f, px);
     ASSERT_EQ(px.size(), std::size_t{w} * h);
-    EXPECT_GE(t.kernel_ms, 0.0);
-    EXPECT_GT(t.transfer_ms, 0.0);
+    EXPECT_GE(t.kernel_ms, 0.0);  // sanity checks; elapsed time is never asserted (DESIGN.md 8)
+    EXPECT_GE(t.transfer_ms, 0.0);
     // The pixel just below the centre sees the triangle; a corner sees the background.
     const OctPixel& centre = px[(h / 2) * w + w / 2];
     EXPECT_EQ(centre.hit.prim, 0);
