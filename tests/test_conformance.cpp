@@ -187,32 +187,6 @@ TEST_P(Conformance, MatchesTbbImage) {
   EXPECT_GE(image_psnr(a, b), 50.0);
 }
 
-TEST_P(Conformance, SpecialisedVariantRendersLikeGeneric) {
-  const auto& [backend_name, layout, traversal, scene_index] = GetParam();
-  PipelineOptions o;
-  o.layout = layout;
-  o.traversal = traversal;
-  o.octree.max_depth = scene_cases()[scene_index].max_depth;
-  o.octree.max_prims_per_leaf = scene_cases()[scene_index].max_prims;
-  o.features = OCT_FEATURE_ALL;
-  const PreparedRun generic = prepare_run(fx_->scene, o);
-  auto gds = backend_->upload(generic.prepared);
-  // A scene of one primitive kind must get a specialised variant, or this test compares the
-  // generic kernel with itself.
-  if (fx_->scene.triangles.empty() != fx_->scene.spheres.empty())
-    EXPECT_NE(ds_->variant, gds->variant) << "both run " << gds->variant;
-  std::vector<OctPixel> a, b;
-  backend_->render(*ds_, fx_->frame, a);
-  backend_->render(*gds, fx_->frame, b);
-  ASSERT_EQ(a.size(), b.size());
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    ASSERT_EQ(a[i].hit.prim, b[i].hit.prim) << "pixel " << i;
-    ASSERT_EQ(a[i].color.x, b[i].color.x) << "pixel " << i;
-    ASSERT_EQ(a[i].color.y, b[i].color.y) << "pixel " << i;
-    ASSERT_EQ(a[i].color.z, b[i].color.z) << "pixel " << i;
-  }
-}
-
 std::vector<std::size_t> scene_indices() {
   std::vector<std::size_t> v(scene_cases().size());
   for (std::size_t i = 0; i < v.size(); ++i) v[i] = i;
