@@ -8,6 +8,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <numbers>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -59,6 +60,7 @@ std::string param_name(const testing::TestParamInfo<Param>& info) {
 // Scenes, rays and reference answers are shared by every backend and layout of a scene.
 struct Fixture {
   Scene scene;
+  Camera camera;
   FrameParams frame;
   std::vector<OctRay> rays;
   std::vector<RefHit> exact;
@@ -90,8 +92,8 @@ const Fixture* fixture_for(std::size_t scene_index) {
     auto f = std::make_unique<Fixture>();
     f->scene = scene_cases()[scene_index].make();
     if (f->scene.prim_count() == 0) return nullptr;
-    const Camera cam = f->scene.camera ? *f->scene.camera : default_camera_for(f->scene.bounds());
-    f->frame = make_frame(cam, f->scene.lights, f->scene.background, 48, 48);
+    f->camera = f->scene.camera ? *f->scene.camera : default_camera_for(f->scene.bounds());
+    f->frame = make_frame(f->camera, f->scene.lights, f->scene.background, 48, 48);
     f->rays = camera_rays(f->frame);
     const auto extra = probe_rays(f->scene, 1024, static_cast<std::uint32_t>(scene_index) + 11);
     f->rays.insert(f->rays.end(), extra.begin(), extra.end());
@@ -153,7 +155,80 @@ TEST_P(Conformance, HitsMatchReference) {
   EXPECT_GT(hits_found, hits.size() / 20) << "the scene is barely hit; the test would prove little";
 }
 
+// Primary rays of a frame straight from docs/camera.md, in double precision: none of the kernel's
+// camera code (core/kernel/camera.h, which camera_rays() runs on the host) and none of
+// make_frame's float basis. The direction is rounded to float only to fit an OctRay.
+std::vector<OctRay> camera_rays_double(const Camera& cam, std::uint32_t w, std::uint32_t h) {
+  const glm::dvec3 eye(cam.eye), target(cam.target), up(cam.up);
+  const glm::dvec3 forward = glm::normalize(target - eye);
+  const glm::dvec3 right = glm::normalize(glm::cross(forward, up));
+  const glm::dvec3 trueup = glm::cross(right, forward);
+  const double tan_half = std::tan(static_cast<double>(cam.fov_deg) * std::numbers::pi / 360.0);
+  const double aspect = static_cast<double>(w) / static_cast<double>(h);
+  std::vector<OctRay> rays;
+  rays.reserve(static_cast<std::size_t>(w) * h);
+  for (std::uint32_t y = 0; y < h; ++y)
+    for (std::uint32_t x = 0; x < w; ++x) {
+      const double sx = (2.0 * (x + 0.5) / w - 1.0) * tan_half * aspect;
+      const double sy = (1.0 - 2.0 * (y + 0.5) / h) * tan_half;
+      const glm::dvec3 d = glm::normalize(forward + sx * right + sy * trueup);
+      rays.push_back(OctRay{float4{cam.eye.x, cam.eye.y, cam.eye.z, 0.0f},
+                            float4{static_cast<float>(d.x), static_cast<float>(d.y),
+                                   static_cast<float>(d.z), INFINITY}});
+    }
+  return rays;
+}
+
+// The rendered image against something that shares no code with any backend: the camera rays of
+// docs/camera.md formed in double precision and traced by the double-precision reference. The
+// kernel forms its rays in float, so its ray and the reference's differ by a few ulps of the
+// direction; judge_hit absorbs that wherever the reference sees a tie (hit within its 1e-5 edge
+// margin). A pixel whose two rays straddle an edge by more than that is a Mismatch here without
+// being wrong; at 48x48 these scenes have none, and at most 0.2% (+1) of pixels may be such. (A
+// kernel whose rays were off by a quarter pixel fails with 14% to 94% of the pixels.)
+TEST_P(Conformance, RenderMatchesReferenceOfDoubleCameraRays) {
+  std::vector<OctPixel> pixels;
+  backend_->render(*ds_, fx_->frame, pixels);
+  const std::uint32_t w = fx_->frame.frame.width, h = fx_->frame.frame.height;
+  ASSERT_EQ(pixels.size(), static_cast<std::size_t>(w) * h);
+  const std::vector<OctRay> rays = camera_rays_double(fx_->camera, w, h);
+  const ReferenceTracer ref(fx_->scene);
+  std::vector<HitVerdict> verdict(rays.size());
+  tbb::parallel_for(std::size_t{0}, rays.size(),
+                    [&](std::size_t i) { verdict[i] = judge_hit(ref, rays[i], pixels[i].hit); });
+  std::size_t mismatches = 0, ties = 0, hits_found = 0;
+  for (std::size_t i = 0; i < pixels.size(); ++i) {
+    hits_found += pixels[i].hit.prim >= 0;
+    ties += verdict[i] == HitVerdict::Tie;
+    if (verdict[i] == HitVerdict::Mismatch && ++mismatches <= 5) {
+      const RefHit exact = ref.closest(rays[i]);
+      ADD_FAILURE() << "pixel " << i % w << "," << i / w << ": rendered prim " << pixels[i].hit.prim
+                    << " t " << pixels[i].hit.t << ", reference prim " << exact.prim << " t "
+                    << exact.t;
+    }
+    // One primary ray per pixel: a constant the kernel writes today, counted where the ray is
+    // traced once the kernel restructuring lands. The shadow, reflection and refraction counters
+    // are checked by the effects issue, which makes those rays exist.
+    EXPECT_EQ(pixels[i].rays_primary, 1u) << "pixel " << i;
+    EXPECT_TRUE(std::isfinite(pixels[i].color.x) && std::isfinite(pixels[i].color.y) &&
+                std::isfinite(pixels[i].color.z))
+        << "pixel " << i;
+  }
+  RecordProperty("ties", static_cast<int>(ties));
+  EXPECT_LE(mismatches, pixels.size() / 500 + 1) << "pixels disagree with the reference";
+  // Shared edges make a few honest ties (12 of 2304 in the room); many would mean a kernel that
+  // habitually lands on the wrong side of its edges.
+  EXPECT_LE(ties, pixels.size() / 100 + 2) << "too many pixels the reference calls ties";
+  EXPECT_GT(hits_found, pixels.size() / 20) << "the scene is barely in view; the test would prove little";
+}
+
+// Render and trace are two kernels on a device backend, so the render's hits must equal a trace of
+// the same rays formed by the kernel's own camera code. On TBB both run the same host code as
+// camera_rays(), which makes the comparison vacuous; RenderMatchesReferenceOfDoubleCameraRays
+// covers TBB instead.
 TEST_P(Conformance, RenderAgreesWithTraceOfCameraRays) {
+  if (backend_->name() == "tbb")
+    GTEST_SKIP() << "on tbb, render and camera_rays() + trace run the same host code";
   std::vector<OctPixel> pixels;
   backend_->render(*ds_, fx_->frame, pixels);
   const std::size_t n = static_cast<std::size_t>(fx_->frame.frame.width) * fx_->frame.frame.height;
@@ -161,17 +236,10 @@ TEST_P(Conformance, RenderAgreesWithTraceOfCameraRays) {
   std::vector<OctRay> cam(fx_->rays.begin(), fx_->rays.begin() + static_cast<std::ptrdiff_t>(n));
   std::vector<OctHit> hits;
   backend_->trace(*ds_, cam, hits);
-  std::uint64_t secondary = 0;
   for (std::size_t i = 0; i < n; ++i) {
     EXPECT_EQ(pixels[i].hit.prim, hits[i].prim) << "pixel " << i;
     EXPECT_EQ(pixels[i].hit.t, hits[i].t) << "pixel " << i;
-    EXPECT_EQ(pixels[i].rays_primary, 1u);
-    secondary += pixels[i].rays_shadow + pixels[i].rays_reflection + pixels[i].rays_refraction;
-    EXPECT_TRUE(std::isfinite(pixels[i].color.x) && std::isfinite(pixels[i].color.y) &&
-                std::isfinite(pixels[i].color.z));
   }
-  // No effect is implemented yet, so no secondary ray may be traced.
-  EXPECT_EQ(secondary, 0u);
 }
 
 TEST_P(Conformance, MatchesTbbImage) {
