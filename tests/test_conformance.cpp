@@ -3,6 +3,9 @@
 // reason, never a pass. Tolerances (docs/cross-checks.md): no ray may disagree with the
 // double-precision reference beyond what the reference itself cannot separate (a Tie, see
 // judge_hit), ties stay under 0.5% of rays, t within 1e-4 relative.
+#include <gtest/gtest.h>
+#include <tbb/parallel_for.h>
+
 #include <cmath>
 #include <functional>
 #include <map>
@@ -10,9 +13,6 @@
 #include <mutex>
 #include <numbers>
 #include <random>
-
-#include <gtest/gtest.h>
-#include <tbb/parallel_for.h>
 
 #include "octrace/error.h"
 #include "octrace/image_io.h"
@@ -54,7 +54,8 @@ using Param = std::tuple<std::string, Layout, Traversal, std::size_t>;
 
 std::string param_name(const testing::TestParamInfo<Param>& info) {
   return std::get<0>(info.param) + "_" + layout_name(std::get<1>(info.param)) + "_" +
-         traversal_name(std::get<2>(info.param)) + "_" + scene_cases()[std::get<3>(info.param)].name;
+         traversal_name(std::get<2>(info.param)) + "_" +
+         scene_cases()[std::get<3>(info.param)].name;
 }
 
 // Scenes, rays and reference answers are shared by every backend and layout of a scene.
@@ -74,7 +75,8 @@ std::vector<OctRay> probe_rays(const Scene& s, std::size_t n, std::uint32_t seed
   std::uniform_real_distribution<float> u(0.0f, 1.0f), sd(-1.0f, 1.0f);
   std::vector<OctRay> rays;
   for (std::size_t i = 0; i < n; ++i) {
-    glm::vec3 o = b.lo + (b.hi - b.lo) * glm::vec3(u(rng), u(rng), u(rng)) * 1.2f - (b.hi - b.lo) * 0.1f;
+    glm::vec3 o =
+        b.lo + (b.hi - b.lo) * glm::vec3(u(rng), u(rng), u(rng)) * 1.2f - (b.hi - b.lo) * 0.1f;
     glm::vec3 d(sd(rng), sd(rng), sd(rng));
     if (i % 4 == 0) d[i / 4 % 3] = (i & 8) ? -0.0f : 0.0f;
     if (d == glm::vec3(0.0f)) d.x = 1.0f;
@@ -116,8 +118,9 @@ class Conformance : public testing::TestWithParam<Param> {
       GTEST_SKIP() << "backend " << backend_name << " unavailable: " << e.what();
     }
     fx_ = fixture_for(scene_index);
-    if (!fx_) GTEST_SKIP() << "scene " << scene_cases()[scene_index].name
-                           << " needs a model from ../shared/models, which is absent";
+    if (!fx_)
+      GTEST_SKIP() << "scene " << scene_cases()[scene_index].name
+                   << " needs a model from ../shared/models, which is absent";
     PipelineOptions o;
     o.layout = layout;
     o.traversal = traversal;
@@ -219,7 +222,8 @@ TEST_P(Conformance, RenderMatchesReferenceOfDoubleCameraRays) {
   // Shared edges make a few honest ties (12 of 2304 in the room); many would mean a kernel that
   // habitually lands on the wrong side of its edges.
   EXPECT_LE(ties, pixels.size() / 100 + 2) << "too many pixels the reference calls ties";
-  EXPECT_GT(hits_found, pixels.size() / 20) << "the scene is barely in view; the test would prove little";
+  EXPECT_GT(hits_found, pixels.size() / 20)
+      << "the scene is barely in view; the test would prove little";
 }
 
 // Render and trace are two kernels on a device backend, so the render's hits must equal a trace of
@@ -261,12 +265,12 @@ std::vector<std::size_t> scene_indices() {
   return v;
 }
 
-INSTANTIATE_TEST_SUITE_P(AllBackends, Conformance,
-                         testing::Combine(testing::Values("tbb", "opencl", "cuda"),
-                                          testing::Values(Layout::Exhaustive, Layout::Linear, Layout::Hash),
-                                          testing::Values(Traversal::Bfs),
-                                          testing::ValuesIn(scene_indices())),
-                         param_name);
+INSTANTIATE_TEST_SUITE_P(
+    AllBackends, Conformance,
+    testing::Combine(testing::Values("tbb", "opencl", "cuda"),
+                     testing::Values(Layout::Exhaustive, Layout::Linear, Layout::Hash),
+                     testing::Values(Traversal::Bfs), testing::ValuesIn(scene_indices())),
+    param_name);
 
 }  // namespace
 }  // namespace octrace

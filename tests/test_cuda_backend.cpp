@@ -1,12 +1,12 @@
 // The CUDA backend. On a machine without a CUDA device (CI, this VM) every device test skips with
 // the runtime's reason, and NoDevice proves the backend reports "compiled, but no CUDA device"
 // instead of crashing. Variant choice and option checks need no device and always run.
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "cuda_api.h"
 #include "cuda_backend.h"
@@ -15,8 +15,8 @@
 #include "octrace/kernel_types.h"
 #include "octrace/pipeline.h"
 #include "octrace/registry.h"
-#include "octrace/struct_layout.h"
 #include "octrace/scenes.h"
+#include "octrace/struct_layout.h"
 
 namespace octrace {
 namespace {
@@ -44,7 +44,8 @@ PreparedScene tiny_scene(bool with_sphere) {
   i.material_count = 1;
   i.layout = OCT_LAYOUT_EXHAUSTIVE;
   i.traversal = OCT_TRAVERSAL_BFS;
-  i.features = OCT_FEATURE_TRIANGLES | OCT_FEATURE_SPECULAR | (with_sphere ? OCT_FEATURE_SPHERES : 0u);
+  i.features =
+      OCT_FEATURE_TRIANGLES | OCT_FEATURE_SPECULAR | (with_sphere ? OCT_FEATURE_SPHERES : 0u);
   return p;
 }
 
@@ -54,7 +55,8 @@ OctRay ray(float ox, float oy, float oz, float dx, float dy, float dz) {
 
 FrameParams tiny_frame(std::uint32_t w, std::uint32_t h) {
   Camera cam;  // eye (0, 0, 5) looking at the origin, 45 degrees
-  return make_frame(cam, {PointLight{glm::vec3(0, 0, 10), glm::vec3(1)}}, glm::vec3(0.25f, 0.5f, 0.75f), w, h);
+  return make_frame(cam, {PointLight{glm::vec3(0, 0, 10), glm::vec3(1)}},
+                    glm::vec3(0.25f, 0.5f, 0.75f), w, h);
 }
 
 // --- No device needed -----------------------------------------------------------------------
@@ -90,7 +92,8 @@ TEST(CudaBackendNoDevice, ReportsCompiledButNoDevice) {
 }
 
 TEST(CudaBackendOptions, RejectsImpossibleBlocks) {
-  for (auto [bx, by] : {std::pair{0u, 8u}, std::pair{8u, 0u}, std::pair{64u, 32u}, std::pair{2048u, 1u}}) {
+  for (auto [bx, by] :
+       {std::pair{0u, 8u}, std::pair{8u, 0u}, std::pair{64u, 32u}, std::pair{2048u, 1u}}) {
     BackendOptions o;
     o.block_x = bx;
     o.block_y = by;
@@ -100,8 +103,8 @@ TEST(CudaBackendOptions, RejectsImpossibleBlocks) {
     } catch (const OptionError& e) {
       EXPECT_EQ(std::string(e.what()).rfind("--block", 0), 0u) << e.what();
     } catch (const BackendUnavailable& e) {
-      ADD_FAILURE() << bx << "x" << by << ": the block must be refused before the device is sought: "
-                    << e.what();
+      ADD_FAILURE() << bx << "x" << by
+                    << ": the block must be refused before the device is sought: " << e.what();
     }
   }
 }
@@ -167,8 +170,8 @@ TEST_F(CudaDevice, DescribesItself) {
 
 TEST_F(CudaDevice, TracesKnownHits) {
   auto ds = backend_->upload(tiny_scene(true));
-  const std::vector<OctRay> rays = {ray(0, 0, 5, 0, 0, -1), ray(3, 0, 5, 0, 0, -1), ray(10, 10, 5, 0, 0, -1),
-                                    ray(0, 0, 5, 0, 0, 1)};
+  const std::vector<OctRay> rays = {ray(0, 0, 5, 0, 0, -1), ray(3, 0, 5, 0, 0, -1),
+                                    ray(10, 10, 5, 0, 0, -1), ray(0, 0, 5, 0, 0, 1)};
   std::vector<OctHit> hits;
   const RenderTimings t = backend_->trace(*ds, rays, hits);
   ASSERT_EQ(hits.size(), rays.size());
@@ -251,7 +254,8 @@ TEST_F(CudaDevice, EveryLayoutMatchesTbb) {
       EXPECT_EQ(a[i].hit.prim, b[i].hit.prim) << layout_name(layout) << " pixel " << i;
       // Both backends round alike (no contraction, IEEE division and sqrt), so t agrees to the
       // last bits; FLOAT_EQ allows 4 ulps so that this test is not where a rounding change shows.
-      if (a[i].hit.prim >= 0) EXPECT_FLOAT_EQ(a[i].hit.t, b[i].hit.t) << layout_name(layout) << " pixel " << i;
+      if (a[i].hit.prim >= 0)
+        EXPECT_FLOAT_EQ(a[i].hit.t, b[i].hit.t) << layout_name(layout) << " pixel " << i;
     }
     EXPECT_GT(hit, a.size() / 10) << layout_name(layout);
   }

@@ -2,10 +2,10 @@
 // checked against an independent oracle, structural invariants, leaf sizes, termination on
 // coincident primitives, parameter validation and determinism.
 
+#include <gtest/gtest.h>
+
 #include <chrono>
 #include <iostream>
-
-#include <gtest/gtest.h>
 
 #include "octrace/error.h"
 #include "octrace/octree.h"

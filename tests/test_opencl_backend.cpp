@@ -1,20 +1,20 @@
 // OpenCL-specific behaviour: the embedded program and its build, the program cache, device choice,
 // struct layout, buffer limits and the floating-point semantics PoCL gives the shared kernel.
 // Cross-backend conformance (every scene x layout against the reference) is in test_conformance.
+#include <gtest/gtest.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstring>
 #include <fstream>
 #include <sstream>
 
-#include <gtest/gtest.h>
-
 #include "octrace/error.h"
 #include "octrace/kernel_types.h"
 #include "octrace/pipeline.h"
 #include "octrace/registry.h"
-#include "octrace/struct_layout.h"
 #include "octrace/scenes.h"
+#include "octrace/struct_layout.h"
 #include "opencl_backend.h"
 #include "test_support.h"
 
@@ -24,10 +24,10 @@ namespace {
 namespace ocl = opencl_internal;
 
 // Skips the test with the reason when this machine has no usable OpenCL device.
-#define OCL_DEVICE_OR_SKIP()                                                  \
-  do {                                                                        \
-    const BackendStatus st_ = opencl_backend_status({});                      \
-    if (!st_.usable) GTEST_SKIP() << "no OpenCL device: " << st_.detail;      \
+#define OCL_DEVICE_OR_SKIP()                                             \
+  do {                                                                   \
+    const BackendStatus st_ = opencl_backend_status({});                 \
+    if (!st_.usable) GTEST_SKIP() << "no OpenCL device: " << st_.detail; \
   } while (0)
 
 std::string read_source_file(const std::string& rel) {
@@ -118,8 +118,8 @@ TEST(OpenclSource, EmbeddedTextIsTheFlattenedTree) {
   EXPECT_EQ(embedded.hash.size(), 7u + 64u);
   // The run-time flattening (OCTRACE_KERNEL_SOURCE_DIR) follows the CMake step's rules exactly.
   const ocl::KernelSource runtime = ocl::flatten_kernel_source(OCTRACE_SOURCE_DIR);
-  EXPECT_EQ(runtime.text, embedded.text)
-      << "cmake/embed_kernel_source.cmake and flatten_kernel_source disagree, or the build is stale";
+  EXPECT_EQ(runtime.text, embedded.text) << "cmake/embed_kernel_source.cmake and "
+                                            "flatten_kernel_source disagree, or the build is stale";
   EXPECT_EQ(runtime.hash.rfind("fnv1a64:", 0), 0u);
   // Every shared header is inlined, no #include "..." is left, and compat comes first.
   EXPECT_EQ(embedded.text.find("#include \""), std::string::npos);
@@ -282,13 +282,13 @@ TEST(OpenclTrace, KnownHitsInATinySceneForEveryLayout) {
   OCL_DEVICE_OR_SKIP();
   auto b = make_opencl_backend({});
   const std::vector<OctRay> rays = {
-      ray(0, -0.2f, 5, 0, 0, -1),         // triangle at t = 5
-      ray(3, 0, 5, 0, 0, -1),             // sphere front at t = 4.5
-      ray(0, 0, 5, 0, 0, 1),              // away from everything
-      ray(0, -0.2f, 5, 0, 0, -2),         // t counts in units of the direction
-      ray(0, -0.2f, 5, 0, 0, -1, 0, 4),   // tmax before the triangle
-      ray(3, 0, 0, 0, 0, -1),             // from the sphere's centre: far side at 0.5
-      ray(NAN, 0, 5, 0, 0, -1),           // invalid input hits nothing
+      ray(0, -0.2f, 5, 0, 0, -1),        // triangle at t = 5
+      ray(3, 0, 5, 0, 0, -1),            // sphere front at t = 4.5
+      ray(0, 0, 5, 0, 0, 1),             // away from everything
+      ray(0, -0.2f, 5, 0, 0, -2),        // t counts in units of the direction
+      ray(0, -0.2f, 5, 0, 0, -1, 0, 4),  // tmax before the triangle
+      ray(3, 0, 0, 0, 0, -1),            // from the sphere's centre: far side at 0.5
+      ray(NAN, 0, 5, 0, 0, -1),          // invalid input hits nothing
   };
   for (std::uint32_t layout : {OCT_LAYOUT_EXHAUSTIVE, OCT_LAYOUT_LINEAR, OCT_LAYOUT_HASH}) {
     SCOPED_TRACE("layout " + std::to_string(layout));
@@ -512,9 +512,10 @@ __kernel void probe(__global const float *in, __global float *out) {
     EXPECT_EQ(div_diff, 0);
     EXPECT_EQ(sqrt_diff, 0);
   } else {
-    std::printf("device without correctly rounded divide/sqrt: %d of 64 quotients and %d of 64 "
-                "square roots differ from the host\n",
-                div_diff, sqrt_diff);
+    std::printf(
+        "device without correctly rounded divide/sqrt: %d of 64 quotients and %d of 64 "
+        "square roots differ from the host\n",
+        div_diff, sqrt_diff);
   }
 }
 
