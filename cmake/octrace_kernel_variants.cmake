@@ -10,10 +10,14 @@
 # fewest bits, else the generic one.
 set(OCTRACE_VARIANT_LAYOUTS exhaustive linear hash)
 set(OCTRACE_VARIANT_TRAVERSALS bfs)
+# tri and sph: lit scenes of one primitive kind without mirrors or glass (meshes, point clouds);
+# mirror and glass: scenes with one of the two Whitted effects (docs/shading.md).
 set(OCTRACE_VARIANT_MASKS
   "generic="
   "tri=OCT_FEATURE_TRIANGLES|OCT_FEATURE_SPECULAR|OCT_FEATURE_SHADOWS"
-  "sph=OCT_FEATURE_SPHERES|OCT_FEATURE_SPECULAR|OCT_FEATURE_SHADOWS")
+  "sph=OCT_FEATURE_SPHERES|OCT_FEATURE_SPECULAR|OCT_FEATURE_SHADOWS"
+  "mirror=OCT_FEATURE_TRIANGLES|OCT_FEATURE_SPHERES|OCT_FEATURE_SPECULAR|OCT_FEATURE_SHADOWS|OCT_FEATURE_REFLECTION"
+  "glass=OCT_FEATURE_TRIANGLES|OCT_FEATURE_SPHERES|OCT_FEATURE_SPECULAR|OCT_FEATURE_SHADOWS|OCT_FEATURE_REFRACTION")
 
 # OCTRACE_KERNEL_VARIANTS: one "name@LAYOUT_ID@TRAVERSAL_ID@mask" entry per variant (mask empty
 # for generic), e.g. "linear_bfs_tri@OCT_LAYOUT_LINEAR@OCT_TRAVERSAL_BFS@OCT_FEATURE_TRIANGLES|...";

@@ -54,8 +54,11 @@ TEST(KernelVariants, SmallestCoveringMaskElseGeneric) {
     EXPECT_EQ(pick(l, OCT_FEATURE_TRIANGLES | OCT_FEATURE_SPECULAR), p + "tri");
     EXPECT_EQ(pick(l, OCT_FEATURE_SPHERES | OCT_FEATURE_SPECULAR), p + "sph");
     EXPECT_EQ(pick(l, OCT_FEATURE_TRIANGLES | OCT_FEATURE_SHADOWS), p + "tri");
-    EXPECT_EQ(pick(l, OCT_FEATURE_TRIANGLES | OCT_FEATURE_SPHERES), p + "generic");
-    EXPECT_EQ(pick(l, OCT_FEATURE_TRIANGLES | OCT_FEATURE_REFLECTION), p + "generic");
+    // Both effect masks cover a mixed scene with the same number of bits: the first listed wins.
+    EXPECT_EQ(pick(l, OCT_FEATURE_TRIANGLES | OCT_FEATURE_SPHERES), p + "mirror");
+    EXPECT_EQ(pick(l, OCT_FEATURE_TRIANGLES | OCT_FEATURE_REFLECTION), p + "mirror");
+    EXPECT_EQ(pick(l, OCT_FEATURE_SPHERES | OCT_FEATURE_REFRACTION), p + "glass");
+    EXPECT_EQ(pick(l, OCT_FEATURE_REFLECTION | OCT_FEATURE_REFRACTION), p + "generic");
     EXPECT_EQ(pick(l, OCT_FEATURE_ALL), p + "generic");
   }
 }

@@ -6,6 +6,7 @@
 
 #include "kernel/base/shared_types.h"
 
+/* clang-format off: clang-format 14 never settles on one layout for these two lists. */
 #define OCT_PROBE_FIELDS(X)                                                                     \
   X(OctLinearNode, box) X(OctLinearNode, key) X(OctLinearNode, leaf) X(OctLinearNode, kind)    \
   X(OctLinearNode, level) X(OctLinearParams, node_count)                                        \
@@ -34,6 +35,7 @@
   X(OctLinearNode) X(OctLinearParams) X(OctHashNode) X(OctHashParams) X(OctLeafMatrixParams) \
   X(OctPrim) X(OctPrimNormals) X(OctMaterial) X(OctLight) X(OctSceneInfo) X(OctFrame) X(OctRay) \
   X(OctHit) X(OctPixel)
+/* clang-format on */
 
 /* out receives first every struct's size, then every field's offset. */
 oct_device_inline void entry_probe(oct_global uint32_t *out) {
