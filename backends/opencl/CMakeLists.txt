@@ -25,7 +25,12 @@ octrace_embed_kernel_source(
   DEPENDS ${OCTRACE_OPENCL_KERNEL_DEPS})
 
 add_library(octrace_backend_opencl STATIC
+  kernel_source.cpp
   opencl_backend.cpp
+  opencl_devices.cpp
+  opencl_errors.cpp
+  opencl_launch.cpp
+  opencl_program.cpp
   ${OCTRACE_OPENCL_GEN_DIR}/opencl_kernel_source.h)
 target_include_directories(octrace_backend_opencl
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}

@@ -10,8 +10,10 @@
 #include <string>
 #include <vector>
 
+#include "kernel_source.h"
 #include "octrace/backend.h"
 #include "octrace/registry.h"
+#include "opencl_errors.h"
 
 namespace octrace {
 
@@ -30,13 +32,6 @@ BackendStatus opencl_backend_status(const BackendOptions& opts);
 std::vector<std::string> opencl_info_lines();
 
 namespace opencl_internal {
-
-// The program text and the key the program cache files it under.
-struct KernelSource {
-  std::string text;
-  std::string hash;    // "sha256:<hex>" for the embedded text, "fnv1a64:<hex>" for a run-time one
-  std::string origin;  // "embedded" or the entry file read at run time
-};
 
 // The source the backend builds: the embedded one, unless the environment variable
 // OCTRACE_KERNEL_SOURCE_DIR names a source tree, whose headers are then flattened at every
@@ -74,9 +69,6 @@ ProgramCacheStats program_cache_stats();
 // Lowers the per-buffer allocation limit below CL_DEVICE_MAX_MEM_ALLOC_SIZE, so a test can see a
 // refusal without allocating gigabytes; 0 restores the device's limit.
 void set_max_alloc_override(std::uint64_t bytes);
-
-// Name of an OpenCL status code, e.g. "CL_INVALID_BUFFER_SIZE"; "CL_UNKNOWN_ERROR" when unknown.
-const char* cl_error_name(int code);
 
 }  // namespace opencl_internal
 }  // namespace octrace

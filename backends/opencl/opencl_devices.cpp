@@ -1,0 +1,178 @@
+#include "opencl_devices.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cctype>
+#include <regex>
+
+#include "octrace/error.h"
+
+namespace octrace::opencl_detail {
+
+std::string platform_string(cl_platform_id p, cl_platform_info what, const char* name) {
+  std::size_t size = 0;
+  check(clGetPlatformInfo(p, what, 0, nullptr, &size), fmt::format("clGetPlatformInfo({})", name));
+  std::string s(size, '\0');
+  check(clGetPlatformInfo(p, what, size, s.data(), nullptr),
+        fmt::format("clGetPlatformInfo({})", name));
+  while (!s.empty() && s.back() == '\0') s.pop_back();
+  return s;
+}
+
+std::string device_string(cl_device_id d, cl_device_info what, const char* name) {
+  std::size_t size = 0;
+  check(clGetDeviceInfo(d, what, 0, nullptr, &size), fmt::format("clGetDeviceInfo({})", name));
+  std::string s(size, '\0');
+  check(clGetDeviceInfo(d, what, size, s.data(), nullptr),
+        fmt::format("clGetDeviceInfo({})", name));
+  while (!s.empty() && s.back() == '\0') s.pop_back();
+  return s;
+}
+
+std::vector<cl_platform_id> platforms() {
+  cl_uint count = 0;
+  cl_int status = clGetPlatformIDs(0, nullptr, &count);
+  if (status == kPlatformNotFoundKhr || (status == CL_SUCCESS && count == 0)) {
+    throw BackendUnavailable("OpenCL: no platform installed");
+  }
+  check(status, "clGetPlatformIDs");
+  std::vector<cl_platform_id> ids(count);
+  check(clGetPlatformIDs(count, ids.data(), nullptr), "clGetPlatformIDs");
+  return ids;
+}
+
+std::vector<cl_device_id> platform_devices(cl_platform_id p) {
+  cl_uint count = 0;
+  cl_int status = clGetDeviceIDs(p, CL_DEVICE_TYPE_ALL, 0, nullptr, &count);
+  if (status == CL_DEVICE_NOT_FOUND || (status == CL_SUCCESS && count == 0)) return {};
+  check(status, "clGetDeviceIDs");
+  std::vector<cl_device_id> ids(count);
+  check(clGetDeviceIDs(p, CL_DEVICE_TYPE_ALL, count, ids.data(), nullptr), "clGetDeviceIDs");
+  return ids;
+}
+
+std::vector<DeviceEntry> enumerate_devices() {
+  std::vector<DeviceEntry> out;
+  for (cl_platform_id p : platforms()) {
+    std::string pname = platform_string(p, CL_PLATFORM_NAME, "CL_PLATFORM_NAME");
+    for (cl_device_id d : platform_devices(p)) {
+      DeviceEntry e;
+      e.platform = p;
+      e.device = d;
+      e.platform_name = pname;
+      e.device_name = device_string(d, CL_DEVICE_NAME, "CL_DEVICE_NAME");
+      e.type = device_value<cl_device_type>(d, CL_DEVICE_TYPE, "CL_DEVICE_TYPE");
+      e.index = out.size();
+      out.push_back(e);
+    }
+  }
+  return out;
+}
+
+namespace {
+
+std::string lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return s;
+}
+
+std::string device_list(const std::vector<DeviceEntry>& devices) {
+  std::string s;
+  for (const DeviceEntry& e : devices) s += fmt::format("\n  {}: {}", e.index, e.label());
+  return s;
+}
+
+std::string gib(cl_ulong bytes) { return fmt::format("{:.1f} GiB", bytes / 1073741824.0); }
+
+}  // namespace
+
+DeviceEntry select_device(const BackendOptions& opts) {
+  std::vector<DeviceEntry> devices = enumerate_devices();
+  if (devices.empty()) throw BackendUnavailable("OpenCL: the installed platforms have no device");
+  const std::string& want = opts.device;
+  if (want.empty()) {
+    for (const DeviceEntry& e : devices) {
+      if (e.type & CL_DEVICE_TYPE_GPU) return e;
+    }
+    return devices.front();
+  }
+  if (std::all_of(want.begin(), want.end(), [](unsigned char c) { return std::isdigit(c); })) {
+    std::size_t idx = 0;
+    try {
+      idx = std::stoull(want);
+    } catch (const std::exception&) {
+      idx = devices.size();
+    }
+    if (idx >= devices.size()) {
+      throw OptionError("--device", fmt::format("OpenCL device index {} is out of range; the "
+                                                "devices are:{}",
+                                                want, device_list(devices)));
+    }
+    return devices[idx];
+  }
+  const std::string needle = lower(want);
+  for (const DeviceEntry& e : devices) {
+    if (lower(e.label()).find(needle) != std::string::npos) return e;
+  }
+  throw OptionError("--device", fmt::format("no OpenCL device matches '{}' (an index or a "
+                                            "substring of \"platform / device\"); the devices "
+                                            "are:{}",
+                                            want, device_list(devices)));
+}
+
+int opencl_c_version(const std::string& s) {
+  static const std::regex re(R"(OpenCL C (\d+)\.(\d+))");
+  std::smatch m;
+  if (!std::regex_search(s, m, re)) return 0;
+  return std::stoi(m[1]) * 100 + std::stoi(m[2]);
+}
+
+bool device_has_fp64(cl_device_id d) {
+  std::string ext = device_string(d, CL_DEVICE_EXTENSIONS, "CL_DEVICE_EXTENSIONS");
+  if (ext.find("cl_khr_fp64") != std::string::npos) return true;
+  cl_device_fp_config cfg = 0;
+  // CL_DEVICE_DOUBLE_FP_CONFIG is core from 1.2; older drivers answer CL_INVALID_VALUE.
+  if (clGetDeviceInfo(d, CL_DEVICE_DOUBLE_FP_CONFIG, sizeof(cfg), &cfg, nullptr) != CL_SUCCESS) {
+    return false;
+  }
+  return cfg != 0;
+}
+
+std::string type_name(cl_device_type t) {
+  if (t & CL_DEVICE_TYPE_GPU) return "GPU";
+  if (t & CL_DEVICE_TYPE_CPU) return "CPU";
+  if (t & CL_DEVICE_TYPE_ACCELERATOR) return "accelerator";
+  return "other";
+}
+
+std::vector<std::string> device_info_lines() {
+  std::vector<std::string> lines;
+  std::size_t index = 0;
+  std::vector<cl_platform_id> ps = platforms();
+  for (std::size_t pi = 0; pi < ps.size(); ++pi) {
+    cl_platform_id p = ps[pi];
+    lines.push_back(fmt::format("OpenCL platform {}: {} ({})", pi,
+                                platform_string(p, CL_PLATFORM_NAME, "CL_PLATFORM_NAME"),
+                                platform_string(p, CL_PLATFORM_VERSION, "CL_PLATFORM_VERSION")));
+    std::vector<cl_device_id> ds = platform_devices(p);
+    if (ds.empty()) lines.push_back("  no devices");
+    for (cl_device_id d : ds) {
+      lines.push_back(fmt::format(
+          "  device {}: {} [{}], {} compute units, {} global memory, {} max allocation, fp64 {}, "
+          "{}",
+          index++, device_string(d, CL_DEVICE_NAME, "CL_DEVICE_NAME"),
+          type_name(device_value<cl_device_type>(d, CL_DEVICE_TYPE, "CL_DEVICE_TYPE")),
+          device_value<cl_uint>(d, CL_DEVICE_MAX_COMPUTE_UNITS, "CL_DEVICE_MAX_COMPUTE_UNITS"),
+          gib(device_value<cl_ulong>(d, CL_DEVICE_GLOBAL_MEM_SIZE, "CL_DEVICE_GLOBAL_MEM_SIZE")),
+          gib(device_value<cl_ulong>(d, CL_DEVICE_MAX_MEM_ALLOC_SIZE,
+                                     "CL_DEVICE_MAX_MEM_ALLOC_SIZE")),
+          device_has_fp64(d) ? "yes" : "no",
+          device_string(d, CL_DEVICE_OPENCL_C_VERSION, "CL_DEVICE_OPENCL_C_VERSION")));
+    }
+  }
+  return lines;
+}
+
+}  // namespace octrace::opencl_detail
