@@ -3,6 +3,7 @@
 add_library(octrace_backends STATIC registry.cpp)
 target_link_libraries(octrace_backends PUBLIC octrace_core)
 
+add_subdirectory(common)
 add_subdirectory(tbb)
 target_link_libraries(octrace_backends PUBLIC octrace_backend_tbb)
 target_compile_definitions(octrace_backends PRIVATE OCTRACE_HAVE_TBB=1)

@@ -87,7 +87,8 @@ add_library(octrace_backend_cuda STATIC
 # registry.cpp and the tests include "cuda_backend.h".
 target_include_directories(octrace_backend_cuda PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                            PRIVATE ${_octrace_cuda_gen_dir})
-target_link_libraries(octrace_backend_cuda PUBLIC octrace_core CUDA::cudart_static)
+target_link_libraries(octrace_backend_cuda PUBLIC octrace_core CUDA::cudart_static
+                      PRIVATE octrace_backend_common)
 set_target_properties(octrace_backend_cuda PROPERTIES
   CUDA_ARCHITECTURES "${OCTRACE_CUDA_ARCHITECTURES}"
   CUDA_STANDARD 17

@@ -12,18 +12,18 @@
 #include "cuda_backend.h"
 
 #include <algorithm>
-#include <cctype>
-#include <chrono>
 #include <cstddef>
 #include <limits>
 #include <map>
 
 #include <fmt/format.h>
 
+#include "common/device_choice.h"
 #include "cuda_api.h"
 #include "launch.h"
 #include "octrace/error.h"
 #include "octrace/kernel_types.h"
+#include "octrace/timing.h"
 // clang-format off
 #include "kernel/kernel_globals.h"
 // clang-format on
@@ -47,10 +47,7 @@ static_assert(offsetof(OctKernelGlobals, info) == cuda_detail::kKernelGlobalsInf
 
 constexpr unsigned kMaxThreadsPerBlock = 1024;  // every CUDA device since compute capability 2.0
 
-using Clock = std::chrono::steady_clock;
-double ms_since(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
+using Clock = SteadyClock;
 
 std::string no_device_message(const std::string& reason) {
   return "compiled, but no CUDA device: " + reason;
@@ -65,29 +62,12 @@ void validate_block(const BackendOptions& opts) {
                                              opts.block_x, opts.block_y, kMaxThreadsPerBlock));
 }
 
-std::string lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return s;
-}
-
 // --device: empty for device 0, a decimal index, or a case-insensitive substring of the name.
 int select_device(const std::string& spec, int count) {
   if (spec.empty()) return 0;
-  if (std::all_of(spec.begin(), spec.end(), [](unsigned char c) { return std::isdigit(c) != 0; })) {
-    const unsigned long idx = spec.size() > 9 ? std::numeric_limits<unsigned long>::max() : std::stoul(spec);
-    if (idx >= static_cast<unsigned long>(count))
-      throw OptionError("--device", fmt::format("CUDA device {} does not exist: {} device{} found", spec,
-                                                count, count == 1 ? "" : "s"));
-    return static_cast<int>(idx);
-  }
-  std::string names;
-  for (int i = 0; i < count; ++i) {
-    const cuda_detail::DeviceProps p = cuda_detail::device_props(i);
-    if (lower(p.name).find(lower(spec)) != std::string::npos) return i;
-    names += fmt::format("{}{}: {}", i == 0 ? "" : ", ", i, p.name);
-  }
-  throw OptionError("--device", fmt::format("no CUDA device name contains '{}' (devices: {})", spec, names));
+  std::vector<std::string> names;
+  for (int i = 0; i < count; ++i) names.push_back(cuda_detail::device_props(i).name);
+  return static_cast<int>(*choose_device(spec, names, "CUDA", "the device name"));
 }
 
 // The kernels exist for the architectures the build named; a device outside them (and too old

@@ -36,5 +36,6 @@ target_include_directories(octrace_backend_opencl
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
   PRIVATE ${OCTRACE_OPENCL_GEN_DIR})
 target_compile_definitions(octrace_backend_opencl PUBLIC CL_TARGET_OPENCL_VERSION=120)
-target_link_libraries(octrace_backend_opencl PUBLIC octrace_core OpenCL::OpenCL)
+target_link_libraries(octrace_backend_opencl PUBLIC octrace_core OpenCL::OpenCL
+  PRIVATE octrace_backend_common)
 target_compile_options(octrace_backend_opencl PRIVATE ${OCTRACE_HOST_FP_FLAGS} -Wall -Wextra)

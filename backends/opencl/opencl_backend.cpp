@@ -7,11 +7,11 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <chrono>
 
 #include "kernel/probe.h"
 #include "octrace/error.h"
 #include "octrace/kernel_types.h"
+#include "octrace/timing.h"
 #include "opencl_devices.h"
 #include "opencl_handles.h"
 #include "opencl_launch.h"
@@ -40,10 +40,6 @@ class OpenclDeviceScene : public DeviceScene {
   Kernel render_kernel, trace_kernel;
   const void* owner = nullptr;
 };
-
-double ms_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
 
 class OpenclBackend final : public Backend {
  public:
@@ -120,7 +116,7 @@ class OpenclBackend final : public Backend {
     RenderTimings timings;
     if (count == 0) return timings;
 
-    auto t0 = std::chrono::steady_clock::now();
+    auto t0 = SteadyClock::now();
     if (!params.lights.empty()) {
       ensure(s.lights, "lights", params.lights.size() * sizeof(OctLight), CL_MEM_READ_ONLY);
       write(s.lights, "lights", params.lights.data(), params.lights.size() * sizeof(OctLight));
@@ -136,14 +132,14 @@ class OpenclBackend final : public Backend {
     std::size_t local[2] = {opts_.block_x, opts_.block_y};
     const bool use_local = local[0] > 0 && local[1] > 0 && global[0] % local[0] == 0 &&
                            global[1] % local[1] == 0 && fits_work_group(k, local[0], local[1]);
-    auto t1 = std::chrono::steady_clock::now();
+    auto t1 = SteadyClock::now();
     check(clEnqueueNDRangeKernel(queue_.get(), k, 2, nullptr, global, use_local ? local : nullptr,
                                  0, nullptr, nullptr),
           "clEnqueueNDRangeKernel(oct_render)");
     check(clFinish(queue_.get()), "clFinish(oct_render)");
     timings.kernel_ms = ms_since(t1);
 
-    auto t2 = std::chrono::steady_clock::now();
+    auto t2 = SteadyClock::now();
     check(clEnqueueReadBuffer(queue_.get(), s.pixels.mem.get(), CL_TRUE, 0,
                               count * sizeof(OctPixel), pixels.data(), 0, nullptr, nullptr),
           "clEnqueueReadBuffer(pixels)");
@@ -157,7 +153,7 @@ class OpenclBackend final : public Backend {
     hits.resize(rays.size());
     RenderTimings timings;
     if (rays.empty()) return timings;
-    auto t0 = std::chrono::steady_clock::now();
+    auto t0 = SteadyClock::now();
     ensure(s.rays, "rays", rays.size() * sizeof(OctRay), CL_MEM_READ_ONLY);
     write(s.rays, "rays", rays.data(), rays.size() * sizeof(OctRay));
     ensure(s.hits, "hits", hits.size() * sizeof(OctHit), CL_MEM_WRITE_ONLY);
@@ -168,14 +164,14 @@ class OpenclBackend final : public Backend {
     set_mem_arg(k, kArgCall0, s.rays.mem, "oct_trace", "rays");
     set_mem_arg(k, kArgCall1, s.hits.mem, "oct_trace", "hits");
     const std::size_t global = rays.size();
-    auto t1 = std::chrono::steady_clock::now();
+    auto t1 = SteadyClock::now();
     check(
         clEnqueueNDRangeKernel(queue_.get(), k, 1, nullptr, &global, nullptr, 0, nullptr, nullptr),
         "clEnqueueNDRangeKernel(oct_trace)");
     check(clFinish(queue_.get()), "clFinish(oct_trace)");
     timings.kernel_ms = ms_since(t1);
 
-    auto t2 = std::chrono::steady_clock::now();
+    auto t2 = SteadyClock::now();
     check(clEnqueueReadBuffer(queue_.get(), s.hits.mem.get(), CL_TRUE, 0,
                               hits.size() * sizeof(OctHit), hits.data(), 0, nullptr, nullptr),
           "clEnqueueReadBuffer(hits)");

@@ -2,10 +2,9 @@
 
 #include <fmt/format.h>
 
-#include <algorithm>
-#include <cctype>
 #include <regex>
 
+#include "common/device_choice.h"
 #include "octrace/error.h"
 
 namespace octrace::opencl_detail {
@@ -72,18 +71,6 @@ std::vector<DeviceEntry> enumerate_devices() {
 
 namespace {
 
-std::string lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return s;
-}
-
-std::string device_list(const std::vector<DeviceEntry>& devices) {
-  std::string s;
-  for (const DeviceEntry& e : devices) s += fmt::format("\n  {}: {}", e.index, e.label());
-  return s;
-}
-
 std::string gib(cl_ulong bytes) { return fmt::format("{:.1f} GiB", bytes / 1073741824.0); }
 
 }  // namespace
@@ -91,35 +78,15 @@ std::string gib(cl_ulong bytes) { return fmt::format("{:.1f} GiB", bytes / 10737
 DeviceEntry select_device(const BackendOptions& opts) {
   std::vector<DeviceEntry> devices = enumerate_devices();
   if (devices.empty()) throw BackendUnavailable("OpenCL: the installed platforms have no device");
-  const std::string& want = opts.device;
-  if (want.empty()) {
-    for (const DeviceEntry& e : devices) {
-      if (e.type & CL_DEVICE_TYPE_GPU) return e;
-    }
-    return devices.front();
+  std::vector<std::string> labels;
+  for (const DeviceEntry& e : devices) labels.push_back(e.label());
+  if (const auto chosen = choose_device(opts.device, labels, "OpenCL", "\"platform / device\"")) {
+    return devices[*chosen];
   }
-  if (std::all_of(want.begin(), want.end(), [](unsigned char c) { return std::isdigit(c); })) {
-    std::size_t idx = 0;
-    try {
-      idx = std::stoull(want);
-    } catch (const std::exception&) {
-      idx = devices.size();
-    }
-    if (idx >= devices.size()) {
-      throw OptionError("--device", fmt::format("OpenCL device index {} is out of range; the "
-                                                "devices are:{}",
-                                                want, device_list(devices)));
-    }
-    return devices[idx];
-  }
-  const std::string needle = lower(want);
   for (const DeviceEntry& e : devices) {
-    if (lower(e.label()).find(needle) != std::string::npos) return e;
+    if (e.type & CL_DEVICE_TYPE_GPU) return e;
   }
-  throw OptionError("--device", fmt::format("no OpenCL device matches '{}' (an index or a "
-                                            "substring of \"platform / device\"); the devices "
-                                            "are:{}",
-                                            want, device_list(devices)));
+  return devices.front();
 }
 
 int opencl_c_version(const std::string& s) {

@@ -1,6 +1,5 @@
 #include "tbb_backend.h"
 
-#include <chrono>
 #include <thread>
 
 #include <fmt/format.h>
@@ -8,6 +7,7 @@
 #include <tbb/version.h>
 
 #include "octrace/error.h"
+#include "octrace/timing.h"
 #include "tbb_entry.h"
 
 namespace octrace {
@@ -68,10 +68,10 @@ class TbbBackend : public Backend {
     s.lights = frame.lights;
     pixels.resize(static_cast<std::size_t>(frame.frame.width) * frame.frame.height);
     const OctKernelGlobals kg = s.globals();
-    const auto t0 = std::chrono::steady_clock::now();
+    const auto t0 = SteadyClock::now();
     s.kernel->render(kg, frame.frame, pixels.data(), tile_w_, tile_h_);
     RenderTimings t;
-    t.kernel_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    t.kernel_ms = ms_since(t0);
     return t;
   }
 
@@ -80,10 +80,10 @@ class TbbBackend : public Backend {
     if (s.lights.empty()) s.lights.push_back(OctLight{});
     hits.resize(rays.size());
     const OctKernelGlobals kg = s.globals();
-    const auto t0 = std::chrono::steady_clock::now();
+    const auto t0 = SteadyClock::now();
     s.kernel->trace(kg, rays.data(), static_cast<std::uint32_t>(rays.size()), hits.data());
     RenderTimings t;
-    t.kernel_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    t.kernel_ms = ms_since(t0);
     return t;
   }
 
