@@ -11,10 +11,23 @@ if(NOT OpenCL_FOUND)
 endif()
 message(STATUS "OpenCL backend: ${OpenCL_LIBRARIES} (headers ${OpenCL_INCLUDE_DIRS})")
 
+# The flattener (kernel_source.cpp) serves twice: in octrace_embed_kernel, the host tool that
+# embeds the program at build time, and in the backend, for OCTRACE_KERNEL_SOURCE_DIR at run time.
+# It needs only the header-only octrace/error.h from core, not the core library, so the tool is
+# ready before core is built.
+add_library(octrace_kernel_source STATIC kernel_source.cpp)
+target_include_directories(octrace_kernel_source
+  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/core/include)
+target_link_libraries(octrace_kernel_source PUBLIC fmt::fmt)
+target_compile_options(octrace_kernel_source PRIVATE -Wall -Wextra)
+add_executable(octrace_embed_kernel embed_kernel_main.cpp)
+target_link_libraries(octrace_embed_kernel PRIVATE octrace_kernel_source)
+
 # The program source is entry.cl with every #include inlined, embedded at build time; the step
-# reruns when the entry file, any shared kernel header or any file here changes.
+# reruns when the entry file, any shared kernel header (in any subfolder of core/kernel) or any
+# file here changes.
 include(embed_kernel_source)
-file(GLOB OCTRACE_OPENCL_KERNEL_DEPS CONFIGURE_DEPENDS
+file(GLOB_RECURSE OCTRACE_OPENCL_KERNEL_DEPS CONFIGURE_DEPENDS
      ${PROJECT_SOURCE_DIR}/core/kernel/*.h
      ${CMAKE_CURRENT_SOURCE_DIR}/kernel/*)
 set(OCTRACE_OPENCL_GEN_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated)
@@ -25,7 +38,6 @@ octrace_embed_kernel_source(
   DEPENDS ${OCTRACE_OPENCL_KERNEL_DEPS})
 
 add_library(octrace_backend_opencl STATIC
-  kernel_source.cpp
   opencl_backend.cpp
   opencl_devices.cpp
   opencl_errors.cpp
@@ -36,6 +48,6 @@ target_include_directories(octrace_backend_opencl
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
   PRIVATE ${OCTRACE_OPENCL_GEN_DIR})
 target_compile_definitions(octrace_backend_opencl PUBLIC CL_TARGET_OPENCL_VERSION=120)
-target_link_libraries(octrace_backend_opencl PUBLIC octrace_core OpenCL::OpenCL
+target_link_libraries(octrace_backend_opencl PUBLIC octrace_core octrace_kernel_source OpenCL::OpenCL
   PRIVATE octrace_backend_common)
 target_compile_options(octrace_backend_opencl PRIVATE ${OCTRACE_HOST_FP_FLAGS} -Wall -Wextra)

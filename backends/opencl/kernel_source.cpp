@@ -75,10 +75,10 @@ void flatten_file(const std::filesystem::path& file_in, const std::filesystem::p
 }  // namespace
 
 std::string kernel_source_hash(const std::string& text) {
-  std::uint64_t h = 1469598103934665603ull;  // the FNV-1a 64-bit offset basis
+  std::uint64_t h = 0xcbf29ce484222325ull;  // the FNV 64-bit offset basis
   for (unsigned char c : text) {
     h ^= c;
-    h *= 1099511628211ull;  // the FNV 64-bit prime
+    h *= 0x100000001b3ull;  // the FNV 64-bit prime
   }
   return fmt::format("fnv1a64:{:016x}", h);
 }

@@ -1,6 +1,7 @@
 // The OpenCL backend (DESIGN.md section 5): the shared kernel, flattened into one OpenCL C 1.2
-// source at build time (cmake/embed_kernel_source.cmake), built at run time for the exact layout
-// and feature mask of each uploaded scene, and run on any OpenCL 1.2 device (PoCL on the CPU here).
+// source at build time (octrace_embed_kernel, rules in kernel_source.h), built at run time for the
+// exact layout and feature mask of each uploaded scene, and run on any OpenCL 1.2 device (PoCL on
+// the CPU here).
 // backends/registry.cpp calls the three functions in namespace octrace; the rest is for tests.
 #pragma once
 
@@ -38,8 +39,8 @@ namespace opencl_internal {
 // program request (edit a kernel header, rerun, no rebuild).
 KernelSource kernel_source();
 KernelSource embedded_kernel_source();
-// Flattens <root>/backends/opencl/kernel/entry.cl by the rules of cmake/embed_kernel_source.cmake;
-// throws Error naming a missing file or include.
+// Flattens <root>/backends/opencl/kernel/entry.cl by the rules of kernel_source.h, as the build
+// step did for the embedded text; throws Error naming a missing file or include.
 KernelSource flatten_kernel_source(const std::filesystem::path& root);
 
 // Build options of the program specialised for this layout and feature mask on the device of

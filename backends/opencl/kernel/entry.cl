@@ -1,7 +1,8 @@
 /* The OpenCL program: compat and globals for OpenCL C 1.2, the shared kernel, and thin __kernel
- * wrappers around its entry bodies. cmake/embed_kernel_source.cmake flattens this file and its
- * includes into the one source string the backend builds; the kernels' argument lists follow
- * OCT_ALL_BUFFERS, which the host's clSetKernelArg indices follow too (opencl_backend.cpp).
+ * wrappers around its entry bodies. octrace_embed_kernel flattens this file and its includes into
+ * the one source string the backend builds (rules in backends/opencl/kernel_source.h); the
+ * kernels' argument lists follow OCT_ALL_BUFFERS, which the host's clSetKernelArg indices follow
+ * too (opencl_launch.h).
  *
  * Argument order of oct_render and oct_trace: one __global pointer per OCT_ALL_BUFFERS entry,
  * then the OctSceneInfo by value, then the per-call arguments. */
