@@ -26,7 +26,7 @@ foreach(src ${OCTRACE_TEST_SOURCES})
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE octrace_test_support GTest::gtest_main)
   # Only tests that run kernels link the backends, so loader and octree tests build on their own.
-  if(name MATCHES "^test_(backend|conformance|cli|probe|opencl|cuda|tbb)")
+  if(name MATCHES "^test_(backend|conformance|cli|probe|opencl|cuda|tbb|trace)")
     target_link_libraries(${name} PRIVATE octrace_backends)
   endif()
   if(name STREQUAL "test_device_choice")

@@ -17,6 +17,7 @@
 #include "octrace/struct_layout.h"
 #include "octrace/scenes.h"
 #include "opencl_backend.h"
+#include "opencl_launch.h"
 #include "test_support.h"
 
 namespace octrace {
@@ -229,8 +230,42 @@ TEST(OpenclInfo, ListsPlatformsAndDevices) {
   EXPECT_NE(all.find("max allocation"), std::string::npos) << all;
   EXPECT_NE(all.find("fp64 "), std::string::npos) << all;
   EXPECT_NE(all.find("OpenCL C "), std::string::npos) << all;
+  // The generic program's kernels, with what decides whether a work-group fits (issue 7).
+  EXPECT_NE(all.find("device 0 kernels of the generic program:"), std::string::npos) << all;
+  for (const char* k : {"oct_render: ", "oct_trace: "}) {
+    const std::size_t at = all.find(k);
+    ASSERT_NE(at, std::string::npos) << all;
+    const std::string line = all.substr(at, all.find('\n', at) - at);
+    EXPECT_NE(line.find("bytes of private memory per work-item"), std::string::npos) << line;
+    EXPECT_NE(line.find("work-groups of up to "), std::string::npos) << line;
+    EXPECT_NE(line.find("launched in groups of "), std::string::npos) << line;
+  }
   EXPECT_TRUE(st.compiled);
   EXPECT_EQ(st.name, "opencl");
+}
+
+TEST(OpenclLaunch, WorkGroupsFitTheKernelAndTheDevice) {
+  namespace d = opencl_detail;
+  const d::DeviceLimits cpu{4096, {4096, 4096, 4096}, true};
+  const d::DeviceLimits gpu{1024, {1024, 1024, 64}, false};
+  // PoCL's numbers for the trace kernel: 64, whatever the ray count.
+  EXPECT_EQ(d::trace_local_size({4096, 8, 1024}, cpu), 64u);
+  EXPECT_EQ(d::trace_local_size({4096, 32, 4096}, gpu), 64u);
+  // A kernel that allows fewer: the largest multiple of the preferred size, else the limit.
+  EXPECT_EQ(d::trace_local_size({40, 16, 0}, gpu), 32u);
+  EXPECT_EQ(d::trace_local_size({5, 8, 0}, gpu), 5u);
+  // A CPU device caps a group's reported private memory at kCpuGroupPrivateBytes.
+  EXPECT_EQ(d::trace_local_size({4096, 8, 16384}, cpu), 16u);
+  using Shape = std::array<std::size_t, 2>;
+  EXPECT_EQ(d::render_local_size(8, 8, {4096, 8, 1024}, cpu), (Shape{8, 8}));
+  EXPECT_EQ(d::render_local_size(3, 5, {4096, 8, 1024}, cpu), (Shape{3, 5}));
+  EXPECT_EQ(d::render_local_size(64, 64, {4096, 8, 1024}, cpu), (Shape{16, 16}));
+  EXPECT_EQ(d::render_local_size(64, 64, {4096, 32, 1024}, gpu), (Shape{32, 32}));
+  EXPECT_EQ(d::render_local_size(8, 8, {256, 32, 0}, d::DeviceLimits{256, {4, 256, 1}, false}),
+            (Shape{4, 8}));
+  EXPECT_EQ(d::round_up(3000, 64), 3008u);
+  EXPECT_EQ(d::round_up(64, 64), 64u);
+  EXPECT_EQ(d::round_up(1, 8), 8u);
 }
 
 TEST(OpenclProgram, EmbeddedSourceBuildsForEveryLayout) {

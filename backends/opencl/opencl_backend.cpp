@@ -7,6 +7,8 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
+#include <limits>
 
 #include "kernel/probe.h"
 #include "octrace/error.h"
@@ -38,6 +40,8 @@ class OpenclDeviceScene : public DeviceScene {
 #undef OCT_X_SCENE_MEM
   GrowBuffer lights, pixels, rays, hits;
   Kernel render_kernel, trace_kernel;
+  std::array<std::size_t, 2> render_local{1, 1};  // work-group shape of every render launch
+  std::size_t trace_local = 1;                    // work-group size of every trace launch
   const void* owner = nullptr;
 };
 
@@ -58,14 +62,7 @@ class OpenclBackend final : public Backend {
     cl_int status = CL_SUCCESS;
     queue_.reset(clCreateCommandQueue(dc_.context, entry.device, 0, &status));
     check(status, "clCreateCommandQueue");
-    max_wg_ = device_value<std::size_t>(entry.device, CL_DEVICE_MAX_WORK_GROUP_SIZE,
-                                        "CL_DEVICE_MAX_WORK_GROUP_SIZE");
-    std::size_t dims = device_value<cl_uint>(entry.device, CL_DEVICE_MAX_WORK_ITEM_DIMENSIONS,
-                                             "CL_DEVICE_MAX_WORK_ITEM_DIMENSIONS");
-    max_item_sizes_.assign(std::max<std::size_t>(dims, 3), 1);
-    check(clGetDeviceInfo(entry.device, CL_DEVICE_MAX_WORK_ITEM_SIZES, dims * sizeof(std::size_t),
-                          max_item_sizes_.data(), nullptr),
-          "clGetDeviceInfo(CL_DEVICE_MAX_WORK_ITEM_SIZES)");
+    limits_ = device_limits(entry.device);
   }
 
   std::string name() const override { return "opencl"; }
@@ -100,6 +97,11 @@ class OpenclBackend final : public Backend {
 #undef OCT_X_BIND
       set_arg(k, kArgInfo, sizeof(OctSceneInfo), &ds->info, kname, "info");
     }
+    ds->render_local =
+        render_local_size(opts_.block_x, opts_.block_y,
+                          kernel_limits(ds->render_kernel.get(), entry_.device), limits_);
+    ds->trace_local =
+        trace_local_size(kernel_limits(ds->trace_kernel.get(), entry_.device), limits_);
     return ds;
   }
 
@@ -128,14 +130,12 @@ class OpenclBackend final : public Backend {
     set_mem_arg(k, kArg_lights, s.lights.mem, "oct_render", "lights");
     set_arg(k, kArgCall0, sizeof(OctFrame), &f, "oct_render", "frame");
     set_mem_arg(k, kArgCall1, s.pixels.mem, "oct_render", "pixels");
-    const std::size_t global[2] = {f.width, f.height};
-    std::size_t local[2] = {opts_.block_x, opts_.block_y};
-    const bool use_local = local[0] > 0 && local[1] > 0 && global[0] % local[0] == 0 &&
-                           global[1] % local[1] == 0 && fits_work_group(k, local[0], local[1]);
+    // The range is padded to whole work-groups; work-items outside the frame return at once.
+    const std::size_t* local = s.render_local.data();
+    const std::size_t global[2] = {round_up(f.width, local[0]), round_up(f.height, local[1])};
     auto t1 = SteadyClock::now();
-    check(clEnqueueNDRangeKernel(queue_.get(), k, 2, nullptr, global, use_local ? local : nullptr,
-                                 0, nullptr, nullptr),
-          "clEnqueueNDRangeKernel(oct_render)");
+    check(clEnqueueNDRangeKernel(queue_.get(), k, 2, nullptr, global, local, 0, nullptr, nullptr),
+          fmt::format("clEnqueueNDRangeKernel(oct_render, {}x{} work-groups)", local[0], local[1]));
     check(clFinish(queue_.get()), "clFinish(oct_render)");
     timings.kernel_ms = ms_since(t1);
 
@@ -153,6 +153,9 @@ class OpenclBackend final : public Backend {
     hits.resize(rays.size());
     RenderTimings timings;
     if (rays.empty()) return timings;
+    if (rays.size() > std::numeric_limits<cl_uint>::max()) {
+      throw Error(fmt::format("opencl: trace: {} rays exceed the 32-bit ray count", rays.size()));
+    }
     auto t0 = SteadyClock::now();
     ensure(s.rays, "rays", rays.size() * sizeof(OctRay), CL_MEM_READ_ONLY);
     write(s.rays, "rays", rays.data(), rays.size() * sizeof(OctRay));
@@ -163,11 +166,14 @@ class OpenclBackend final : public Backend {
     set_mem_arg(k, kArg_lights, s.lights.mem, "oct_trace", "lights");
     set_mem_arg(k, kArgCall0, s.rays.mem, "oct_trace", "rays");
     set_mem_arg(k, kArgCall1, s.hits.mem, "oct_trace", "hits");
-    const std::size_t global = rays.size();
+    const cl_uint count = static_cast<cl_uint>(rays.size());
+    set_arg(k, kArgCall2, sizeof(cl_uint), &count, "oct_trace", "count");
+    // The range is padded to whole work-groups; work-items past the last ray return at once.
+    const std::size_t local = s.trace_local;
+    const std::size_t global = round_up(rays.size(), local);
     auto t1 = SteadyClock::now();
-    check(
-        clEnqueueNDRangeKernel(queue_.get(), k, 1, nullptr, &global, nullptr, 0, nullptr, nullptr),
-        "clEnqueueNDRangeKernel(oct_trace)");
+    check(clEnqueueNDRangeKernel(queue_.get(), k, 1, nullptr, &global, &local, 0, nullptr, nullptr),
+          fmt::format("clEnqueueNDRangeKernel(oct_trace, work-groups of {})", local));
     check(clFinish(queue_.get()), "clFinish(oct_trace)");
     timings.kernel_ms = ms_since(t1);
 
@@ -257,15 +263,6 @@ class OpenclBackend final : public Backend {
           fmt::format("clEnqueueWriteBuffer({})", what));
   }
 
-  bool fits_work_group(cl_kernel k, std::size_t lx, std::size_t ly) const {
-    std::size_t kernel_wg = 0;
-    check(clGetKernelWorkGroupInfo(k, entry_.device, CL_KERNEL_WORK_GROUP_SIZE, sizeof(kernel_wg),
-                                   &kernel_wg, nullptr),
-          "clGetKernelWorkGroupInfo(CL_KERNEL_WORK_GROUP_SIZE)");
-    return lx * ly <= std::min(kernel_wg, max_wg_) && lx <= max_item_sizes_[0] &&
-           ly <= max_item_sizes_[1];
-  }
-
   // Every count in the scene info must lie within its buffer: the kernel trusts them, and an
   // out-of-range read on a CPU device is a crash, not an error code.
   DeviceEntry entry_;
@@ -273,8 +270,7 @@ class OpenclBackend final : public Backend {
   DeviceContext& dc_;
   Queue queue_;
   std::string description_;
-  std::size_t max_wg_ = 1;
-  std::vector<std::size_t> max_item_sizes_;
+  DeviceLimits limits_;
 };
 
 }  // namespace
@@ -299,12 +295,53 @@ BackendStatus opencl_backend_status(const BackendOptions& opts) {
   return st;
 }
 
-std::vector<std::string> opencl_info_lines() {
+namespace {
+
+// What the generic program's kernels need and allow on one device, and the work-groups the
+// backend launches them with (at the default --block): the numbers that decide whether a launch
+// fits, which issue 7 showed matter on a CPU device.
+std::vector<std::string> kernel_info_lines(const DeviceEntry& e) {
+  std::vector<std::string> lines;
   try {
-    return device_info_lines();
-  } catch (const std::exception& e) {
-    return {e.what()};
+    DeviceContext& dc = device_context(e);
+    cl_program program = cached_program(dc, kGeneric, kGeneric, kGeneric);
+    const DeviceLimits device = device_limits(e.device);
+    const BackendOptions defaults;
+    lines.push_back(fmt::format("  device {} kernels of the generic program:", e.index));
+    for (const char* name : {"oct_render", "oct_trace"}) {
+      Kernel k = create_kernel(program, name);
+      const KernelLimits kl = kernel_limits(k.get(), e.device);
+      std::string launch;
+      if (std::string(name) == "oct_render") {
+        const auto l = render_local_size(defaults.block_x, defaults.block_y, kl, device);
+        launch = fmt::format("{}x{}", l[0], l[1]);
+      } else {
+        launch = fmt::format("{}", trace_local_size(kl, device));
+      }
+      lines.push_back(
+          fmt::format("    {}: {} bytes of private memory per work-item, work-groups "
+                      "of up to {} (preferred multiple {}), launched in groups of {}",
+                      name, kl.private_bytes, kl.work_group_size, kl.preferred_multiple, launch));
+    }
+  } catch (const std::exception& ex) {
+    lines.push_back(fmt::format("  device {} kernels: {}", e.index, ex.what()));
   }
+  return lines;
+}
+
+}  // namespace
+
+std::vector<std::string> opencl_info_lines() {
+  std::vector<std::string> lines;
+  try {
+    lines = device_info_lines();
+    for (const DeviceEntry& e : enumerate_devices()) {
+      for (std::string& l : kernel_info_lines(e)) lines.push_back(std::move(l));
+    }
+  } catch (const std::exception& e) {
+    lines.push_back(e.what());
+  }
+  return lines;
 }
 
 namespace opencl_internal {

@@ -28,8 +28,9 @@ std::unique_ptr<Backend> make_opencl_backend(const BackendOptions& opts);
 BackendStatus opencl_backend_status(const BackendOptions& opts);
 
 // `octrace info` lines: every platform and device with compute units, global memory, maximum
-// allocation, fp64 support and OpenCL C version; "OpenCL: no platform installed" when there is
-// none.
+// allocation, fp64 support and OpenCL C version, then per device the private memory per
+// work-item, the work-group limits and the launch shape of oct_render and oct_trace in the
+// generic program (which builds it); "OpenCL: no platform installed" when there is none.
 std::vector<std::string> opencl_info_lines();
 
 namespace opencl_internal {

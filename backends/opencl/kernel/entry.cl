@@ -13,7 +13,8 @@
 #define OCT_X_CL_BUFFER_PARAM(type, name) oct_global const type *name,
 #define OCT_X_CL_BUFFER_BIND(type, name) kg.name = name;
 
-/* One work item per pixel over a width x height NDRange (8x8 work groups when they divide it). */
+/* One work item per pixel, in work groups of --block (8x8 by default) over a range padded to whole
+ * groups; entry_render_pixel returns at once outside the frame. */
 __kernel void oct_render(OCT_ALL_BUFFERS(OCT_X_CL_BUFFER_PARAM) OctSceneInfo info, OctFrame frame,
                          __global OctPixel *out) {
   OctKernelGlobals kg;
@@ -22,9 +23,11 @@ __kernel void oct_render(OCT_ALL_BUFFERS(OCT_X_CL_BUFFER_PARAM) OctSceneInfo inf
   entry_render_pixel(&kg, frame, (uint32_t)get_global_id(0), (uint32_t)get_global_id(1), out);
 }
 
-/* One work item per ray; the NDRange is exactly the ray count. */
+/* One work item per ray. The host pads the NDRange to whole work-groups (an explicit local size,
+ * opencl_launch.h), so the work items past the last ray return before reading one. */
 __kernel void oct_trace(OCT_ALL_BUFFERS(OCT_X_CL_BUFFER_PARAM) OctSceneInfo info,
-                        __global const OctRay *rays, __global OctHit *out) {
+                        __global const OctRay *rays, __global OctHit *out, uint count) {
+  if (get_global_id(0) >= count) return;
   OctKernelGlobals kg;
   OCT_ALL_BUFFERS(OCT_X_CL_BUFFER_BIND)
   kg.info = info;
