@@ -272,9 +272,13 @@ TEST(OpenclProgram, EmbeddedSourceBuildsForEveryLayout) {
   OCL_DEVICE_OR_SKIP();
   const std::string src = ocl::embedded_kernel_source().text;
   for (std::uint32_t layout : {OCT_LAYOUT_EXHAUSTIVE, OCT_LAYOUT_LINEAR, OCT_LAYOUT_HASH}) {
-    const std::string opts = ocl::program_build_options({}, layout, OCT_FEATURE_ALL);
+    const std::string opts =
+        ocl::program_build_options({}, layout, OCT_TRAVERSAL_BFS, OCT_FEATURE_ALL);
     EXPECT_NE(opts.find("-cl-std=CL1.2"), std::string::npos) << opts;
     EXPECT_NE(opts.find("-DOCT_LAYOUT_FIXED=" + std::to_string(layout)), std::string::npos);
+    EXPECT_NE(opts.find("-DOCT_TRAVERSAL_FIXED=" + std::to_string(OCT_TRAVERSAL_BFS)),
+              std::string::npos)
+        << opts;
     EXPECT_NE(opts.find("-DOCT_FEATURES_FIXED=0x3fu"), std::string::npos) << opts;
     for (const char* banned : {"fast", "unsafe", "mad-enable", "finite-math", "no-signed-zeros"}) {
       EXPECT_EQ(opts.find(banned), std::string::npos) << opts;
@@ -597,7 +601,7 @@ __kernel void probe(__global const float *in, __global float *out) {
   // would keep the 2^-24.
   EXPECT_EQ(out[0], std::ldexp(1.0f, -11)) << "a*b+c was contracted into an fma";
   EXPECT_EQ(out[1], std::ldexp(1.0f, -11) + std::ldexp(1.0f, -24)) << "fma is not exact";
-  const std::string opts = ocl::program_build_options({}, 0, 0);
+  const std::string opts = ocl::program_build_options({}, 0, 0, 0);
   const bool rounded = opts.find("-cl-fp32-correctly-rounded-divide-sqrt") != std::string::npos;
   int div_diff = 0, sqrt_diff = 0;
   for (int i = 0; i < 64; ++i) {

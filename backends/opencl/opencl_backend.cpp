@@ -86,8 +86,8 @@ class OpenclBackend final : public Backend {
 
     cl_program program =
         cached_program(dc_, scene.info.layout, scene.info.traversal, scene.info.features);
-    ds->variant =
-        fmt::format("exact: layout {}, features 0x{:x}", scene.info.layout, scene.info.features);
+    ds->variant = fmt::format("exact: layout {}, traversal {}, features 0x{:x}", scene.info.layout,
+                              scene.info.traversal, scene.info.features);
     ds->render_kernel = create_kernel(program, "oct_render");
     ds->trace_kernel = create_kernel(program, "oct_trace");
     for (cl_kernel k : {ds->render_kernel.get(), ds->trace_kernel.get()}) {
@@ -350,7 +350,8 @@ std::vector<float> run_float_kernel(const BackendOptions& opts, const std::strin
                                     const std::string& kernel, const std::vector<float>& in,
                                     std::size_t out_count) {
   DeviceContext& dc = device_context(select_device(opts));
-  Program program = compile(dc, source, build_options(dc, kGeneric, kGeneric), "a test source");
+  Program program =
+      compile(dc, source, build_options(dc, kGeneric, kGeneric, kGeneric), "a test source");
   Kernel k = create_kernel(program.get(), kernel.c_str());
   cl_int status = CL_SUCCESS;
   std::vector<float> input = in.empty() ? std::vector<float>(1, 0.0f) : in;

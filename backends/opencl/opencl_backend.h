@@ -44,10 +44,10 @@ KernelSource embedded_kernel_source();
 // step did for the embedded text; throws Error naming a missing file or include.
 KernelSource flatten_kernel_source(const std::filesystem::path& root);
 
-// Build options of the program specialised for this layout and feature mask on the device of
-// opts (the device decides whether correctly rounded divide and sqrt can be requested).
+// Build options of the program specialised for this layout, traversal and feature mask on the
+// device of opts (the device decides whether correctly rounded divide and sqrt can be requested).
 std::string program_build_options(const BackendOptions& opts, std::uint32_t layout,
-                                  std::uint32_t features);
+                                  std::uint32_t traversal, std::uint32_t features);
 
 // Builds `source` with `options` on the device of opts and discards the program; throws Error
 // with the options and the full build log when the build fails. Returns the build log.

@@ -62,7 +62,8 @@ DeviceContext& device_context(const DeviceEntry& e) {
   return *dc;
 }
 
-std::string build_options(const DeviceContext& dc, std::uint32_t layout, std::uint32_t features) {
+std::string build_options(const DeviceContext& dc, std::uint32_t layout, std::uint32_t traversal,
+                          std::uint32_t features) {
   // No relaxed-math, mad or finite-math options of any kind: the kernel's rounding must be the
   // one the source spells out (DESIGN.md section 5). Correctly rounded division and sqrt are
   // requested where the device offers them, so that `/` and sqrt round as they do on the host
@@ -71,6 +72,9 @@ std::string build_options(const DeviceContext& dc, std::uint32_t layout, std::ui
   if (dc.correctly_rounded_div_sqrt) o += " -cl-fp32-correctly-rounded-divide-sqrt";
   if (features != kGeneric) o += fmt::format(" -DOCT_FEATURES_FIXED=0x{:x}u", features);
   if (layout != kGeneric) o += fmt::format(" -DOCT_LAYOUT_FIXED={}", layout);
+  // OCT_TRAVERSAL_FIXED makes the traversal a compile-time constant, as OCT_LAYOUT_FIXED does the
+  // layout, wherever the shared kernel tests it; the program cache key holds the traversal too.
+  if (traversal != kGeneric) o += fmt::format(" -DOCT_TRAVERSAL_FIXED={}", traversal);
   return o;
 }
 
@@ -112,7 +116,7 @@ cl_program cached_program(DeviceContext& dc, std::uint32_t layout, std::uint32_t
     g_stats.hits += 1;
     return it->second;
   }
-  Program p = compile(dc, src.text, build_options(dc, layout, features), src.origin);
+  Program p = compile(dc, src.text, build_options(dc, layout, traversal, features), src.origin);
   cl_program raw = p.release();
   dc.programs.emplace(key, raw);
   return raw;
@@ -155,8 +159,8 @@ KernelSource kernel_source() {
 }
 
 std::string program_build_options(const BackendOptions& opts, std::uint32_t layout,
-                                  std::uint32_t features) {
-  return build_options(device_context(select_device(opts)), layout, features);
+                                  std::uint32_t traversal, std::uint32_t features) {
+  return build_options(device_context(select_device(opts)), layout, traversal, features);
 }
 
 std::string build_program(const BackendOptions& opts, const std::string& source,

@@ -35,7 +35,9 @@ struct DeviceContext {
 // The context of e's device, created on first use.
 DeviceContext& device_context(const DeviceEntry& e);
 
-std::string build_options(const DeviceContext& dc, std::uint32_t layout, std::uint32_t features);
+// The options of one variant: kGeneric leaves that part of it to the scene info at run time.
+std::string build_options(const DeviceContext& dc, std::uint32_t layout, std::uint32_t traversal,
+                          std::uint32_t features);
 
 // Compiles source for the context's device; throws Error with the options and the whole log.
 // origin names the source in that message.
