@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -16,6 +17,7 @@
 #include "octrace/scenes.h"
 #include "octrace/struct_layout.h"
 #include "opencl_backend.h"
+#include "opencl_launch.h"
 #include "test_support.h"
 
 namespace octrace {
@@ -113,24 +115,86 @@ TEST(OpenclErrors, NamesStatusCodes) {
   EXPECT_STREQ(ocl::cl_error_name(12345), "CL_UNKNOWN_ERROR");
 }
 
-TEST(OpenclSource, EmbeddedTextIsTheFlattenedTree) {
+TEST(OpenclSource, EmbeddedTextIsTheRunTimeFlatteningOfTheTree) {
   const ocl::KernelSource embedded = ocl::embedded_kernel_source();
-  EXPECT_EQ(embedded.hash.rfind("sha256:", 0), 0u) << embedded.hash;
-  EXPECT_EQ(embedded.hash.size(), 7u + 64u);
-  // The run-time flattening (OCTRACE_KERNEL_SOURCE_DIR) follows the CMake step's rules exactly.
   const ocl::KernelSource runtime = ocl::flatten_kernel_source(OCTRACE_SOURCE_DIR);
-  EXPECT_EQ(runtime.text, embedded.text) << "cmake/embed_kernel_source.cmake and "
-                                            "flatten_kernel_source disagree, or the build is stale";
-  EXPECT_EQ(runtime.hash.rfind("fnv1a64:", 0), 0u);
-  // Every shared header is inlined, no #include "..." is left, and compat comes first.
+  // One flattener and one hash: the build step and OCTRACE_KERNEL_SOURCE_DIR give the same bytes
+  // under the same key, so either finds the program the other built.
+  EXPECT_EQ(runtime.text, embedded.text) << "the build is stale: rebuild octrace_backend_opencl";
+  EXPECT_EQ(runtime.hash, embedded.hash);
+  EXPECT_EQ(embedded.hash, ocl::kernel_source_hash(embedded.text));
+  EXPECT_EQ(embedded.origin, "embedded");
+  // Every quoted include is inlined, the entry file comes first, and compat's FP_CONTRACT pragma
+  // precedes every shared header.
   EXPECT_EQ(embedded.text.find("#include \""), std::string::npos);
-  for (const char* h : {"core/kernel/base/shared_types.h", "core/kernel/octree/traverse_bfs.h",
-                        "core/kernel/entry/entry.h", "core/kernel/entry/probe.h",
-                        "backends/opencl/kernel/globals.h"}) {
-    EXPECT_NE(embedded.text.find(std::string("#line 1 \"") + h + "\""), std::string::npos) << h;
+  EXPECT_EQ(embedded.text.rfind("#line 1 \"backends/opencl/kernel/entry.cl\"\n", 0), 0u);
+  const std::size_t first_shared = embedded.text.find("#line 1 \"core/kernel/");
+  ASSERT_NE(first_shared, std::string::npos);
+  EXPECT_LT(embedded.text.find("#pragma OPENCL FP_CONTRACT OFF"), first_shared);
+}
+
+TEST(OpenclSource, HashIsFnv1a64OfTheText) {
+  // Test vectors of the FNV reference implementation.
+  EXPECT_EQ(ocl::kernel_source_hash(""), "fnv1a64:cbf29ce484222325");
+  EXPECT_EQ(ocl::kernel_source_hash("a"), "fnv1a64:af63dc4c8601ec8c");
+  EXPECT_EQ(ocl::kernel_source_hash("foobar"), "fnv1a64:85944171f73967e8");
+}
+
+// Writes root/rel, creating its folders.
+void write_tree_file(const std::filesystem::path& root, const std::string& rel,
+                     const std::string& text) {
+  const std::filesystem::path p = root / rel;
+  std::filesystem::create_directories(p.parent_path());
+  std::ofstream(p, std::ios::binary) << text;
+}
+
+TEST(OpenclSource, FlatteningFollowsTheDocumentedRules) {
+  const std::filesystem::path root = test::scratch_dir() / "tree";
+  write_tree_file(root, "backends/opencl/kernel/entry.cl",
+                  "/* entry */\n"
+                  "#include \"compat.h\"\n"
+                  "#include \"kernel/geom/tri.h\"\n"
+                  "  #  include \"compat.h\"\n"
+                  "#include <stdio.h>\n"
+                  "int x;\r\n");
+  write_tree_file(root, "backends/opencl/kernel/compat.h", "#define C 1\n");
+  // Beside the including file wins over core/.
+  write_tree_file(root, "core/compat.h", "#error the include was resolved under core/\n");
+  // A header in a subfolder of core/kernel, named from core/, and a cycle back through "../".
+  write_tree_file(root, "core/kernel/geom/tri.h", "#include \"kernel/base/m.h\"\nfloat tri;\n");
+  write_tree_file(root, "core/kernel/base/m.h", "#include \"../geom/tri.h\"\nfloat m;");
+  const ocl::KernelSource s = ocl::flatten_kernel_tree(root, "backends/opencl/kernel/entry.cl");
+  EXPECT_EQ(s.text,
+            "#line 1 \"backends/opencl/kernel/entry.cl\"\n"
+            "/* entry */\n"
+            "#line 1 \"backends/opencl/kernel/compat.h\"\n"
+            "#define C 1\n"
+            "#line 3 \"backends/opencl/kernel/entry.cl\"\n"
+            "#line 1 \"core/kernel/geom/tri.h\"\n"
+            "#line 1 \"core/kernel/base/m.h\"\n"
+            "#line 2 \"core/kernel/base/m.h\"\n"
+            "float m;\n"
+            "#line 2 \"core/kernel/geom/tri.h\"\n"
+            "float tri;\n"
+            "#line 4 \"backends/opencl/kernel/entry.cl\"\n"
+            "#line 5 \"backends/opencl/kernel/entry.cl\"\n"
+            "#include <stdio.h>\n"
+            "int x;\n");
+  EXPECT_EQ(s.hash, ocl::kernel_source_hash(s.text));
+}
+
+TEST(OpenclSource, MissingIncludeNamesFileAndLine) {
+  const std::filesystem::path root = test::scratch_dir() / "tree";
+  write_tree_file(root, "backends/opencl/kernel/entry.cl", "int a;\n#include \"kernel/x.h\"\n");
+  write_tree_file(root, "core/kernel/x.h", "/* x */\n\n#include \"kernel/no_such.h\"\n");
+  try {
+    ocl::flatten_kernel_tree(root, "backends/opencl/kernel/entry.cl");
+    FAIL() << "a missing include was accepted";
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(),
+                 "core/kernel/x.h:3: cannot find \"kernel/no_such.h\" beside the file or under "
+                 "core/");
   }
-  EXPECT_LT(embedded.text.find("#pragma OPENCL FP_CONTRACT OFF"),
-            embedded.text.find("core/kernel/base/shared_types.h"));
 }
 
 TEST(OpenclSource, EnvironmentVariableSelectsRuntimeFlattening) {
@@ -138,7 +202,7 @@ TEST(OpenclSource, EnvironmentVariableSelectsRuntimeFlattening) {
   const ocl::KernelSource s = ocl::kernel_source();
   ::unsetenv("OCTRACE_KERNEL_SOURCE_DIR");
   EXPECT_NE(s.origin, "embedded");
-  EXPECT_EQ(s.hash.rfind("fnv1a64:", 0), 0u);
+  EXPECT_EQ(s.hash, ocl::embedded_kernel_source().hash) << "the build is stale";
   EXPECT_EQ(ocl::kernel_source().origin, "embedded");
 
   ::setenv("OCTRACE_KERNEL_SOURCE_DIR", "/nonexistent/octrace", 1);
@@ -167,17 +231,55 @@ TEST(OpenclInfo, ListsPlatformsAndDevices) {
   EXPECT_NE(all.find("max allocation"), std::string::npos) << all;
   EXPECT_NE(all.find("fp64 "), std::string::npos) << all;
   EXPECT_NE(all.find("OpenCL C "), std::string::npos) << all;
+  // The generic program's kernels, with what decides whether a work-group fits (issue 7).
+  EXPECT_NE(all.find("device 0 kernels of the generic program:"), std::string::npos) << all;
+  for (const char* k : {"oct_render: ", "oct_trace: "}) {
+    const std::size_t at = all.find(k);
+    ASSERT_NE(at, std::string::npos) << all;
+    const std::string line = all.substr(at, all.find('\n', at) - at);
+    EXPECT_NE(line.find("bytes of private memory per work-item"), std::string::npos) << line;
+    EXPECT_NE(line.find("work-groups of up to "), std::string::npos) << line;
+    EXPECT_NE(line.find("launched in groups of "), std::string::npos) << line;
+  }
   EXPECT_TRUE(st.compiled);
   EXPECT_EQ(st.name, "opencl");
+}
+
+TEST(OpenclLaunch, WorkGroupsFitTheKernelAndTheDevice) {
+  namespace d = opencl_detail;
+  const d::DeviceLimits cpu{4096, {4096, 4096, 4096}, true};
+  const d::DeviceLimits gpu{1024, {1024, 1024, 64}, false};
+  // PoCL's numbers for the trace kernel: 64, whatever the ray count.
+  EXPECT_EQ(d::trace_local_size({4096, 8, 1024}, cpu), 64u);
+  EXPECT_EQ(d::trace_local_size({4096, 32, 4096}, gpu), 64u);
+  // A kernel that allows fewer: the largest multiple of the preferred size, else the limit.
+  EXPECT_EQ(d::trace_local_size({40, 16, 0}, gpu), 32u);
+  EXPECT_EQ(d::trace_local_size({5, 8, 0}, gpu), 5u);
+  // A CPU device caps a group's reported private memory at kCpuGroupPrivateBytes.
+  EXPECT_EQ(d::trace_local_size({4096, 8, 16384}, cpu), 16u);
+  using Shape = std::array<std::size_t, 2>;
+  EXPECT_EQ(d::render_local_size(8, 8, {4096, 8, 1024}, cpu), (Shape{8, 8}));
+  EXPECT_EQ(d::render_local_size(3, 5, {4096, 8, 1024}, cpu), (Shape{3, 5}));
+  EXPECT_EQ(d::render_local_size(64, 64, {4096, 8, 1024}, cpu), (Shape{16, 16}));
+  EXPECT_EQ(d::render_local_size(64, 64, {4096, 32, 1024}, gpu), (Shape{32, 32}));
+  EXPECT_EQ(d::render_local_size(8, 8, {256, 32, 0}, d::DeviceLimits{256, {4, 256, 1}, false}),
+            (Shape{4, 8}));
+  EXPECT_EQ(d::round_up(3000, 64), 3008u);
+  EXPECT_EQ(d::round_up(64, 64), 64u);
+  EXPECT_EQ(d::round_up(1, 8), 8u);
 }
 
 TEST(OpenclProgram, EmbeddedSourceBuildsForEveryLayout) {
   OCL_DEVICE_OR_SKIP();
   const std::string src = ocl::embedded_kernel_source().text;
   for (std::uint32_t layout : {OCT_LAYOUT_EXHAUSTIVE, OCT_LAYOUT_LINEAR, OCT_LAYOUT_HASH}) {
-    const std::string opts = ocl::program_build_options({}, layout, OCT_FEATURE_ALL);
+    const std::string opts =
+        ocl::program_build_options({}, layout, OCT_TRAVERSAL_BFS, OCT_FEATURE_ALL);
     EXPECT_NE(opts.find("-cl-std=CL1.2"), std::string::npos) << opts;
     EXPECT_NE(opts.find("-DOCT_LAYOUT_FIXED=" + std::to_string(layout)), std::string::npos);
+    EXPECT_NE(opts.find("-DOCT_TRAVERSAL_FIXED=" + std::to_string(OCT_TRAVERSAL_BFS)),
+              std::string::npos)
+        << opts;
     EXPECT_NE(opts.find("-DOCT_FEATURES_FIXED=0x3fu"), std::string::npos) << opts;
     for (const char* banned : {"fast", "unsafe", "mad-enable", "finite-math", "no-signed-zeros"}) {
       EXPECT_EQ(opts.find(banned), std::string::npos) << opts;
@@ -500,7 +602,7 @@ __kernel void probe(__global const float *in, __global float *out) {
   // would keep the 2^-24.
   EXPECT_EQ(out[0], std::ldexp(1.0f, -11)) << "a*b+c was contracted into an fma";
   EXPECT_EQ(out[1], std::ldexp(1.0f, -11) + std::ldexp(1.0f, -24)) << "fma is not exact";
-  const std::string opts = ocl::program_build_options({}, 0, 0);
+  const std::string opts = ocl::program_build_options({}, 0, 0, 0);
   const bool rounded = opts.find("-cl-fp32-correctly-rounded-divide-sqrt") != std::string::npos;
   int div_diff = 0, sqrt_diff = 0;
   for (int i = 0; i < 64; ++i) {
