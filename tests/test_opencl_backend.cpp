@@ -64,6 +64,8 @@ PreparedScene tiny_scene(std::uint32_t layout, std::uint32_t features) {
   s.linear_nodes = {root};
   s.hash_nodes = {OctHashNode{root.box, root.key, root.leaf, root.kind, root.level}};
   s.leaf_matrix = {0, 1};  // 2 rows x 1 column
+  s.prim_normals = {OctPrimNormals{-1, -1, -1, -1}, OctPrimNormals{-1, -1, -1, -1}};
+  s.normals = {f4(0, 0, 1, 0)};
   OctSceneInfo& i = s.info;
   i.root_box = root.box;
   i.prim_count = 2;

@@ -38,14 +38,14 @@ oct_device_inline OctSurface surface_at(oct_private const OctKernelGlobals *kg, 
   if (prim_kind(prim) == OCT_PRIM_SPHERE) {
     float4 sp = oct_fetch(kg, spheres, prim.v0);
     OctVec3 c = vec3_from_float4(sp);
-    OctVec3 local = vec3_sub(vec3_add(org, vec3_scale(dir, t)), c);
-    float len = oct_sqrtf(vec3_dot(local, local));
+    OctVec3 rel = vec3_sub(vec3_add(org, vec3_scale(dir, t)), c);
+    float len = oct_sqrtf(vec3_dot(rel, rel));
     /* Reprojection onto the sphere (pbrt-v4 section 6.8.5) leaves the point within gamma5 of its
      * offset from the centre; adding the centre back rounds once more. */
-    if (len > 0.0f) local = vec3_scale(local, sp.w / len);
-    s.p = vec3_add(c, local);
-    s.p_err = vec3_add(vec3_scale(vec3_abs(local), OCT_GAMMA5), vec3_scale(vec3_abs(s.p), OCT_GAMMA1));
-    s.n_out = len > 0.0f ? vec3_scale(local, 1.0f / sp.w) : vec3_make(0.0f, 0.0f, 1.0f);
+    if (len > 0.0f) rel = vec3_scale(rel, sp.w / len);
+    s.p = vec3_add(c, rel);
+    s.p_err = vec3_add(vec3_scale(vec3_abs(rel), OCT_GAMMA5), vec3_scale(vec3_abs(s.p), OCT_GAMMA1));
+    s.n_out = len > 0.0f ? vec3_scale(rel, 1.0f / sp.w) : vec3_make(0.0f, 0.0f, 1.0f);
     s.n_out = vec3_normalize(s.n_out);
   } else {
     OctVec3 p0 = vec3_from_float4(oct_fetch(kg, vertices, prim.v0));
