@@ -30,6 +30,10 @@ RayD ray_d(const OctRay& r) {
           r.dir_tmax.w};
 }
 
+RayD ray_d(const RefRay& r) {
+  return {{r.org.x, r.org.y, r.org.z}, {r.dir.x, r.dir.y, r.dir.z}, r.tmin, r.tmax};
+}
+
 bool ray_ok(const RayD& r) {
   const double s = r.o.x + r.o.y + r.o.z + r.d.x + r.d.y + r.d.z + r.tmin;
   if (!std::isfinite(s) || std::isnan(r.tmax) || !(r.tmin <= r.tmax)) return false;
@@ -73,33 +77,61 @@ double sphere_hit(const RayD& r, D3 c, double radius, double margin) {
 
 ReferenceTracer::ReferenceTracer(const Scene& scene) : scene_(scene) {}
 
-double ReferenceTracer::prim_hit(const OctRay& ray, std::int32_t prim, double margin) const {
-  const RayD r = ray_d(ray);
+namespace {
+
+double prim_hit_d(const Scene& scene, const RayD& r, std::int32_t prim, double margin) {
   if (!ray_ok(r) || prim < 0) return INFINITY;
-  const auto nt = static_cast<std::int32_t>(scene_.triangles.size());
+  const auto nt = static_cast<std::int32_t>(scene.triangles.size());
   if (prim < nt) {
-    const Triangle& t = scene_.triangles[prim];
-    return tri_hit(r, d3(scene_.vertices[t.v[0]]), d3(scene_.vertices[t.v[1]]),
-                   d3(scene_.vertices[t.v[2]]), margin);
+    const Triangle& t = scene.triangles[prim];
+    return tri_hit(r, d3(scene.vertices[t.v[0]]), d3(scene.vertices[t.v[1]]),
+                   d3(scene.vertices[t.v[2]]), margin);
   }
   const std::size_t si = static_cast<std::size_t>(prim - nt);
-  if (si >= scene_.spheres.size()) return INFINITY;
-  const Sphere& s = scene_.spheres[si];
+  if (si >= scene.spheres.size()) return INFINITY;
+  const Sphere& s = scene.spheres[si];
   return sphere_hit(r, d3(s.centre), s.radius, margin);
 }
 
-RefHit ReferenceTracer::closest(const OctRay& ray, double margin) const {
+RefHit closest_d(const Scene& scene, const RayD& r, double margin) {
   RefHit best;
-  const auto n = static_cast<std::int32_t>(scene_.prim_count());
-  if (!ray_ok(ray_d(ray))) return best;
+  const auto n = static_cast<std::int32_t>(scene.prim_count());
+  if (!ray_ok(r)) return best;
   for (std::int32_t i = 0; i < n; ++i) {
-    const double t = prim_hit(ray, i, margin);
+    const double t = prim_hit_d(scene, r, i, margin);
     if (t < best.t) {
       best.t = t;
       best.prim = i;
     }
   }
   return best;
+}
+
+}  // namespace
+
+double ReferenceTracer::prim_hit(const OctRay& ray, std::int32_t prim, double margin) const {
+  return prim_hit_d(scene_, ray_d(ray), prim, margin);
+}
+
+double ReferenceTracer::prim_hit(const RefRay& ray, std::int32_t prim, double margin) const {
+  return prim_hit_d(scene_, ray_d(ray), prim, margin);
+}
+
+RefHit ReferenceTracer::closest(const OctRay& ray, double margin) const {
+  return closest_d(scene_, ray_d(ray), margin);
+}
+
+RefHit ReferenceTracer::closest(const RefRay& ray, double margin) const {
+  return closest_d(scene_, ray_d(ray), margin);
+}
+
+std::int32_t ReferenceTracer::any_hit(const RefRay& ray) const {
+  const RayD r = ray_d(ray);
+  if (!ray_ok(r)) return -1;
+  const auto n = static_cast<std::int32_t>(scene_.prim_count());
+  for (std::int32_t i = 0; i < n; ++i)
+    if (std::isfinite(prim_hit_d(scene_, r, i, 0.0))) return i;
+  return -1;
 }
 
 HitVerdict judge_hit(const ReferenceTracer& ref, const OctRay& ray, const OctHit& hit,

@@ -6,6 +6,8 @@
 #include <cstdint>
 #include <vector>
 
+#include <glm/glm.hpp>
+
 #include "octrace/kernel_types.h"
 #include "octrace/scene.h"
 
@@ -14,6 +16,15 @@ namespace octrace {
 struct RefHit {
   std::int32_t prim = -1;
   double t = INFINITY;
+};
+
+// A ray in double precision, for the reference's own secondary rays (reference_image.h): their
+// origins are offset by amounts far below a float ulp, which an OctRay could not carry.
+struct RefRay {
+  glm::dvec3 org{0.0};
+  glm::dvec3 dir{0.0, 0.0, 1.0};  // need not be unit; t is measured in units of it
+  double tmin = 0.0;
+  double tmax = INFINITY;
 };
 
 class ReferenceTracer {
@@ -25,8 +36,15 @@ class ReferenceTracer {
   // shrinks it: the kernel's answer is plausible when it is a widened hit and no shrunk hit is
   // clearly closer.
   RefHit closest(const OctRay& ray, double margin = 0.0) const;
+  RefHit closest(const RefRay& ray, double margin = 0.0) const;
   // Hit of one primitive with the given margin, or t = INFINITY.
   double prim_hit(const OctRay& ray, std::int32_t prim, double margin = 0.0) const;
+  double prim_hit(const RefRay& ray, std::int32_t prim, double margin = 0.0) const;
+  // The lowest id of a primitive hit in (tmin, tmax), or -1: a separate any-hit loop that stops
+  // at the first hit, for occlusion rays, which need no closest hit.
+  std::int32_t any_hit(const RefRay& ray) const;
+
+  const Scene& scene() const { return scene_; }
 
  private:
   const Scene& scene_;
