@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -189,18 +190,56 @@ void write_rays(const std::string& path, const std::vector<OctRay>& rays) {
   write_file_atomic(path, s);
 }
 
-double image_psnr(const std::vector<OctPixel>& a, const std::vector<OctPixel>& b) {
-  if (a.size() != b.size() || a.empty()) throw Error("image_psnr: images differ in size");
+namespace {
+
+// Both comparisons judge what a display shows: colours clamped to [0, 1], a non-finite channel
+// read as 0.
+double clamp01(double v) { return std::isfinite(v) ? std::clamp(v, 0.0, 1.0) : 0.0; }
+std::array<double, 3> clamped(const OctPixel& p) {
+  return {clamp01(p.color.x), clamp01(p.color.y), clamp01(p.color.z)};
+}
+std::array<double, 3> clamped(const std::array<double, 3>& c) {
+  return {clamp01(c[0]), clamp01(c[1]), clamp01(c[2])};
+}
+
+template <class A, class B>
+double psnr_of(const std::vector<A>& a, const std::vector<B>& b, const char* what) {
+  if (a.size() != b.size() || a.empty())
+    throw Error(fmt::format("{}: images differ in size", what));
   double se = 0.0;
-  auto c = [](float v) { return std::isfinite(v) ? std::clamp(static_cast<double>(v), 0.0, 1.0) : 0.0; };
   for (std::size_t i = 0; i < a.size(); ++i) {
-    const double dx = c(a[i].color.x) - c(b[i].color.x);
-    const double dy = c(a[i].color.y) - c(b[i].color.y);
-    const double dz = c(a[i].color.z) - c(b[i].color.z);
+    // Summed per pixel first, as image_psnr always did, so its values stay bit for bit.
+    const auto ca = clamped(a[i]), cb = clamped(b[i]);
+    const double dx = ca[0] - cb[0], dy = ca[1] - cb[1], dz = ca[2] - cb[2];
     se += dx * dx + dy * dy + dz * dz;
   }
   const double mse = se / (3.0 * static_cast<double>(a.size()));
   return mse == 0.0 ? INFINITY : 10.0 * std::log10(1.0 / mse);
+}
+
+}  // namespace
+
+double image_psnr(const std::vector<OctPixel>& a, const std::vector<OctPixel>& b) {
+  return psnr_of(a, b, "image_psnr");
+}
+
+double image_psnr_rgb(const std::vector<std::array<double, 3>>& a, const std::vector<OctPixel>& b) {
+  return psnr_of(a, b, "image_psnr_rgb");
+}
+
+double image_diff_fraction(const std::vector<std::array<double, 3>>& a,
+                           const std::vector<OctPixel>& b, double threshold) {
+  if (a.size() != b.size() || a.empty()) throw Error("image_diff_fraction: images differ in size");
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const auto ca = clamped(a[i]), cb = clamped(b[i]);
+    for (int k = 0; k < 3; ++k)
+      if (std::fabs(ca[k] - cb[k]) > threshold) {
+        ++n;
+        break;
+      }
+  }
+  return static_cast<double>(n) / static_cast<double>(a.size());
 }
 
 }  // namespace octrace

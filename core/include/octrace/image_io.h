@@ -1,6 +1,7 @@
 // Output files, each written atomically (a temporary beside the target, then rename).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -28,5 +29,13 @@ void write_rays(const std::string& path, const std::vector<OctRay>& rays);
 
 // PSNR in dB between two images' colours after clamping to [0, 1]; infinity when identical.
 double image_psnr(const std::vector<OctPixel>& a, const std::vector<OctPixel>& b);
+
+// The same between a double image (the reference's, reference_image.h) and a kernel image.
+double image_psnr_rgb(const std::vector<std::array<double, 3>>& a, const std::vector<OctPixel>& b);
+
+// Fraction of pixels with some channel differing by more than `threshold` after the same
+// clamping; throws Error when the sizes differ or the images are empty.
+double image_diff_fraction(const std::vector<std::array<double, 3>>& a,
+                           const std::vector<OctPixel>& b, double threshold);
 
 }  // namespace octrace
