@@ -7,6 +7,7 @@
 #include <tbb/parallel_for.h>
 
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <map>
 #include <memory>
@@ -18,6 +19,7 @@
 #include "octrace/image_io.h"
 #include "octrace/pipeline.h"
 #include "octrace/reference.h"
+#include "octrace/reference_image.h"
 #include "octrace/registry.h"
 #include "octrace/scenes.h"
 #include "test_support.h"
@@ -65,6 +67,7 @@ struct Fixture {
   FrameParams frame;
   std::vector<OctRay> rays;
   std::vector<RefHit> exact;
+  RefImage image;  // the reference's whole image of `frame` with the scene's own mask
 };
 
 std::vector<OctRay> probe_rays(const Scene& s, std::size_t n, std::uint32_t seed) {
@@ -103,6 +106,9 @@ const Fixture* fixture_for(std::size_t scene_index) {
     f->exact.resize(f->rays.size());
     tbb::parallel_for(std::size_t{0}, f->rays.size(),
                       [&](std::size_t i) { f->exact[i] = ref.closest(f->rays[i]); });
+    f->image = reference_image(f->scene, f->frame,
+                               RefShadeOptions{f->scene.features(), f->frame.frame.max_bounces,
+                                               static_cast<double>(f->frame.frame.min_weight)});
     slot = std::move(f);
   }
   return slot.get();
@@ -244,6 +250,46 @@ TEST_P(Conformance, RenderAgreesWithTraceOfCameraRays) {
     EXPECT_EQ(pixels[i].hit.prim, hits[i].prim) << "pixel " << i;
     EXPECT_EQ(pixels[i].hit.t, hits[i].t) << "pixel " << i;
   }
+}
+
+// The whole Whitted image (docs/shading.md) against the double-precision reference's own
+// implementation of the same model. Tolerance (docs/cross-checks.md): PSNR at least 60 dB and at
+// most 0.5% of pixels off by more than 0.05 in a channel. Observed: 126 to 157 dB and no such
+// pixel on every scene, backend and layout; the margin is for secondary rays that graze an edge,
+// whose float origins the reference places differently (error-bound offsets against a 1e-9
+// relative nudge) and which may then land on another primitive. A real shading defect is far
+// outside it: shadow rays that hit their own floor plane gave 32.9 dB and 2.9% on builtin:default.
+TEST_P(Conformance, ImageMatchesReference) {
+  std::vector<OctPixel> pixels;
+  backend_->render(*ds_, fx_->frame, pixels);
+  ASSERT_EQ(pixels.size(), fx_->image.color.size());
+  const double psnr = image_psnr_rgb(fx_->image.color, pixels);
+  const double off = image_diff_fraction(fx_->image.color, pixels, 0.05);
+  std::printf("image vs reference: PSNR %.1f dB, %.2f%% of pixels off by > 0.05\n", psnr,
+              100.0 * off);
+  EXPECT_GE(psnr, 60.0);
+  EXPECT_LE(off, 0.005);
+  // Ray counts are counted where the rays are traced; they follow the scene's effects.
+  std::uint64_t primary = 0, shadow = 0, reflection = 0, refraction = 0;
+  for (const OctPixel& p : pixels) {
+    primary += p.rays_primary;
+    shadow += p.rays_shadow;
+    reflection += p.rays_reflection;
+    refraction += p.rays_refraction;
+  }
+  const std::uint32_t mask = run_.prepared.info.features;
+  EXPECT_EQ(primary, pixels.size());
+  if (!(mask & OCT_FEATURE_SHADOWS)) EXPECT_EQ(shadow, 0u);
+  if (!(mask & (OCT_FEATURE_REFLECTION | OCT_FEATURE_REFRACTION))) EXPECT_EQ(reflection, 0u);
+  if (!(mask & OCT_FEATURE_REFRACTION)) EXPECT_EQ(refraction, 0u);
+  // The reference's counts agree up to the grazing rays above.
+  const RefRayCounts ref = fx_->image.total();
+  auto near = [](std::uint64_t a, std::uint64_t b) {
+    return static_cast<double>(a > b ? a - b : b - a) <= 0.03 * static_cast<double>(std::max(a, b)) + 2;
+  };
+  EXPECT_TRUE(near(shadow, ref.shadow)) << shadow << " shadow rays, reference " << ref.shadow;
+  EXPECT_TRUE(near(reflection, ref.reflection)) << reflection << " vs " << ref.reflection;
+  EXPECT_TRUE(near(refraction, ref.refraction)) << refraction << " vs " << ref.refraction;
 }
 
 TEST_P(Conformance, MatchesTbbImage) {

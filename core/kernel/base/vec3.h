@@ -13,7 +13,13 @@ typedef struct OctVec3 {
 
 /* Unit roundoff of float32 and the gamma(n) = n u / (1 - n u) bound of pbrt / Higham. */
 #define OCT_FLT_U 5.96046448e-08f
+#define OCT_GAMMA1 (1.0f * OCT_FLT_U / (1.0f - 1.0f * OCT_FLT_U))
+#define OCT_GAMMA2 (2.0f * OCT_FLT_U / (1.0f - 2.0f * OCT_FLT_U))
 #define OCT_GAMMA3 (3.0f * OCT_FLT_U / (1.0f - 3.0f * OCT_FLT_U))
+#define OCT_GAMMA5 (5.0f * OCT_FLT_U / (1.0f - 5.0f * OCT_FLT_U))
+#define OCT_GAMMA7 (7.0f * OCT_FLT_U / (1.0f - 7.0f * OCT_FLT_U))
+
+oct_device_inline float oct_fmaxf(float a, float b) { return a > b ? a : b; }
 
 oct_device_inline OctVec3 vec3_make(float x, float y, float z) {
   OctVec3 r;

@@ -11,10 +11,6 @@
 #include "kernel/geom/ray.h"
 #include "kernel/geom/triangle.h"
 
-/* gamma(n) = n u / (1 - n u) of pbrt / Higham for n = 1, 5, 7. */
-#define OCT_GAMMA1 (1.0f * OCT_FLT_U / (1.0f - 1.0f * OCT_FLT_U))
-#define OCT_GAMMA5 (5.0f * OCT_FLT_U / (1.0f - 5.0f * OCT_FLT_U))
-#define OCT_GAMMA7 (7.0f * OCT_FLT_U / (1.0f - 7.0f * OCT_FLT_U))
 
 typedef struct OctSurface {
   OctVec3 p;      /* the hit point, recomputed from the primitive */

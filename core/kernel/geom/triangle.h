@@ -10,11 +10,14 @@
 #include "kernel/base/vec3.h"
 #include "kernel/geom/ray.h"
 
-/* The sheared edge functions u, v, w (the scaled barycentrics of p0, p1, p2) and the scaled
- * distance t * det. Returns 0 when the ray misses the triangle's interior and edges. */
+/* The sheared edge functions u, v, w (the scaled barycentrics of p0, p1, p2), the scaled distance
+ * t * det, and a bound on the rounding error of t * det (pbrt-v4 section 6.8.7, scaled by det) so
+ * that a hit too close to the origin to be told from t = 0 can be refused. Returns 0 when the ray
+ * misses the triangle's interior and edges. */
 oct_device_inline int triangle_edges(oct_private const OctRayState *ray, OctVec3 p0, OctVec3 p1,
                                      OctVec3 p2, oct_private float *u, oct_private float *v,
-                                     oct_private float *w, oct_private float *t_scaled) {
+                                     oct_private float *w, oct_private float *t_scaled,
+                                     oct_private float *t_scaled_err) {
   OctVec3 a = vec3_sub(p0, ray->org);
   OctVec3 b = vec3_sub(p1, ray->org);
   OctVec3 c = vec3_sub(p2, ray->org);
@@ -29,19 +32,33 @@ oct_device_inline int triangle_edges(oct_private const OctRayState *ray, OctVec3
   *v = oct_difference_of_products(ax, cy, ay, cx);
   *w = oct_difference_of_products(bx, ay, by, ax);
   if ((*u < 0.0f || *v < 0.0f || *w < 0.0f) && (*u > 0.0f || *v > 0.0f || *w > 0.0f)) return 0;
-  *t_scaled = *u * (ray->sz * az) + *v * (ray->sz * bz) + *w * (ray->sz * cz);
+  float zs0 = ray->sz * az, zs1 = ray->sz * bz, zs2 = ray->sz * cz;
+  *t_scaled = *u * zs0 + *v * zs1 + *w * zs2;
+  /* Error bound of t_scaled from the errors of the sheared coordinates and edge functions. */
+  float max_zt = oct_fmaxf(oct_fmaxf(oct_fabsf(zs0), oct_fabsf(zs1)), oct_fabsf(zs2));
+  float max_xt = oct_fmaxf(oct_fmaxf(oct_fabsf(ax), oct_fabsf(bx)), oct_fabsf(cx));
+  float max_yt = oct_fmaxf(oct_fmaxf(oct_fabsf(ay), oct_fabsf(by)), oct_fabsf(cy));
+  float max_e = oct_fmaxf(oct_fmaxf(oct_fabsf(*u), oct_fabsf(*v)), oct_fabsf(*w));
+  float delta_z = OCT_GAMMA3 * max_zt;
+  float delta_x = OCT_GAMMA5 * (max_xt + max_zt);
+  float delta_y = OCT_GAMMA5 * (max_yt + max_zt);
+  float delta_e = 2.0f * (OCT_GAMMA2 * max_xt * max_yt + delta_y * max_xt + delta_x * max_yt);
+  *t_scaled_err = 3.0f * (OCT_GAMMA3 * max_e * max_zt + delta_e * max_zt + delta_z * max_e);
   return 1;
 }
 
-/* The distance t in (tmin, tmax), or a negative value for a miss. */
+/* The distance t in (tmin, tmax), or a negative value for a miss. A t that does not exceed its
+ * own error bound is a miss too: a secondary ray leaving this surface from an error-bounded origin
+ * (geom/surface.h) must not find it again at t ~ 0. */
 oct_device_inline float triangle_intersect(oct_private const OctRayState *ray, OctVec3 p0,
                                            OctVec3 p1, OctVec3 p2) {
-  float u, v, w, t_scaled;
-  if (!triangle_edges(ray, p0, p1, p2, &u, &v, &w, &t_scaled)) return -1.0f;
+  float u, v, w, t_scaled, t_scaled_err;
+  if (!triangle_edges(ray, p0, p1, p2, &u, &v, &w, &t_scaled, &t_scaled_err)) return -1.0f;
   float det = u + v + w;
   if (det == 0.0f) return -1.0f;
   float t = t_scaled / det;
   if (!(t > ray->tmin && t < ray->tmax)) return -1.0f;
+  if (t <= t_scaled_err / oct_fabsf(det)) return -1.0f;
   return t;
 }
 
@@ -49,8 +66,8 @@ oct_device_inline float triangle_intersect(oct_private const OctRayState *ray, O
  * same edge functions the hit was found with; (1/3, 1/3, 1/3) if the ray no longer meets it. */
 oct_device_inline OctVec3 triangle_barycentrics(oct_private const OctRayState *ray, OctVec3 p0,
                                                 OctVec3 p1, OctVec3 p2) {
-  float u, v, w, t_scaled;
-  if (!triangle_edges(ray, p0, p1, p2, &u, &v, &w, &t_scaled) || u + v + w == 0.0f)
+  float u, v, w, t_scaled, t_scaled_err;
+  if (!triangle_edges(ray, p0, p1, p2, &u, &v, &w, &t_scaled, &t_scaled_err) || u + v + w == 0.0f)
     return vec3_make(1.0f / 3.0f, 1.0f / 3.0f, 1.0f / 3.0f);
   float inv = 1.0f / (u + v + w);
   return vec3_make(u * inv, v * inv, w * inv);
