@@ -39,6 +39,9 @@ void add_view_options(CLI::App& app, ViewOptions& o) {
   app.add_option("--target", o.target, "point looked at x,y,z");
   app.add_option("--up", o.up, "up vector x,y,z");
   app.add_option("--fov", o.fov, "vertical field of view in degrees");
+  app.add_option("--max-bounces", o.max_bounces,
+                 "secondary ray generations after the primary hit (docs/shading.md)")
+      ->capture_default_str();
 }
 
 Scene load_scene_with_progress(const std::string& spec) {
@@ -96,6 +99,16 @@ Camera resolve_camera(const Scene& scene, const ViewOptions& v) {
   if (!v.up.empty()) c.up = parse_vec3("--up", v.up);
   if (v.fov) c.fov_deg = *v.fov;
   return c;
+}
+
+FrameParams make_view_frame(const Scene& scene, const ViewOptions& v) {
+  if (v.max_bounces > OCT_MAX_BOUNCES_LIMIT)
+    throw OptionError("--max-bounces", fmt::format("{} is above the kernel's limit of {}",
+                                                   v.max_bounces, OCT_MAX_BOUNCES_LIMIT));
+  FrameParams f = make_frame(resolve_camera(scene, v), scene.lights, scene.background, v.width,
+                             v.height);
+  f.frame.max_bounces = v.max_bounces;
+  return f;
 }
 
 }  // namespace octrace::cli

@@ -28,6 +28,7 @@ struct ViewOptions {
   std::string eye, target, up;  // "x,y,z"; empty keeps the scene's camera
   std::optional<float> fov;
   unsigned width = 512, height = 512;
+  unsigned max_bounces = kDefaultMaxBounces;  // docs/shading.md
 };
 
 void add_scene_options(CLI::App& app, SceneOptions& o, bool with_backend);
@@ -38,5 +39,8 @@ PipelineOptions pipeline_options(const SceneOptions& o);
 BackendOptions backend_options(const SceneOptions& o);
 // The scene's camera (or the default framing) with the command-line overrides applied.
 Camera resolve_camera(const Scene& scene, const ViewOptions& v);
+// The frame of the resolved camera with the path limits of v; OptionError("--max-bounces") past
+// OCT_MAX_BOUNCES_LIMIT.
+FrameParams make_view_frame(const Scene& scene, const ViewOptions& v);
 
 }  // namespace octrace::cli

@@ -39,9 +39,7 @@ struct Row {
 int run_check(CheckArgs a) {
   if (a.frames < 1) throw OptionError("--frames", "must be at least 1");
   const Scene scene = load_scene_with_progress(a.scene.scene);
-  const Camera cam = resolve_camera(scene, a.view);
-  const FrameParams frame =
-      make_frame(cam, scene.lights, scene.background, a.view.width, a.view.height);
+  const FrameParams frame = make_view_frame(scene, a.view);
   const std::vector<OctRay> rays = camera_rays(frame);
 
   const ReferenceTracer ref(scene);

@@ -35,9 +35,7 @@ int run_render(const RenderArgs& a) {
     throw OptionError("--frames", fmt::format("{} is not a positive count", *a.frames));
   const Scene scene = load_scene_with_progress(a.scene.scene);
   const PipelineOptions popts = pipeline_options(a.scene);
-  const Camera cam = resolve_camera(scene, a.view);
-  const FrameParams frame =
-      make_frame(cam, scene.lights, scene.background, a.view.width, a.view.height);
+  const FrameParams frame = make_view_frame(scene, a.view);
   auto backend = create_backend(a.scene.backend, backend_options(a.scene));
 
   PreparedRun run;
@@ -112,6 +110,8 @@ int run_render(const RenderArgs& a) {
     j["primitives"] = scene.prim_count();
     j["features"] = run.prepared.info.features;
     j["kernel_variant"] = device_scene->variant;
+    j["max_bounces"] = frame.frame.max_bounces;
+    j["min_weight"] = frame.frame.min_weight;
     j["queue_overflows"] = overflows;
     j["nodes_visited_per_ray"] =
         pixels.empty() ? 0.0 : static_cast<double>(nodes_visited) / pixels.size();

@@ -52,6 +52,40 @@ Scene mixed_matte() {
   return s;
 }
 
+// The room with a mirror on its back wall: triangles, shadows, highlights and reflection.
+Scene mirror_only() {
+  Scene s = make_room();
+  s.source = "room with a mirror";
+  Material m;
+  m.name = "mirror";
+  m.diffuse = glm::vec3(0.05f);
+  m.reflectivity = 0.85f;
+  const std::uint32_t mat = s.add_material(m);
+  const auto a = static_cast<std::uint32_t>(s.vertices.size());
+  for (const glm::vec3& v : {glm::vec3(-0.6f, 0.3f, -0.98f), glm::vec3(0.6f, 0.3f, -0.98f),
+                             glm::vec3(0.6f, 1.5f, -0.98f), glm::vec3(-0.6f, 1.5f, -0.98f)})
+    s.vertices.push_back(v);
+  s.triangles.push_back(Triangle{{a, a + 1, a + 2}, mat});
+  s.triangles.push_back(Triangle{{a, a + 2, a + 3}, mat});
+  s.validate();
+  return s;
+}
+
+// The room with a glass ball: both primitive kinds, shadows, highlights and refraction.
+Scene glass_only() {
+  Scene s = make_room();
+  s.source = "room with a glass ball";
+  Material g;
+  g.name = "glass";
+  g.diffuse = glm::vec3(0.02f);
+  g.ambient = glm::vec3(0.0f);
+  g.transparency = 0.9f;
+  g.ior = 1.5f;
+  s.spheres.push_back(Sphere{{0.0f, 0.5f, 0.0f}, 0.45f, s.add_material(g)});
+  s.validate();
+  return s;
+}
+
 struct VariantCase {
   std::string name;
   std::function<Scene()> make;
@@ -81,7 +115,11 @@ const std::vector<VariantCase>& cases() {
       {"points_matte_unlit", [] { return framed(without_specular(make_thesis_points(300, 5))); },
        true},
       // triangles | spheres | specular | shadows
-      {"mixed_matte", [] { return mixed_matte(); }, false},
+      {"mixed_matte", [] { return mixed_matte(); }, true},
+      // triangles | specular | shadows | reflection
+      {"mirror_only", [] { return mirror_only(); }, true},
+      // triangles | spheres | specular | shadows | refraction
+      {"glass_only", [] { return glass_only(); }, true},
   };
   return c;
 }

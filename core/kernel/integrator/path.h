@@ -53,6 +53,18 @@ oct_device_inline float fresnel_dielectric(float cos_i, float eta, oct_private f
   return 0.5f * (rs * rs + rp * rp);
 }
 
+/* Mirror direction of the unit direction d about the unit normal n. */
+oct_device_inline OctVec3 reflect_direction(OctVec3 d, OctVec3 n) {
+  return vec3_sub(d, vec3_scale(n, 2.0f * vec3_dot(d, n)));
+}
+
+/* Transmitted direction of the unit direction d through a surface with unit normal n facing
+ * against d, given eta and the cosines fresnel_dielectric worked with (Snell's law). */
+oct_device_inline OctVec3 refract_direction(OctVec3 d, OctVec3 n, float eta, float cos_i,
+                                            float cos_t) {
+  return vec3_add(vec3_scale(d, eta), vec3_scale(n, eta * cos_i - cos_t));
+}
+
 /* The colour of the primary ray (org, dir); its closest hit goes to *primary, every traced ray is
  * counted in px's rays_* fields. */
 oct_device_inline OctVec3 path_radiance(oct_private const OctKernelGlobals *kg, OctFrame frame,
@@ -92,13 +104,13 @@ oct_device_inline OctVec3 path_radiance(oct_private const OctKernelGlobals *kg, 
       fresnel = fresnel_dielectric(cos_i, eta, &cos_t);
       float wt = r.weight * kt * (1.0f - fresnel);
       if (fresnel < 1.0f && wt > frame.min_weight && top < OCT_PATH_STACK_SIZE) {
-        OctVec3 t = vec3_add(vec3_scale(d, eta), vec3_scale(s.ns, eta * cos_i - cos_t));
+        OctVec3 t = refract_direction(d, s.ns, eta, cos_i, cos_t);
         stack[top++] = path_ray(offset_ray_origin(&s, t), t, wt, r.depth + 1u, OCT_RAY_REFRACTION);
       }
     }
     float wr = r.weight * (kr + kt * fresnel);
     if (wr > frame.min_weight && top < OCT_PATH_STACK_SIZE) {
-      OctVec3 refl = vec3_sub(d, vec3_scale(s.ns, 2.0f * vec3_dot(d, s.ns)));
+      OctVec3 refl = reflect_direction(d, s.ns);
       stack[top++] =
           path_ray(offset_ray_origin(&s, refl), refl, wr, r.depth + 1u, OCT_RAY_REFLECTION);
     }
