@@ -2,3 +2,6 @@
 add_executable(bench_frames bench_frames.cpp)
 target_link_libraries(bench_frames PRIVATE octrace_scenes octrace_backends CLI11::CLI11 fmt::fmt TBB::tbb)
 target_compile_options(bench_frames PRIVATE ${OCTRACE_HOST_FP_FLAGS} -Wall -Wextra)
+add_executable(bench_effects bench_effects.cpp)
+target_link_libraries(bench_effects PRIVATE octrace_scenes octrace_backends CLI11::CLI11 fmt::fmt TBB::tbb)
+target_compile_options(bench_effects PRIVATE ${OCTRACE_HOST_FP_FLAGS} -Wall -Wextra)

@@ -253,12 +253,14 @@ TEST_P(Conformance, RenderAgreesWithTraceOfCameraRays) {
 }
 
 // The whole Whitted image (docs/shading.md) against the double-precision reference's own
-// implementation of the same model. Tolerance (docs/cross-checks.md): PSNR at least 60 dB and at
-// most 0.5% of pixels off by more than 0.05 in a channel. Observed: 126 to 157 dB and no such
-// pixel on every scene, backend and layout; the margin is for secondary rays that graze an edge,
-// whose float origins the reference places differently (error-bound offsets against a 1e-9
-// relative nudge) and which may then land on another primitive. A real shading defect is far
-// outside it: shadow rays that hit their own floor plane gave 32.9 dB and 2.9% on builtin:default.
+// implementation of the same model. Tolerance (docs/cross-checks.md): at most 0.5% of pixels off
+// by more than 0.05 in a channel, and PSNR at least 40 dB. Observed at 48x48: 126 to 157 dB and no
+// such pixel on every scene, backend and layout. The margin is for single pixels: a primary ray on
+// a shared edge that the reference's Moller-Trumbore misses (a Tie, as in HitsMatchReference), or a
+// secondary ray that grazes an edge from float origins the reference places differently; one such
+// pixel in 2,304 costs the PSNR about 38 dB alone, which is why the fraction is the main test. A
+// real shading defect is far outside it: shadow rays that hit their own floor plane gave 32.9 dB and
+// 2.9% of pixels on builtin:default.
 TEST_P(Conformance, ImageMatchesReference) {
   std::vector<OctPixel> pixels;
   backend_->render(*ds_, fx_->frame, pixels);
@@ -267,8 +269,8 @@ TEST_P(Conformance, ImageMatchesReference) {
   const double off = image_diff_fraction(fx_->image.color, pixels, 0.05);
   std::printf("image vs reference: PSNR %.1f dB, %.2f%% of pixels off by > 0.05\n", psnr,
               100.0 * off);
-  EXPECT_GE(psnr, 60.0);
   EXPECT_LE(off, 0.005);
+  EXPECT_GE(psnr, 40.0);
   // Ray counts are counted where the rays are traced; they follow the scene's effects.
   std::uint64_t primary = 0, shadow = 0, reflection = 0, refraction = 0;
   for (const OctPixel& p : pixels) {

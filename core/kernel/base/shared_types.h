@@ -22,6 +22,11 @@
 /* The most secondary generations a path may have; bounds the path stack (integrator/path.h). */
 #define OCT_MAX_BOUNCES_LIMIT 16
 
+/* How shadow rays are traced: the any-hit occlusion query (the default), or a closest-hit query,
+ * kept so a benchmark can measure what the early exit saves; both give the same image. */
+#define OCT_SHADOW_QUERY_ANY_HIT 0u
+#define OCT_SHADOW_QUERY_CLOSEST_HIT 1u
+
 /* Pixel flags. */
 #define OCT_PIXEL_QUEUE_OVERFLOW 1u
 
@@ -110,7 +115,7 @@ OCT_STATIC_ASSERT(sizeof(OctSceneInfo) == 96, oct_scene_info_size);
  *   bytes 80..95 scale_x = tan(fov/2)*W/H, scale_y = tan(fov/2), width, height
  *   bytes 96..111 light_count; max_bounces (secondary generations after the primary hit, at most
  *                 OCT_MAX_BOUNCES_LIMIT); min_weight (the contribution cut-off: a secondary ray
- *                 whose weight is not above it is not traced); pad
+ *                 whose weight is not above it is not traced); shadow_query (OCT_SHADOW_QUERY_*)
  * 112 bytes. */
 typedef struct OctFrame {
   float4 eye;
@@ -125,7 +130,7 @@ typedef struct OctFrame {
   uint32_t light_count;
   uint32_t max_bounces;
   float min_weight;
-  uint32_t pad0;
+  uint32_t shadow_query;
 } OctFrame;
 OCT_STATIC_ASSERT(sizeof(OctFrame) == 112, oct_frame_size);
 

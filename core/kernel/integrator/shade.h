@@ -26,7 +26,11 @@ oct_device_inline OctVec3 shade_local(oct_private const OctKernelGlobals *kg, Oc
     if (OCT_HAS_FEATURE(&kg->info, OCT_FEATURE_SHADOWS)) {
       OctVec3 org = offset_ray_origin(s, l);
       /* t in (0, 1) spans the segment from the surface to the light. */
-      if (trace_occluded(kg, org, vec3_sub(lp, org), 0.0f, 1.0f, shadow_rays)) continue;
+      OctVec3 to_light = vec3_sub(lp, org);
+      int blocked = frame.shadow_query == OCT_SHADOW_QUERY_CLOSEST_HIT
+                        ? trace_closest(kg, org, to_light, 0.0f, 1.0f, shadow_rays).prim >= 0
+                        : trace_occluded(kg, org, to_light, 0.0f, 1.0f, shadow_rays);
+      if (blocked) continue;
     }
     OctVec3 lc = vec3_from_float4(light.color);
     color = vec3_add(color, vec3_scale(vec3_mul(vec3_from_float4(m.diffuse), lc), ndotl));
