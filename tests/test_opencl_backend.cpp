@@ -627,3 +627,29 @@ __kernel void probe(__global const float *in, __global float *out) {
 
 }  // namespace
 }  // namespace octrace
+
+namespace octrace {
+namespace {
+
+// Every kernel header compiles alone as OpenCL C after OpenCL's compat.h and globals.h, as
+// cmake/octrace_kernel_checks.cmake checks for host C++: a header that relies on an include chain
+// it does not spell out, or uses C++ or a name OpenCL C reserves, fails here with its build log.
+TEST(OpenclSource, EveryKernelHeaderBuildsAlone) {
+  OCL_DEVICE_OR_SKIP();
+  const std::filesystem::path root = OCTRACE_SOURCE_DIR;
+  const std::string prelude =
+      ocl::flatten_kernel_tree(root, "backends/opencl/kernel/compat.h").text +
+      ocl::flatten_kernel_tree(root, "backends/opencl/kernel/globals.h").text;
+  std::size_t headers = 0;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(root / "core" / "kernel")) {
+    if (e.path().extension() != ".h") continue;
+    const std::string rel = e.path().lexically_relative(root).generic_string();
+    const std::string src = prelude + ocl::flatten_kernel_tree(root, rel).text;
+    EXPECT_NO_THROW(ocl::build_program({}, src, "-cl-std=CL1.2")) << rel;
+    ++headers;
+  }
+  EXPECT_GT(headers, 20u);
+}
+
+}  // namespace
+}  // namespace octrace
