@@ -1,14 +1,14 @@
 // The command line as a user meets it: renders write what they promise, bad input gets a clear
 // message and a non-zero exit, and a failed command leaves no output file behind.
+#include <gtest/gtest.h>
+
 #include <array>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <string>
-
-#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "octrace/image_io.h"
 #include "test_support.h"
@@ -42,8 +42,8 @@ Result run(const std::string& args) {
 TEST(Cli, RendersDefaultSceneWithStatsAndHits) {
   const auto dir = test::scratch_dir();
   const auto png = dir / "out.png", stats = dir / "stats.json", hits = dir / "hits.bin";
-  const Result r = run("render --width 64 --height 48 --frames 2 -o " + png.string() + " --stats-json " +
-                       stats.string() + " --hits " + hits.string());
+  const Result r = run("render --width 64 --height 48 --frames 2 -o " + png.string() +
+                       " --stats-json " + stats.string() + " --hits " + hits.string());
   ASSERT_EQ(r.code, 0) << r.out;
   ASSERT_TRUE(std::filesystem::exists(png));
   std::ifstream f(png, std::ios::binary);
@@ -51,8 +51,8 @@ TEST(Cli, RendersDefaultSceneWithStatsAndHits) {
   f.read(sig, 8);
   EXPECT_EQ(std::string(sig + 1, 3), "PNG");
   const auto j = nlohmann::json::parse(std::ifstream(stats));
-  for (const char* k : {"backend", "layout", "traversal", "width", "height", "build_ms", "upload_ms",
-                        "frame_ms", "mrays", "hit_pixels", "rays", "octree"})
+  for (const char* k : {"backend", "layout", "traversal", "width", "height", "build_ms",
+                        "upload_ms", "frame_ms", "mrays", "hit_pixels", "rays", "octree"})
     EXPECT_TRUE(j.contains(k)) << k;
   EXPECT_EQ(j["width"], 64);
   EXPECT_EQ(j["rays"]["primary"], 64 * 48);
@@ -73,7 +73,8 @@ TEST(Cli, TraceWritesOneHitPerRay) {
   std::vector<OctRay> rs = {OctRay{float4{0, 0, 5, 0}, float4{0, 0, -1, INFINITY}},
                             OctRay{float4{0, 0, 5, 0}, float4{0, 1, 0, INFINITY}}};
   write_rays(rays.string(), rs);
-  const Result r = run("trace builtin:sphere:2 --rays " + rays.string() + " --hits " + hits.string());
+  const Result r =
+      run("trace builtin:sphere:2 --rays " + rays.string() + " --hits " + hits.string());
   ASSERT_EQ(r.code, 0) << r.out;
   std::uint32_t w = 0, h = 0;
   const auto hv = read_hits(hits.string(), &w, &h);
@@ -103,27 +104,31 @@ TEST_P(CliBadInput, FailsClearlyAndWritesNothing) {
 
 INSTANTIATE_TEST_SUITE_P(
     Cases, CliBadInput,
-    testing::Values(BadCase{"render /nonexistent/scene.obj", "/nonexistent/scene.obj"},
-                    BadCase{"render scene.xyz", "scene.xyz"},
-                    BadCase{"render --layout octagon builtin:room", "--layout"},
-                    BadCase{"render --traversal dfs builtin:room", "--traversal"},
-                    BadCase{"render --backend quantum builtin:room", "--backend"},
-                    BadCase{"render --width 0 builtin:room", "--width"},
-                    BadCase{"render --fov 200 builtin:room", "--fov"},
-                    BadCase{"render --max-depth 40 builtin:room", "--max-depth"},
-                    BadCase{"render --max-prims-per-leaf 0 builtin:room", "--max-prims-per-leaf"},
-                    BadCase{"render --eye 0,0,0 --target 0,0,0 builtin:room", "--eye"},
-                    BadCase{"render --frames 0 builtin:room", "--frames"},
-                    BadCase{"render --layout linear --max-prims-per-leaf 1 --max-layout-mb 1 builtin:points:4000", "MiB"},
-                    BadCase{"render --eye 1,2 builtin:room", "--eye"},
-                    BadCase{"render --up 0,nan,0 builtin:room", "--up"},
-                    BadCase{"render builtin:points:0", "points"}));
+    testing::Values(
+        BadCase{"render /nonexistent/scene.obj", "/nonexistent/scene.obj"},
+        BadCase{"render scene.xyz", "scene.xyz"},
+        BadCase{"render --layout octagon builtin:room", "--layout"},
+        BadCase{"render --traversal dfs builtin:room", "--traversal"},
+        BadCase{"render --backend quantum builtin:room", "--backend"},
+        BadCase{"render --width 0 builtin:room", "--width"},
+        BadCase{"render --fov 200 builtin:room", "--fov"},
+        BadCase{"render --max-depth 40 builtin:room", "--max-depth"},
+        BadCase{"render --max-prims-per-leaf 0 builtin:room", "--max-prims-per-leaf"},
+        BadCase{"render --eye 0,0,0 --target 0,0,0 builtin:room", "--eye"},
+        BadCase{"render --frames 0 builtin:room", "--frames"},
+        BadCase{
+            "render --layout linear --max-prims-per-leaf 1 --max-layout-mb 1 builtin:points:4000",
+            "MiB"},
+        BadCase{"render --eye 1,2 builtin:room", "--eye"},
+        BadCase{"render --up 0,nan,0 builtin:room", "--up"},
+        BadCase{"render builtin:points:0", "points"}));
 
 TEST(Cli, MissingBackendIsReportedNotCrashed) {
   // CUDA without a GPU (CI) or not compiled in: either way a clear message and a non-zero exit.
   const Result info = run("info");
   ASSERT_EQ(info.code, 0) << info.out;
-  if (info.out.find("cuda    usable") != std::string::npos) GTEST_SKIP() << "a CUDA device is present";
+  if (info.out.find("cuda    usable") != std::string::npos)
+    GTEST_SKIP() << "a CUDA device is present";
   const auto dir = test::scratch_dir();
   const Result r = run("render --backend cuda builtin:room -o " + (dir / "x.png").string());
   EXPECT_NE(r.code, 0);
@@ -142,7 +147,8 @@ TEST(Cli, SceneWithoutPrimitivesIsAnError) {
 }
 
 TEST(Cli, MalformedRaysFileNamesTheFileAndOffset) {
-  const auto bad = test::write_scratch("bad.rays", std::string("OCTRAYS1\x05\0\0\0\0\0\0\0", 16) + "short");
+  const auto bad =
+      test::write_scratch("bad.rays", std::string("OCTRAYS1\x05\0\0\0\0\0\0\0", 16) + "short");
   const auto hits = test::scratch_dir() / "hits.bin";
   const Result r = run("trace builtin:room --rays " + bad.string() + " --hits " + hits.string());
   EXPECT_NE(r.code, 0);

@@ -1,10 +1,10 @@
 // Invalid input of every kind must be an InputError naming the file and the line (text formats)
 // or the byte offset (binary PLY), never a crash or a silently wrong scene.
+#include <gtest/gtest.h>
+
 #include <bit>
 #include <cstring>
 #include <string>
-
-#include <gtest/gtest.h>
 
 #include "octrace/error.h"
 #include "octrace/scenes.h"
@@ -31,19 +31,22 @@ std::string input_error_of(F&& load) {
 }
 
 // The message must start with the file and name the given line ("file:LINE: ...").
-void expect_line(const std::string& msg, const std::string& file, int line, const std::string& words = "") {
+void expect_line(const std::string& msg, const std::string& file, int line,
+                 const std::string& words = "") {
   EXPECT_EQ(msg.rfind(file + ":" + std::to_string(line) + ": ", 0), 0u) << msg;
   if (!words.empty()) EXPECT_NE(msg.find(words), std::string::npos) << msg;
 }
 
 // The message must start with the file and name the byte offset ("file: byte N: ...").
-void expect_byte(const std::string& msg, const std::string& file, long long offset, const std::string& words = "") {
+void expect_byte(const std::string& msg, const std::string& file, long long offset,
+                 const std::string& words = "") {
   EXPECT_EQ(msg.rfind(file + ": byte " + std::to_string(offset) + ": ", 0), 0u) << msg;
   if (!words.empty()) EXPECT_NE(msg.find(words), std::string::npos) << msg;
 }
 
 const std::string kAsciiHeader =
-    "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+    "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float "
+    "z\n"
     "element face 1\nproperty list uchar int vertex_indices\nend_header\n";  // 9 lines
 
 std::string ply_error(const std::string& name, const std::string& text) {
@@ -52,9 +55,10 @@ std::string ply_error(const std::string& name, const std::string& text) {
 }
 
 std::string binary_header(const char* endian, int vertices, int faces) {
-  return std::string("ply\nformat binary_") + endian + "_endian 1.0\nelement vertex " + std::to_string(vertices) +
-         "\nproperty float x\nproperty float y\nproperty float z\nelement face " + std::to_string(faces) +
-         "\nproperty list uchar int vertex_indices\nend_header\n";
+  return std::string("ply\nformat binary_") + endian + "_endian 1.0\nelement vertex " +
+         std::to_string(vertices) +
+         "\nproperty float x\nproperty float y\nproperty float z\nelement face " +
+         std::to_string(faces) + "\nproperty list uchar int vertex_indices\nend_header\n";
 }
 
 void put_f32(std::string& out, float v) {
@@ -82,67 +86,84 @@ std::string binary_triangle(int i0, int i1, int i2, float x0 = 0.0f) {
 
 }  // namespace
 
-static_assert(std::endian::native == std::endian::little, "the binary fixtures are written little endian");
+static_assert(std::endian::native == std::endian::little,
+              "the binary fixtures are written little endian");
 
 TEST(PlyErrors, UnparsableAsciiValueNamesItsLine) {
   const auto p = write_scratch("bad.ply", "").string();
-  expect_line(ply_error("bad.ply", kAsciiHeader + "0 0 0\n1 zero 0\n0 1 0\n3 0 1 2\n"), p, 11, "zero");
+  expect_line(ply_error("bad.ply", kAsciiHeader + "0 0 0\n1 zero 0\n0 1 0\n3 0 1 2\n"), p, 11,
+              "zero");
 }
 
 TEST(PlyErrors, NanAndInfCoordinatesNameTheirLine) {
   const auto p = write_scratch("nan.ply", "").string();
-  expect_line(ply_error("nan.ply", kAsciiHeader + "0 0 0\n1 0 0\n0 nan 0\n3 0 1 2\n"), p, 12, "non-finite y");
+  expect_line(ply_error("nan.ply", kAsciiHeader + "0 0 0\n1 0 0\n0 nan 0\n3 0 1 2\n"), p, 12,
+              "non-finite y");
   const auto q = write_scratch("inf.ply", "").string();
-  expect_line(ply_error("inf.ply", kAsciiHeader + "inf 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"), q, 10, "non-finite x");
+  expect_line(ply_error("inf.ply", kAsciiHeader + "inf 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"), q, 10,
+              "non-finite x");
   const auto r = write_scratch("huge.ply", "").string();
-  expect_line(ply_error("huge.ply", kAsciiHeader + "0 0 1e300\n1 0 0\n0 1 0\n3 0 1 2\n"), r, 10, "non-finite z");
+  expect_line(ply_error("huge.ply", kAsciiHeader + "0 0 1e300\n1 0 0\n0 1 0\n3 0 1 2\n"), r, 10,
+              "non-finite z");
 }
 
 TEST(PlyErrors, AsciiIndexOutOfRange) {
   const auto p = write_scratch("range.ply", "").string();
-  expect_line(ply_error("range.ply", kAsciiHeader + "0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n"), p, 13, "out of range");
+  expect_line(ply_error("range.ply", kAsciiHeader + "0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n"), p, 13,
+              "out of range");
   const auto q = write_scratch("neg.ply", "").string();
-  expect_line(ply_error("neg.ply", kAsciiHeader + "0 0 0\n1 0 0\n0 1 0\n3 0 -1 2\n"), q, 13, "out of range");
+  expect_line(ply_error("neg.ply", kAsciiHeader + "0 0 0\n1 0 0\n0 1 0\n3 0 -1 2\n"), q, 13,
+              "out of range");
 }
 
 TEST(PlyErrors, AsciiLineWithTooFewOrTooManyValues) {
   const auto p = write_scratch("few.ply", "").string();
   expect_line(ply_error("few.ply", kAsciiHeader + "0 0 0\n1 0\n0 1 0\n3 0 1 2\n"), p, 11);
   const auto q = write_scratch("many.ply", "").string();
-  expect_line(ply_error("many.ply", kAsciiHeader + "0 0 0\n1 0 0 7\n0 1 0\n3 0 1 2\n"), q, 11, "more values");
+  expect_line(ply_error("many.ply", kAsciiHeader + "0 0 0\n1 0 0 7\n0 1 0\n3 0 1 2\n"), q, 11,
+              "more values");
 }
 
 TEST(PlyErrors, AsciiFileShorterThanItsHeader) {
   const auto p = write_scratch("short.ply", "").string();
-  expect_line(ply_error("short.ply", kAsciiHeader + "0 0 0\n1 0 0\n"), p, 11, "unexpected end of file");
+  expect_line(ply_error("short.ply", kAsciiHeader + "0 0 0\n1 0 0\n"), p, 11,
+              "unexpected end of file");
 }
 
 TEST(PlyErrors, FaceWithTwoCorners) {
   const auto p = write_scratch("two.ply", "").string();
-  expect_line(ply_error("two.ply", kAsciiHeader + "0 0 0\n1 0 0\n0 1 0\n2 0 1\n"), p, 13, "fewer than 3");
+  expect_line(ply_error("two.ply", kAsciiHeader + "0 0 0\n1 0 0\n0 1 0\n2 0 1\n"), p, 13,
+              "fewer than 3");
 }
 
 TEST(PlyErrors, HeaderProblemsNameTheirLine) {
   const auto a = write_scratch("magic.ply", "").string();
-  expect_line(ply_error("magic.ply", "plx\nformat ascii 1.0\nend_header\n"), a, 1, "not a PLY file");
+  expect_line(ply_error("magic.ply", "plx\nformat ascii 1.0\nend_header\n"), a, 1,
+              "not a PLY file");
   const auto b = write_scratch("type.ply", "").string();
-  expect_line(ply_error("type.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float3 x\nend_header\n"), b, 4,
-              "float3");
+  expect_line(ply_error("type.ply",
+                        "ply\nformat ascii 1.0\nelement vertex 1\nproperty float3 x\nend_header\n"),
+              b, 4, "float3");
   const auto c = write_scratch("noend.ply", "").string();
-  expect_line(ply_error("noend.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n"), c, 4,
-              "end_header");
+  expect_line(ply_error("noend.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n"),
+              c, 4, "end_header");
   const auto d = write_scratch("fmt.ply", "").string();
-  expect_line(ply_error("fmt.ply", "ply\nformat binary_middle_endian 1.0\nend_header\n"), d, 2, "binary_middle_endian");
+  expect_line(ply_error("fmt.ply", "ply\nformat binary_middle_endian 1.0\nend_header\n"), d, 2,
+              "binary_middle_endian");
   const auto e = write_scratch("count.ply", "").string();
-  expect_line(ply_error("count.ply", "ply\nformat ascii 1.0\nelement vertex many\nend_header\n"), e, 3);
+  expect_line(ply_error("count.ply", "ply\nformat ascii 1.0\nelement vertex many\nend_header\n"), e,
+              3);
   const auto f = write_scratch("noxyz.ply", "").string();
-  expect_line(ply_error("noxyz.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nend_header\n0\n"), f,
-              3, "x, y and z");
+  expect_line(
+      ply_error("noxyz.ply",
+                "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nend_header\n0\n"),
+      f, 3, "x, y and z");
 }
 
 TEST(PlyErrors, BinaryIndexOutOfRangeNamesItsByte) {
   const std::string text = binary_triangle(0, 1, 7);
-  const long long offset = static_cast<long long>(binary_header("little", 3, 1).size()) + 36 + 1 + 8;
+  const long long offset =
+      static_cast<long long>(binary_header("little", 3, 1).size()) + 36 + 1 + 8;
   const auto p = write_scratch("brange.ply", "").string();
   expect_byte(ply_error("brange.ply", text), p, offset, "vertex index 7 out of range");
 }
@@ -150,8 +171,8 @@ TEST(PlyErrors, BinaryIndexOutOfRangeNamesItsByte) {
 TEST(PlyErrors, BinaryNanNamesItsByte) {
   const std::string text = binary_triangle(0, 1, 2, std::numeric_limits<float>::quiet_NaN());
   const auto p = write_scratch("bnan.ply", "").string();
-  expect_byte(ply_error("bnan.ply", text), p, static_cast<long long>(binary_header("little", 3, 1).size()),
-              "non-finite x");
+  expect_byte(ply_error("bnan.ply", text), p,
+              static_cast<long long>(binary_header("little", 3, 1).size()), "non-finite x");
 }
 
 TEST(PlyErrors, TruncatedBinaryBody) {
@@ -160,7 +181,8 @@ TEST(PlyErrors, TruncatedBinaryBody) {
   text.resize(text.size() - 2);
   const auto p = write_scratch("trunc.ply", "").string();
   const std::string msg = ply_error("trunc.ply", text);
-  expect_byte(msg, p, static_cast<long long>(binary_header("little", 3, 1).size()) + 36 + 1 + 8, "truncated");
+  expect_byte(msg, p, static_cast<long long>(binary_header("little", 3, 1).size()) + 36 + 1 + 8,
+              "truncated");
   EXPECT_NE(msg.find("'face'"), std::string::npos) << msg;
 }
 
@@ -168,8 +190,8 @@ TEST(PlyErrors, HeaderClaimsMoreThanTheFileHolds) {
   std::string text = binary_header("big", 1000000, 5);
   for (int i = 0; i < 9; ++i) put_f32(text, 0.0f);
   const auto p = write_scratch("claims.ply", "").string();
-  expect_byte(ply_error("claims.ply", text), p, static_cast<long long>(binary_header("big", 1000000, 5).size()),
-              "declares at least");
+  expect_byte(ply_error("claims.ply", text), p,
+              static_cast<long long>(binary_header("big", 1000000, 5).size()), "declares at least");
 }
 
 TEST(PlyErrors, MissingFileAndNoVertices) {
@@ -178,10 +200,12 @@ TEST(PlyErrors, MissingFileAndNoVertices) {
   EXPECT_EQ(msg.rfind(missing + ": ", 0), 0u) << msg;
   EXPECT_NE(msg.find("not found"), std::string::npos) << msg;
   const auto p = write_scratch("empty.ply", "").string();
-  EXPECT_NE(ply_error("empty.ply", "ply\nformat ascii 1.0\nelement vertex 0\nproperty float x\nproperty float y\n"
-                                   "property float z\nend_header\n")
-                .find(p),
-            std::string::npos);
+  EXPECT_NE(
+      ply_error("empty.ply",
+                "ply\nformat ascii 1.0\nelement vertex 0\nproperty float x\nproperty float y\n"
+                "property float z\nend_header\n")
+          .find(p),
+      std::string::npos);
 }
 
 namespace {
@@ -202,14 +226,17 @@ TEST(ObjErrors, NanAndInfCoordinates) {
   const auto p = write_scratch("nan.obj", "").string();
   expect_line(obj_error("nan.obj", "v 0 0 0\nv 1 0 0\nv 0 nan 0\nf 1 2 3\n"), p, 3, "finite");
   const auto q = write_scratch("inf.obj", "").string();
-  expect_line(obj_error("inf.obj", "v 0 0 0\r\nv 1 0 -inf\r\nv 0 1 0\r\nf 1 2 3\r\n"), q, 2, "finite");
+  expect_line(obj_error("inf.obj", "v 0 0 0\r\nv 1 0 -inf\r\nv 0 1 0\r\nf 1 2 3\r\n"), q, 2,
+              "finite");
 }
 
 TEST(ObjErrors, IndicesOutOfRange) {
   const auto p = write_scratch("range.obj", "").string();
-  expect_line(obj_error("range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n\nf 1 2 4\n"), p, 5, "out of range");
+  expect_line(obj_error("range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n\nf 1 2 4\n"), p, 5,
+              "out of range");
   const auto q = write_scratch("rel.obj", "").string();
-  expect_line(obj_error("rel.obj", "v 0 0 0\nv 1 0 0\nf -1 -2 -3\nv 0 1 0\n"), q, 3, "out of range");
+  expect_line(obj_error("rel.obj", "v 0 0 0\nv 1 0 0\nf -1 -2 -3\nv 0 1 0\n"), q, 3,
+              "out of range");
   const auto r = write_scratch("zero.obj", "").string();
   expect_line(obj_error("zero.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n"), r, 4, "index 0");
   const auto s = write_scratch("word.obj", "").string();
@@ -233,17 +260,18 @@ TEST(SceneSpecErrors, UnknownFormatAndMissingFiles) {
   EXPECT_NE(msg.find(txt), std::string::npos) << msg;
   EXPECT_NE(msg.find("unknown scene format"), std::string::npos) << msg;
   for (const char* ext : {".ply", ".obj", ".json", ".PLY"}) {
-    const std::string missing = (octrace::test::scratch_dir() / (std::string("gone") + ext)).string();
+    const std::string missing =
+        (octrace::test::scratch_dir() / (std::string("gone") + ext)).string();
     const std::string m = input_error_of([&] { load_scene(missing); });
     EXPECT_EQ(m.rfind(missing + ": ", 0), 0u) << m;
   }
 }
 
 TEST(SceneSpecErrors, BadBuiltinNamesTheSpec) {
-  for (const char* spec : {"builtin:points:0", "builtin:points:abc", "builtin:points:", "builtin:points",
-                           "builtin:points:-5", "builtin:points:99999999999", "builtin:points:10:x",
-                           "builtin:points:10:1:2", "builtin:sphere:9", "builtin:sphere:-1", "builtin:nope",
-                           "builtin:", "builtin:room:1"}) {
+  for (const char* spec : {"builtin:points:0", "builtin:points:abc", "builtin:points:",
+                           "builtin:points", "builtin:points:-5", "builtin:points:99999999999",
+                           "builtin:points:10:x", "builtin:points:10:1:2", "builtin:sphere:9",
+                           "builtin:sphere:-1", "builtin:nope", "builtin:", "builtin:room:1"}) {
     SCOPED_TRACE(spec);
     const std::string msg = input_error_of([&] { load_scene(spec); });
     EXPECT_EQ(msg.rfind(std::string(spec) + ": ", 0), 0u) << msg;

@@ -1,15 +1,15 @@
 // Procedural scenes and the builtin SCENE specs: the thesis cloud exactly as specified, the
 // icosphere's topology, boxes, the room, the default scene.
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <map>
 #include <set>
 #include <string>
 #include <tuple>
 
-#include <gtest/gtest.h>
-
-#include "octrace/kernel_types.h"
 #include "octrace/error.h"
+#include "octrace/kernel_types.h"
 #include "octrace/scenes.h"
 #include "test_support.h"
 
@@ -28,12 +28,14 @@ std::uint64_t reference_splitmix(std::uint64_t& s) {
 }
 
 glm::vec3 normal_of(const Scene& s, const Triangle& t) {
-  return glm::cross(s.vertices[t.v[1]] - s.vertices[t.v[0]], s.vertices[t.v[2]] - s.vertices[t.v[0]]);
+  return glm::cross(s.vertices[t.v[1]] - s.vertices[t.v[0]],
+                    s.vertices[t.v[2]] - s.vertices[t.v[0]]);
 }
 
 void expect_distinct_material_names(const Scene& s) {
   std::set<std::string> names;
-  for (const auto& m : s.materials) EXPECT_TRUE(names.insert(m.name).second) << "duplicate material " << m.name;
+  for (const auto& m : s.materials)
+    EXPECT_TRUE(names.insert(m.name).second) << "duplicate material " << m.name;
 }
 
 const Material* material_named(const Scene& s, const std::string& name) {
@@ -56,9 +58,9 @@ TEST(SplitMix64, MatchesTheReferenceSequence) {
 }
 
 TEST(ThesisPoints, GridSizeIsTheExactIntegerCeilingOfTheCubeRoot) {
-  EXPECT_EQ(thesis_grid_size(1), 2u);    // 4 -> 2 (8)
-  EXPECT_EQ(thesis_grid_size(2), 2u);    // 8 = 2^3 exactly
-  EXPECT_EQ(thesis_grid_size(16), 4u);   // 64 = 4^3 exactly
+  EXPECT_EQ(thesis_grid_size(1), 2u);   // 4 -> 2 (8)
+  EXPECT_EQ(thesis_grid_size(2), 2u);   // 8 = 2^3 exactly
+  EXPECT_EQ(thesis_grid_size(16), 4u);  // 64 = 4^3 exactly
   EXPECT_EQ(thesis_grid_size(17), 5u);
   EXPECT_EQ(thesis_grid_size(250), 10u);  // 1000 = 10^3 exactly
   EXPECT_EQ(thesis_grid_size(1000), 16u);
@@ -82,7 +84,8 @@ TEST(ThesisPoints, FirstCentresForSeedOneMatchAnIndependentComputation) {
   while (expected.size() < 8) {
     const std::uint64_t c = reference_splitmix(state) % cells;
     if (!taken.insert(c).second) continue;
-    expected.emplace_back(float(c % g) + 0.5f, float((c / g) % g) + 0.5f, float(c / (g * g)) + 0.5f);
+    expected.emplace_back(float(c % g) + 0.5f, float((c / g) % g) + 0.5f,
+                          float(c / (g * g)) + 0.5f);
   }
   const Scene s = make_thesis_points(n, 1);
   ASSERT_EQ(s.spheres.size(), n);
@@ -115,7 +118,8 @@ TEST(ThesisPoints, DistinctCellsCountAndReproducibility) {
   int same = 0;
   for (int i = 0; i < 100; ++i) same += a.spheres[i].centre == b.spheres[i].centre;
   EXPECT_LT(same, 10);
-  EXPECT_EQ(make_thesis_points(100).spheres[5].centre, a.spheres[5].centre);  // the default seed is 1
+  EXPECT_EQ(make_thesis_points(100).spheres[5].centre,
+            a.spheres[5].centre);  // the default seed is 1
 }
 
 TEST(SubdividedSphere, CountsUnitRadiusOutwardAndClosed) {
@@ -128,7 +132,8 @@ TEST(SubdividedSphere, CountsUnitRadiusOutwardAndClosed) {
     for (const auto& v : s.vertices) EXPECT_NEAR(glm::length(v), 1.0f, 1e-6f);
     std::map<std::pair<std::uint32_t, std::uint32_t>, int> edges;
     for (const auto& t : s.triangles) {
-      const glm::vec3 centroid = (s.vertices[t.v[0]] + s.vertices[t.v[1]] + s.vertices[t.v[2]]) / 3.0f;
+      const glm::vec3 centroid =
+          (s.vertices[t.v[0]] + s.vertices[t.v[1]] + s.vertices[t.v[2]]) / 3.0f;
       EXPECT_GT(glm::dot(normal_of(s, t), centroid), 0.0f);
       for (int k = 0; k < 3; ++k) ++edges[{t.v[k], t.v[(k + 1) % 3]}];
     }
@@ -204,7 +209,8 @@ TEST(DefaultScene, HasEveryIngredient) {
   EXPECT_GE(s.lights.size(), 1u);
   EXPECT_LE(s.lights.size(), 2u);
   const std::uint32_t f = s.features();
-  for (std::uint32_t bit : {OCT_FEATURE_TRIANGLES, OCT_FEATURE_SPHERES, OCT_FEATURE_REFLECTION, OCT_FEATURE_REFRACTION})
+  for (std::uint32_t bit :
+       {OCT_FEATURE_TRIANGLES, OCT_FEATURE_SPHERES, OCT_FEATURE_REFLECTION, OCT_FEATURE_REFRACTION})
     EXPECT_NE(f & bit, 0u) << bit;
   // Everything but the fill light sits inside the room.
   const Bounds b = s.bounds();
@@ -224,7 +230,8 @@ TEST(LoadScene, BuiltinSpecs) {
   EXPECT_EQ(p.spheres[3].centre, make_thesis_points(500, 1).spheres[3].centre);
   EXPECT_TRUE(p.camera.has_value());
   EXPECT_EQ(p.lights.size(), 1u);
-  EXPECT_EQ(load_scene("builtin:points:500:9").spheres[3].centre, make_thesis_points(500, 9).spheres[3].centre);
+  EXPECT_EQ(load_scene("builtin:points:500:9").spheres[3].centre,
+            make_thesis_points(500, 9).spheres[3].centre);
   EXPECT_EQ(load_scene("builtin:sphere").triangles.size(), 1280u);
   EXPECT_EQ(load_scene("builtin:sphere:0").triangles.size(), 20u);
   EXPECT_EQ(load_scene("builtin:boxes").triangles.size(), 48u);
@@ -235,8 +242,10 @@ TEST(LoadScene, BuiltinSpecs) {
 
 TEST(LoadScene, FilesByCaseInsensitiveExtension) {
   const std::string ply =
-      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
-      "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float "
+      "z\n"
+      "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 "
+      "0 1 2\n";
   for (const char* name : {"a.ply", "b.PLY", "c.Ply"}) {
     const std::string path = octrace::test::write_scratch(name, ply).string();
     const Scene s = load_scene(path);
@@ -247,8 +256,10 @@ TEST(LoadScene, FilesByCaseInsensitiveExtension) {
     ASSERT_EQ(s.lights.size(), 1u);
     EXPECT_EQ(s.lights[0].position, default_light_for(s.bounds()).position);
   }
-  const std::string obj = octrace::test::write_scratch("d.OBJ", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n").string();
+  const std::string obj =
+      octrace::test::write_scratch("d.OBJ", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n").string();
   EXPECT_EQ(load_scene(obj).triangles.size(), 1u);
-  const std::string json = octrace::test::write_scratch("e.Json", R"({"objects": [{"type": "box"}]})").string();
+  const std::string json =
+      octrace::test::write_scratch("e.Json", R"({"objects": [{"type": "box"}]})").string();
   EXPECT_EQ(load_scene(json).triangles.size(), 12u);
 }

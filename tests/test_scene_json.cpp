@@ -1,10 +1,10 @@
 // The JSON scene format of docs/scene-format.md: the documented example, transforms, materials,
 // every object type, lights and camera, and the errors for bad files.
+#include <gtest/gtest.h>
+
 #include <fstream>
 #include <sstream>
 #include <string>
-
-#include <gtest/gtest.h>
 
 #include "octrace/error.h"
 #include "octrace/scenes.h"
@@ -16,10 +16,13 @@ using octrace::test::write_scratch;
 namespace {
 
 const std::string kTrianglePly =
-    "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
-    "element face 1\nproperty list uchar int vertex_indices\nend_header\n1 0 0\n0 1 0\n0 0 1\n3 0 1 2\n";
+    "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float "
+    "z\n"
+    "element face 1\nproperty list uchar int vertex_indices\nend_header\n1 0 0\n0 1 0\n0 0 1\n3 0 "
+    "1 2\n";
 const std::string kCloudPly =
-    "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\nproperty float z\n"
+    "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\nproperty float "
+    "z\n"
     "end_header\n0 0 0\n1 0 0\n";
 
 void expect_vec_near(const glm::vec3& a, const glm::vec3& b, float tol = 1e-5f) {
@@ -61,7 +64,8 @@ TEST(JsonScene, DocumentedExampleLoads) {
   const std::size_t end = text.find("```", begin + 8);
   write_scratch("bunny.ply", kTrianglePly);
   write_scratch("statue.ply", kCloudPly);
-  const std::string path = write_scratch("example.json", text.substr(begin + 8, end - begin - 8)).string();
+  const std::string path =
+      write_scratch("example.json", text.substr(begin + 8, end - begin - 8)).string();
   const Scene s = load_scene(path);
   EXPECT_EQ(s.source, path);
   ASSERT_TRUE(s.camera.has_value());
@@ -74,7 +78,8 @@ TEST(JsonScene, DocumentedExampleLoads) {
   EXPECT_EQ(s.spheres.size(), 202u);
   EXPECT_EQ(s.spheres[0].radius, 0.01f);
   for (std::size_t i = 0; i < s.materials.size(); ++i)
-    for (std::size_t j = i + 1; j < s.materials.size(); ++j) EXPECT_NE(s.materials[i].name, s.materials[j].name);
+    for (std::size_t j = i + 1; j < s.materials.size(); ++j)
+      EXPECT_NE(s.materials[i].name, s.materials[j].name);
 }
 
 TEST(JsonScene, TransformIsScaleThenRotateThenTranslate) {
@@ -84,7 +89,8 @@ TEST(JsonScene, TransformIsScaleThenRotateThenTranslate) {
       { "type": "mesh", "file": "tri.ply",
         "transform": { "scale": 2, "rotate": { "axis": [0, 0, 3], "angle": 90 }, "translate": [1, 0, 0] } },
       { "type": "mesh", "file": "./tri.ply", "transform": { "scale": [1, 2, 3] } }
-    ] })").string();
+    ] })")
+                               .string();
   const Scene s = load_json_scene(path);
   ASSERT_EQ(s.vertices.size(), 6u);
   expect_vec_near(s.vertices[0], {1, 2, 0});   // (1,0,0) -> (2,0,0) -> (0,2,0) -> (1,2,0)
@@ -112,7 +118,8 @@ TEST(JsonScene, MaterialsOverrideAndTable) {
       { "type": "box", "min": [0, 0, 0], "max": [1, 2, 3], "material": "mirror" },
       { "type": "sphere", "subdivisions": 0, "material": "glass" },
       { "type": "room" }
-    ] })").string();
+    ] })")
+                               .string();
   const Scene s = load_json_scene(path);
   ASSERT_EQ(s.triangles.size(), 12u + 20u + 12u);
   const Material& mirror = s.materials[s.triangles[0].material];
@@ -148,7 +155,8 @@ TEST(JsonScene, PointCloudsFromFilesAndGenerator) {
       { "type": "points", "file": "tri.ply", "radius": 0.1, "transform": { "scale": [1, 3, 2] } },
       { "type": "thesis_points", "count": 10, "seed": 3, "transform": { "scale": 0.5 } }
     ],
-    "lights": [] })").string();
+    "lights": [] })")
+                               .string();
   const Scene s = load_json_scene(path);
   ASSERT_EQ(s.spheres.size(), 2u + 3u + 10u);
   EXPECT_TRUE(s.triangles.empty());
@@ -169,7 +177,8 @@ TEST(JsonScene, CameraLightsBackground) {
     "objects": [ { "type": "boxes" } ],
     "lights": [ { "position": [1, 2, 3] }, { "position": [0, 5, 0], "color": [0.5, 0.25, 1] } ],
     "background": 0.5,
-    "camera": { "eye": [0, 1, 5], "target": [0, 1, 0] } })").string();
+    "camera": { "eye": [0, 1, 5], "target": [0, 1, 0] } })")
+                               .string();
   const Scene s = load_scene(path);
   ASSERT_EQ(s.lights.size(), 2u);
   EXPECT_EQ(s.lights[0].color, glm::vec3(1.0f));
@@ -182,7 +191,8 @@ TEST(JsonScene, CameraLightsBackground) {
 }
 
 TEST(JsonSceneErrors, ParseErrorNamesTheLine) {
-  const std::string msg = error_of("syntax.json", "{\n  \"objects\": [\n    { \"type\": \"room\" },\n  ]\n}\n");
+  const std::string msg =
+      error_of("syntax.json", "{\n  \"objects\": [\n    { \"type\": \"room\" },\n  ]\n}\n");
   const std::string path = (octrace::test::scratch_dir() / "syntax.json").string();
   EXPECT_EQ(msg.rfind(path + ":4: ", 0), 0u) << msg;
   expect_contains(msg, "byte");
@@ -192,46 +202,82 @@ TEST(JsonSceneErrors, ParseErrorNamesTheLine) {
 }
 
 TEST(JsonSceneErrors, UnknownKeysAreNamed) {
-  expect_contains(error_of("k1.json", R"({ "objects": [ { "type": "room" } ], "lihgts": [] })"), "\"lihgts\"");
-  expect_contains(error_of("k2.json", R"({ "objects": [ { "type": "room", "transform": { "scael": 2 } } ] })"),
-                  "\"scael\"");
-  expect_contains(error_of("k3.json", R"({ "materials": { "m": { "difuse": 1 } }, "objects": [ { "type": "room" } ] })"),
-                  "\"difuse\"");
-  expect_contains(error_of("k4.json", R"({ "objects": [ { "type": "box", "size": 2 } ] })"), "\"size\"");
-  expect_contains(error_of("k5.json", R"({ "objects": [ { "type": "room" } ], "camera": { "eye": [0,0,1], "target": [0,0,0], "fovy": 3 } })"),
-                  "\"fovy\"");
-  expect_contains(error_of("k6.json", R"({ "objects": [ { "type": "room", "transform": { "rotate": { "axis": [0,1,0], "angle": 5, "deg": 1 } } } ] })"),
-                  "\"deg\"");
+  expect_contains(error_of("k1.json", R"({ "objects": [ { "type": "room" } ], "lihgts": [] })"),
+                  "\"lihgts\"");
+  expect_contains(
+      error_of("k2.json", R"({ "objects": [ { "type": "room", "transform": { "scael": 2 } } ] })"),
+      "\"scael\"");
+  expect_contains(
+      error_of("k3.json",
+               R"({ "materials": { "m": { "difuse": 1 } }, "objects": [ { "type": "room" } ] })"),
+      "\"difuse\"");
+  expect_contains(error_of("k4.json", R"({ "objects": [ { "type": "box", "size": 2 } ] })"),
+                  "\"size\"");
+  expect_contains(
+      error_of(
+          "k5.json",
+          R"({ "objects": [ { "type": "room" } ], "camera": { "eye": [0,0,1], "target": [0,0,0], "fovy": 3 } })"),
+      "\"fovy\"");
+  expect_contains(
+      error_of(
+          "k6.json",
+          R"({ "objects": [ { "type": "room", "transform": { "rotate": { "axis": [0,1,0], "angle": 5, "deg": 1 } } } ] })"),
+      "\"deg\"");
 }
 
 TEST(JsonSceneErrors, BadValues) {
-  expect_contains(error_of("v1.json", R"({ "objects": [ { "type": "teapot" } ] })"), "unknown object type");
-  expect_contains(error_of("v2.json", R"({ "objects": [ { "type": "room", "material": "nope" } ] })"), "\"nope\"");
+  expect_contains(error_of("v1.json", R"({ "objects": [ { "type": "teapot" } ] })"),
+                  "unknown object type");
+  expect_contains(
+      error_of("v2.json", R"({ "objects": [ { "type": "room", "material": "nope" } ] })"),
+      "\"nope\"");
   expect_contains(error_of("v3.json", R"({ "objects": [ ] })"), "objects");
-  expect_contains(error_of("v4.json", R"({ "objects": [ { "type": "sphere", "subdivisions": 12 } ] })"),
-                  "subdivisions");
-  expect_contains(error_of("v5.json", R"({ "objects": [ { "type": "thesis_points", "count": 0 } ] })"), "count");
-  expect_contains(error_of("v6.json", R"({ "objects": [ { "type": "room", "transform": { "scale": [1, 0, 1] } } ] })"),
-                  "scale");
-  expect_contains(error_of("v7.json", R"({ "objects": [ { "type": "room" } ], "camera": { "eye": [0,0,0], "target": [0,0,0] } })"),
-                  "camera");
-  expect_contains(error_of("v8.json", R"({ "objects": [ { "type": "room", "transform": { "translate": [1, "a", 0] } } ] })"),
-                  "translate[1]");
-  expect_contains(error_of("v9.json", R"({ "materials": { "m": { "reflectivity": 2 } }, "objects": [ { "type": "room" } ] })"),
-                  "reflectivity");
+  expect_contains(
+      error_of("v4.json", R"({ "objects": [ { "type": "sphere", "subdivisions": 12 } ] })"),
+      "subdivisions");
+  expect_contains(
+      error_of("v5.json", R"({ "objects": [ { "type": "thesis_points", "count": 0 } ] })"),
+      "count");
+  expect_contains(
+      error_of("v6.json",
+               R"({ "objects": [ { "type": "room", "transform": { "scale": [1, 0, 1] } } ] })"),
+      "scale");
+  expect_contains(
+      error_of(
+          "v7.json",
+          R"({ "objects": [ { "type": "room" } ], "camera": { "eye": [0,0,0], "target": [0,0,0] } })"),
+      "camera");
+  expect_contains(
+      error_of(
+          "v8.json",
+          R"({ "objects": [ { "type": "room", "transform": { "translate": [1, "a", 0] } } ] })"),
+      "translate[1]");
+  expect_contains(
+      error_of(
+          "v9.json",
+          R"({ "materials": { "m": { "reflectivity": 2 } }, "objects": [ { "type": "room" } ] })"),
+      "reflectivity");
   expect_contains(error_of("v10.json", R"([1, 2, 3])"), "must be an object");
-  expect_contains(error_of("v11.json", R"({ "objects": [ { "type": "box", "min": [1, 1, 1], "max": [0, 2, 2] } ] })"),
-                  "min");
+  expect_contains(
+      error_of("v11.json",
+               R"({ "objects": [ { "type": "box", "min": [1, 1, 1], "max": [0, 2, 2] } ] })"),
+      "min");
 }
 
 TEST(JsonSceneErrors, ReferencedFileProblemsNameBothFiles) {
-  const std::string missing = error_of("m1.json", R"({ "objects": [ { "type": "mesh", "file": "absent.obj" } ] })");
+  const std::string missing =
+      error_of("m1.json", R"({ "objects": [ { "type": "mesh", "file": "absent.obj" } ] })");
   expect_contains(missing, "absent.obj");
   expect_contains(missing, "objects[0]");
   write_scratch("broken.ply", kTrianglePly.substr(0, kTrianglePly.size() - 4) + "9\n");
-  const std::string broken = error_of("m2.json", R"({ "objects": [ { "type": "mesh", "file": "broken.ply" } ] })");
+  const std::string broken =
+      error_of("m2.json", R"({ "objects": [ { "type": "mesh", "file": "broken.ply" } ] })");
   expect_contains(broken, "broken.ply:13:");
-  expect_contains(error_of("m3.json", R"({ "objects": [ { "type": "mesh", "file": "scene.txt" } ] })"), ".obj or .ply");
+  expect_contains(
+      error_of("m3.json", R"({ "objects": [ { "type": "mesh", "file": "scene.txt" } ] })"),
+      ".obj or .ply");
   write_scratch("cloud.ply", kCloudPly);
-  expect_contains(error_of("m4.json", R"({ "objects": [ { "type": "mesh", "file": "cloud.ply" } ] })"), "no triangles");
+  expect_contains(
+      error_of("m4.json", R"({ "objects": [ { "type": "mesh", "file": "cloud.ply" } ] })"),
+      "no triangles");
 }

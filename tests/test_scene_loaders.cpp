@@ -1,6 +1,8 @@
 // Loaders on the real models of ../shared/models and on small fixtures written here: PLY in all
 // three encodings with every list type, extra properties, triangle strips, unknown elements and
 // point clouds; OBJ with quads, negative indices, groups and materials.
+#include <gtest/gtest.h>
+
 #include <array>
 #include <bit>
 #include <chrono>
@@ -8,8 +10,6 @@
 #include <cstring>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "octrace/scenes.h"
 #include "test_support.h"
@@ -41,15 +41,24 @@ void put_binary(std::string& out, const std::string& type, double v, bool big_en
     n = sizeof(x);
     std::memcpy(b, &x, n);
   };
-  if (type == "char" || type == "int8") store(static_cast<std::int8_t>(v));
-  else if (type == "uchar" || type == "uint8") store(static_cast<std::uint8_t>(v));
-  else if (type == "short" || type == "int16") store(static_cast<std::int16_t>(v));
-  else if (type == "ushort" || type == "uint16") store(static_cast<std::uint16_t>(v));
-  else if (type == "int" || type == "int32") store(static_cast<std::int32_t>(v));
-  else if (type == "uint" || type == "uint32") store(static_cast<std::uint32_t>(v));
-  else if (type == "float" || type == "float32") store(static_cast<float>(v));
-  else if (type == "double" || type == "float64") store(v);
-  else ADD_FAILURE() << "fixture writer: unknown type " << type;
+  if (type == "char" || type == "int8")
+    store(static_cast<std::int8_t>(v));
+  else if (type == "uchar" || type == "uint8")
+    store(static_cast<std::uint8_t>(v));
+  else if (type == "short" || type == "int16")
+    store(static_cast<std::int16_t>(v));
+  else if (type == "ushort" || type == "uint16")
+    store(static_cast<std::uint16_t>(v));
+  else if (type == "int" || type == "int32")
+    store(static_cast<std::int32_t>(v));
+  else if (type == "uint" || type == "uint32")
+    store(static_cast<std::uint32_t>(v));
+  else if (type == "float" || type == "float32")
+    store(static_cast<float>(v));
+  else if (type == "double" || type == "float64")
+    store(v);
+  else
+    ADD_FAILURE() << "fixture writer: unknown type " << type;
   if (big_endian == (std::endian::native == std::endian::little))
     for (std::size_t i = 0; i < n / 2; ++i) std::swap(b[i], b[n - 1 - i]);
   out.append(reinterpret_cast<const char*>(b), n);
@@ -57,9 +66,12 @@ void put_binary(std::string& out, const std::string& type, double v, bool big_en
 
 void put_ascii(std::string& out, const std::string& type, double v) {
   char buf[64];
-  const bool is_float = type == "float" || type == "float32" || type == "double" || type == "float64";
-  if (is_float) std::snprintf(buf, sizeof buf, "%.9g", v);
-  else std::snprintf(buf, sizeof buf, "%lld", static_cast<long long>(v));
+  const bool is_float =
+      type == "float" || type == "float32" || type == "double" || type == "float64";
+  if (is_float)
+    std::snprintf(buf, sizeof buf, "%.9g", v);
+  else
+    std::snprintf(buf, sizeof buf, "%lld", static_cast<long long>(v));
   out += buf;
   out += ' ';
 }
@@ -70,8 +82,9 @@ std::string make_ply(const std::string& format, const std::vector<Elem>& elems) 
   for (const auto& e : elems) {
     out += "element " + e.name + " " + std::to_string(e.rows.size()) + "\n";
     for (const auto& p : e.props)
-      out += p.count_type.empty() ? "property " + p.type + " " + p.name + "\n"
-                                  : "property list " + p.count_type + " " + p.type + " " + p.name + "\n";
+      out += p.count_type.empty()
+                 ? "property " + p.type + " " + p.name + "\n"
+                 : "property list " + p.count_type + " " + p.type + " " + p.name + "\n";
   }
   out += "end_header\n";
   const bool ascii = format == "ascii";
@@ -81,12 +94,16 @@ std::string make_ply(const std::string& format, const std::vector<Elem>& elems) 
       for (std::size_t i = 0; i < e.props.size(); ++i) {
         const Prop& p = e.props[i];
         if (!p.count_type.empty()) {
-          if (ascii) put_ascii(out, p.count_type, static_cast<double>(row[i].size()));
-          else put_binary(out, p.count_type, static_cast<double>(row[i].size()), be);
+          if (ascii)
+            put_ascii(out, p.count_type, static_cast<double>(row[i].size()));
+          else
+            put_binary(out, p.count_type, static_cast<double>(row[i].size()), be);
         }
         for (double v : row[i]) {
-          if (ascii) put_ascii(out, p.type, v);
-          else put_binary(out, p.type, v, be);
+          if (ascii)
+            put_ascii(out, p.type, v);
+          else
+            put_binary(out, p.type, v, be);
         }
       }
       if (ascii) out += "\n";
@@ -100,17 +117,24 @@ const char* const kFormats[] = {"ascii", "binary_little_endian", "binary_big_end
 // Five vertices with extra properties, a triangle, a quad and a pentagon with an extra face
 // property, and unknown elements before and after the faces (one with a list, so that skipping
 // it depends on reading its counts).
-std::vector<Elem> mesh_fixture(const std::string& count_type = "uchar", const std::string& index_type = "int") {
+std::vector<Elem> mesh_fixture(const std::string& count_type = "uchar",
+                               const std::string& index_type = "int") {
   Elem vertex{"vertex",
-              {{"float", "x", ""}, {"float", "y", ""}, {"float", "z", ""}, {"float", "confidence", ""},
-               {"uchar", "red", ""}, {"double", "weights", "uchar"}},
+              {{"float", "x", ""},
+               {"float", "y", ""},
+               {"float", "z", ""},
+               {"float", "confidence", ""},
+               {"uchar", "red", ""},
+               {"double", "weights", "uchar"}},
               {}};
   const double xyz[5][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0.5}, {-0.5, 0.5, 0.25}};
   for (int i = 0; i < 5; ++i)
     vertex.rows.push_back({{xyz[i][0]}, {xyz[i][1]}, {xyz[i][2]}, {0.75}, {200}, {1.5, 2.5}});
-  Elem edge{"edge", {{"int", "vertex1", ""}, {"int", "vertex2", ""}, {"int", "path", "uchar"}},
+  Elem edge{"edge",
+            {{"int", "vertex1", ""}, {"int", "vertex2", ""}, {"int", "path", "uchar"}},
             {{{0}, {1}, {7, 8, 9}}, {{1}, {2}, {}}}};
-  Elem face{"face", {{index_type, "vertex_indices", count_type}, {"int", "flags", ""}},
+  Elem face{"face",
+            {{index_type, "vertex_indices", count_type}, {"int", "flags", ""}},
             {{{0, 1, 2}, {7}}, {{0, 1, 2, 3}, {8}}, {{0, 1, 2, 3, 4}, {9}}}};
   Elem tail{"material", {{"float", "ambient", ""}}, {{{0.5}}, {{0.25}}}};
   return {vertex, edge, face, tail};
@@ -118,10 +142,12 @@ std::vector<Elem> mesh_fixture(const std::string& count_type = "uchar", const st
 
 void expect_same_geometry(const Scene& a, const Scene& b) {
   ASSERT_EQ(a.vertices.size(), b.vertices.size());
-  for (std::size_t i = 0; i < a.vertices.size(); ++i) EXPECT_EQ(a.vertices[i], b.vertices[i]) << "vertex " << i;
+  for (std::size_t i = 0; i < a.vertices.size(); ++i)
+    EXPECT_EQ(a.vertices[i], b.vertices[i]) << "vertex " << i;
   ASSERT_EQ(a.triangles.size(), b.triangles.size());
   for (std::size_t i = 0; i < a.triangles.size(); ++i)
-    for (int k = 0; k < 3; ++k) EXPECT_EQ(a.triangles[i].v[k], b.triangles[i].v[k]) << "triangle " << i;
+    for (int k = 0; k < 3; ++k)
+      EXPECT_EQ(a.triangles[i].v[k], b.triangles[i].v[k]) << "triangle " << i;
   ASSERT_EQ(a.spheres.size(), b.spheres.size());
   for (std::size_t i = 0; i < a.spheres.size(); ++i) {
     EXPECT_EQ(a.spheres[i].centre, b.spheres[i].centre);
@@ -151,7 +177,8 @@ double seconds_to_load(const std::string& path, Scene& out) {
 }  // namespace
 
 TEST(PlyLoader, AsciiAndBothBinaryEncodingsGiveTheSameScene) {
-  const Scene ascii = load_ply(write_scratch("m_ascii.ply", make_ply("ascii", mesh_fixture())).string());
+  const Scene ascii =
+      load_ply(write_scratch("m_ascii.ply", make_ply("ascii", mesh_fixture())).string());
   const std::vector<std::array<std::uint32_t, 3>> expected = {{0, 1, 2}, {0, 1, 2}, {0, 2, 3},
                                                               {0, 1, 2}, {0, 2, 3}, {0, 3, 4}};
   EXPECT_EQ(triangle_list(ascii), expected);
@@ -161,21 +188,26 @@ TEST(PlyLoader, AsciiAndBothBinaryEncodingsGiveTheSameScene) {
   ASSERT_EQ(ascii.materials.size(), 1u);
   for (const char* f : {"binary_little_endian", "binary_big_endian"}) {
     SCOPED_TRACE(f);
-    const Scene bin = load_ply(write_scratch(std::string("m_") + f + ".ply", make_ply(f, mesh_fixture())).string());
+    const Scene bin = load_ply(
+        write_scratch(std::string("m_") + f + ".ply", make_ply(f, mesh_fixture())).string());
     expect_same_geometry(ascii, bin);
   }
 }
 
 TEST(PlyLoader, EveryListCountAndIndexType) {
-  const Scene reference = load_ply(write_scratch("ref.ply", make_ply("ascii", mesh_fixture())).string());
-  const char* count_types[] = {"uchar", "char", "ushort", "short", "uint", "int", "uint8", "int32", "float", "double"};
-  const char* index_types[] = {"int", "uint", "short", "ushort", "char", "uchar", "int8", "uint16", "int32", "uint32"};
+  const Scene reference =
+      load_ply(write_scratch("ref.ply", make_ply("ascii", mesh_fixture())).string());
+  const char* count_types[] = {"uchar", "char",  "ushort", "short", "uint",
+                               "int",   "uint8", "int32",  "float", "double"};
+  const char* index_types[] = {"int",   "uint", "short",  "ushort", "char",
+                               "uchar", "int8", "uint16", "int32",  "uint32"};
   int n = 0;
   for (const char* ct : count_types) {
     for (const char* it : index_types) {
       for (const char* f : kFormats) {
         SCOPED_TRACE(std::string(ct) + " " + it + " " + f);
-        const auto path = write_scratch("t" + std::to_string(n++) + ".ply", make_ply(f, mesh_fixture(ct, it)));
+        const auto path =
+            write_scratch("t" + std::to_string(n++) + ".ply", make_ply(f, mesh_fixture(ct, it)));
         expect_same_geometry(reference, load_ply(path.string()));
       }
     }
@@ -185,7 +217,8 @@ TEST(PlyLoader, EveryListCountAndIndexType) {
 TEST(PlyLoader, HeaderWithCrlfAndVertexIndexName) {
   std::string text =
       "ply\r\nformat ascii 1.0\r\nelement vertex 3\r\nproperty double x\r\nproperty double y\r\n"
-      "property double z\r\nelement face 1\r\nproperty list uchar uint vertex_index\r\nend_header\r\n"
+      "property double z\r\nelement face 1\r\nproperty list uchar uint "
+      "vertex_index\r\nend_header\r\n"
       "0 0 0\r\n1 0 0\r\n0 +1 0\r\n3 2 1 0\r\n";
   const Scene s = load_ply(write_scratch("crlf.ply", text).string());
   ASSERT_EQ(s.triangles.size(), 1u);
@@ -201,7 +234,8 @@ TEST(PlyLoader, TriangleStripsWithRestartsAlternateWinding) {
   const std::vector<std::array<std::uint32_t, 3>> expected = {{0, 1, 2}, {2, 1, 3}, {3, 4, 5}};
   for (const char* f : kFormats) {
     SCOPED_TRACE(f);
-    const Scene s = load_ply(write_scratch(std::string("strip_") + f + ".ply", make_ply(f, {vertex, strips})).string());
+    const Scene s = load_ply(
+        write_scratch(std::string("strip_") + f + ".ply", make_ply(f, {vertex, strips})).string());
     EXPECT_EQ(triangle_list(s), expected);
   }
 }
@@ -211,13 +245,16 @@ TEST(PlyLoader, FacesThenStripsKeepFileOrder) {
   for (int i = 0; i < 5; ++i) vertex.rows.push_back({{double(i)}, {double(i * i)}, {1}});
   Elem face{"face", {{"int", "vertex_indices", "uchar"}}, {{{4, 3, 2}}}};
   Elem strips{"tristrips", {{"int", "vertex_indices", "int"}}, {{{0, 1, 2, 3}}}};
-  const Scene s = load_ply(write_scratch("fs.ply", make_ply("binary_little_endian", {vertex, face, strips})).string());
+  const Scene s = load_ply(
+      write_scratch("fs.ply", make_ply("binary_little_endian", {vertex, face, strips})).string());
   const std::vector<std::array<std::uint32_t, 3>> expected = {{4, 3, 2}, {0, 1, 2}, {2, 1, 3}};
   EXPECT_EQ(triangle_list(s), expected);
 }
 
 TEST(PlyLoader, VerticesWithoutFacesArePointCloud) {
-  Elem vertex{"vertex", {{"float", "x", ""}, {"float", "y", ""}, {"float", "z", ""}, {"uchar", "red", ""}}, {}};
+  Elem vertex{"vertex",
+              {{"float", "x", ""}, {"float", "y", ""}, {"float", "z", ""}, {"uchar", "red", ""}},
+              {}};
   vertex.rows = {{{0}, {0}, {0}, {1}}, {{3}, {0}, {0}, {2}}, {{3}, {4}, {0}, {3}}};  // diagonal 5
   for (const char* f : kFormats) {
     SCOPED_TRACE(f);
@@ -232,13 +269,15 @@ TEST(PlyLoader, VerticesWithoutFacesArePointCloud) {
   }
   // A face element with no instances is a point cloud too.
   Elem no_faces{"face", {{"int", "vertex_indices", "uchar"}}, {}};
-  const Scene s = load_ply(write_scratch("pc_empty_faces.ply", make_ply("ascii", {vertex, no_faces})).string());
+  const Scene s =
+      load_ply(write_scratch("pc_empty_faces.ply", make_ply("ascii", {vertex, no_faces})).string());
   EXPECT_EQ(s.spheres.size(), 3u);
   EXPECT_TRUE(s.triangles.empty());
 }
 
 TEST(PlyLoader, SinglePointGetsAUsableRadius) {
-  Elem vertex{"vertex", {{"float", "x", ""}, {"float", "y", ""}, {"float", "z", ""}}, {{{1}, {2}, {3}}}};
+  Elem vertex{
+      "vertex", {{"float", "x", ""}, {"float", "y", ""}, {"float", "z", ""}}, {{{1}, {2}, {3}}}};
   const Scene s = load_ply(write_scratch("one.ply", make_ply("ascii", {vertex})).string());
   ASSERT_EQ(s.spheres.size(), 1u);
   EXPECT_GT(s.spheres[0].radius, 0.0f);
@@ -291,7 +330,8 @@ TEST(ObjLoader, CornellBoxWithoutMtl) {
   // The .mtl is absent, so every face gets the default material.
   ASSERT_EQ(s.materials.size(), 1u);
   EXPECT_EQ(s.materials[0].name, "default");
-  // The first face is the floor quad "f -4 -3 -2 -1" over vertices 0..3: fanned from its first corner.
+  // The first face is the floor quad "f -4 -3 -2 -1" over vertices 0..3: fanned from its first
+  // corner.
   EXPECT_EQ(triangle_list(s)[0], (std::array<std::uint32_t, 3>{0, 1, 2}));
   EXPECT_EQ(triangle_list(s)[1], (std::array<std::uint32_t, 3>{0, 2, 3}));
 }
@@ -322,8 +362,8 @@ TEST(ObjLoader, QuadsNegativeIndicesGroupsAndMaterials) {
                                   "f 2 6 7\n");
   const Scene s = load_obj(path.string());
   ASSERT_EQ(s.vertices.size(), 9u);
-  const std::vector<std::array<std::uint32_t, 3>> expected = {{0, 1, 2}, {0, 2, 3}, {4, 5, 6}, {4, 6, 8},
-                                                              {4, 8, 7}, {0, 4, 5}, {1, 5, 6}};
+  const std::vector<std::array<std::uint32_t, 3>> expected = {
+      {0, 1, 2}, {0, 2, 3}, {4, 5, 6}, {4, 6, 8}, {4, 8, 7}, {0, 4, 5}, {1, 5, 6}};
   EXPECT_EQ(triangle_list(s), expected);
   auto material_of = [&](std::size_t t) { return s.materials[s.triangles[t].material]; };
   EXPECT_EQ(material_of(0).name, "red");
@@ -343,7 +383,8 @@ TEST(ObjLoader, QuadsNegativeIndicesGroupsAndMaterials) {
 }
 
 TEST(ObjLoader, MissingMtlGivesDefaultMaterial) {
-  const auto path = write_scratch("nomtl.obj", "mtllib absent.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl gone\nf 1 2 3\n");
+  const auto path = write_scratch(
+      "nomtl.obj", "mtllib absent.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl gone\nf 1 2 3\n");
   const Scene s = load_obj(path.string());
   ASSERT_EQ(s.triangles.size(), 1u);
   ASSERT_EQ(s.materials.size(), 1u);

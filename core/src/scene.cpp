@@ -1,10 +1,10 @@
 #include "octrace/scene.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <string>
-
-#include <fmt/format.h>
 
 #include "octrace/error.h"
 #include "octrace/kernel_types.h"
@@ -38,8 +38,8 @@ void Scene::append(const Scene& other, const glm::mat4& xf,
                                 glm::length(glm::vec3(xf[2]))});
   spheres.reserve(spheres.size() + other.spheres.size());
   for (const auto& s : other.spheres)
-    spheres.push_back({glm::vec3(xf * glm::vec4(s.centre, 1.0f)), s.radius * scale,
-                       material_of(s.material)});
+    spheres.push_back(
+        {glm::vec3(xf * glm::vec4(s.centre, 1.0f)), s.radius * scale, material_of(s.material)});
   for (const auto& l : other.lights)
     lights.push_back({glm::vec3(xf * glm::vec4(l.position, 1.0f)), l.color});
 }
@@ -92,10 +92,12 @@ void Scene::validate() const {
     const auto& t = triangles[i];
     for (auto vi : t.v)
       if (vi >= nv)
-        throw InputError(source, 0,
-                         fmt::format("triangle {} uses vertex {} but there are {} vertices", i, vi, nv));
+        throw InputError(
+            source, 0,
+            fmt::format("triangle {} uses vertex {} but there are {} vertices", i, vi, nv));
     if (t.material >= nm)
-      throw InputError(source, 0, fmt::format("triangle {} uses material {} of {}", i, t.material, nm));
+      throw InputError(source, 0,
+                       fmt::format("triangle {} uses material {} of {}", i, t.material, nm));
   }
   for (std::size_t i = 0; i < spheres.size(); ++i) {
     const auto& s = spheres[i];
@@ -104,13 +106,15 @@ void Scene::validate() const {
     if (!std::isfinite(s.radius) || !(s.radius > 0.0f))
       throw InputError(source, 0, fmt::format("sphere {} has radius {}", i, s.radius));
     if (s.material >= nm)
-      throw InputError(source, 0, fmt::format("sphere {} uses material {} of {}", i, s.material, nm));
+      throw InputError(source, 0,
+                       fmt::format("sphere {} uses material {} of {}", i, s.material, nm));
   }
   for (std::size_t i = 0; i < lights.size(); ++i)
     if (!finite3(lights[i].position) || !finite3(lights[i].color))
       throw InputError(source, 0, fmt::format("light {} has a NaN or infinite value", i));
   if (prim_count() > (OCT_PRIM_MATERIAL_MASK >> 1))
-    throw InputError(source, 0, fmt::format("{} primitives exceed the supported count", prim_count()));
+    throw InputError(source, 0,
+                     fmt::format("{} primitives exceed the supported count", prim_count()));
 }
 
 Camera default_camera_for(const Bounds& b) {

@@ -2,7 +2,6 @@
 // every primitive kind and every material effect the renderer knows while still reading well as
 // plain Phong with point lights and no shadows.
 #include <cmath>
-
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "octrace/scenes.h"
@@ -42,11 +41,14 @@ Scene make_default_scene() {
   scene.append(pane, glm::mat4(1.0f), scene.add_material(mirror));
 
   // The two Cornell blocks, turned towards each other.
-  const std::uint32_t tall = scene.add_material(shiny("tall_box", {0.55f, 0.6f, 0.75f}, 0.3f, 48.0f));
-  const std::uint32_t short_box = scene.add_material(shiny("short_box", {0.78f, 0.74f, 0.66f}, 0.2f, 24.0f));
-  scene.append(make_box({-0.3f, 0.0f, -0.3f}, {0.3f, 1.2f, 0.3f}), placed({-0.4f, 0.0f, -0.4f}, 20.0f), tall);
-  scene.append(make_box({-0.3f, 0.0f, -0.3f}, {0.3f, 0.6f, 0.3f}), placed({0.42f, 0.0f, 0.25f}, -18.0f),
-               short_box);
+  const std::uint32_t tall =
+      scene.add_material(shiny("tall_box", {0.55f, 0.6f, 0.75f}, 0.3f, 48.0f));
+  const std::uint32_t short_box =
+      scene.add_material(shiny("short_box", {0.78f, 0.74f, 0.66f}, 0.2f, 24.0f));
+  scene.append(make_box({-0.3f, 0.0f, -0.3f}, {0.3f, 1.2f, 0.3f}),
+               placed({-0.4f, 0.0f, -0.4f}, 20.0f), tall);
+  scene.append(make_box({-0.3f, 0.0f, -0.3f}, {0.3f, 0.6f, 0.3f}),
+               placed({0.42f, 0.0f, 0.25f}, -18.0f), short_box);
 
   // A glass ball on the floor at the front left.
   Material glass = shiny("glass", {0.55f, 0.66f, 0.75f}, 0.9f, 128.0f);
@@ -56,7 +58,8 @@ Scene make_default_scene() {
                scene.add_material(glass));
 
   // The point-cloud sculpture: a double helix of small balls standing on the short block.
-  const std::uint32_t gold = scene.add_material(shiny("sculpture_gold", {0.85f, 0.62f, 0.2f}, 0.7f, 64.0f));
+  const std::uint32_t gold =
+      scene.add_material(shiny("sculpture_gold", {0.85f, 0.62f, 0.2f}, 0.7f, 64.0f));
   const glm::vec3 base(0.42f, 0.62f, 0.25f);
   constexpr int per_strand = 48;
   for (int strand = 0; strand < 2; ++strand) {

@@ -50,9 +50,10 @@ Scene make_thesis_points(std::uint32_t n, std::uint64_t seed) {
     if (taken[c]) continue;
     taken[c] = true;
     const std::uint64_t i = c % g, j = (c / g) % g, k = c / (g * g);
-    scene.spheres.push_back(Sphere{glm::vec3(static_cast<float>(i) + 0.5f, static_cast<float>(j) + 0.5f,
-                                             static_cast<float>(k) + 0.5f),
-                                   0.5f, material});
+    scene.spheres.push_back(
+        Sphere{glm::vec3(static_cast<float>(i) + 0.5f, static_cast<float>(j) + 0.5f,
+                         static_cast<float>(k) + 0.5f),
+               0.5f, material});
   }
   scene.validate();
   return scene;
@@ -60,16 +61,17 @@ Scene make_thesis_points(std::uint32_t n, std::uint64_t seed) {
 
 Scene make_subdivided_sphere(int subdivisions) {
   if (subdivisions < 0 || subdivisions > max_sphere_subdivisions)
-    throw Error("sphere subdivisions must be in 0.." + std::to_string(max_sphere_subdivisions) + ", got " +
-                std::to_string(subdivisions));
+    throw Error("sphere subdivisions must be in 0.." + std::to_string(max_sphere_subdivisions) +
+                ", got " + std::to_string(subdivisions));
   const double t = (1.0 + std::sqrt(5.0)) / 2.0;
-  std::vector<glm::dvec3> v = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
-                               {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
+  std::vector<glm::dvec3> v = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0},
+                               {0, -1, t}, {0, 1, t}, {0, -1, -t}, {0, 1, -t},
+                               {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
   for (auto& p : v) p = glm::normalize(p);
   std::vector<std::array<std::uint32_t, 3>> faces = {
-      {0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+      {0, 11, 5},  {0, 5, 1},  {0, 1, 7},  {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
       {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
-      {3, 8, 9},  {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
+      {3, 8, 9},   {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
   for (int level = 0; level < subdivisions; ++level) {
     // Shared edges get one midpoint, so the sphere stays a closed, welded mesh.
     std::unordered_map<std::uint64_t, std::uint32_t> midpoints;
@@ -82,7 +84,8 @@ Scene make_subdivided_sphere(int subdivisions) {
     std::vector<std::array<std::uint32_t, 3>> next;
     next.reserve(faces.size() * 4);
     for (const auto& f : faces) {
-      const std::uint32_t ab = midpoint(f[0], f[1]), bc = midpoint(f[1], f[2]), ca = midpoint(f[2], f[0]);
+      const std::uint32_t ab = midpoint(f[0], f[1]), bc = midpoint(f[1], f[2]),
+                          ca = midpoint(f[2], f[0]);
       next.push_back({f[0], ab, ca});
       next.push_back({f[1], bc, ab});
       next.push_back({f[2], ca, bc});
@@ -106,7 +109,8 @@ namespace {
 void add_box(Scene& scene, const glm::vec3& lo, const glm::vec3& hi, std::uint32_t material) {
   const auto base = static_cast<std::uint32_t>(scene.vertices.size());
   for (int c = 0; c < 8; ++c)
-    scene.vertices.emplace_back((c & 1) ? hi.x : lo.x, (c & 2) ? hi.y : lo.y, (c & 4) ? hi.z : lo.z);
+    scene.vertices.emplace_back((c & 1) ? hi.x : lo.x, (c & 2) ? hi.y : lo.y,
+                                (c & 4) ? hi.z : lo.z);
   static constexpr std::uint32_t quads[6][4] = {{0, 4, 6, 2}, {1, 3, 7, 5}, {0, 1, 5, 4},
                                                 {2, 6, 7, 3}, {0, 2, 3, 1}, {4, 5, 7, 6}};
   for (const auto& q : quads) {
@@ -116,8 +120,8 @@ void add_box(Scene& scene, const glm::vec3& lo, const glm::vec3& hi, std::uint32
 }
 
 // Adds a quad a-b-c-d (counter-clockwise seen from the side it faces) as two triangles.
-void add_quad(Scene& scene, const glm::vec3& a, const glm::vec3& b, const glm::vec3& c, const glm::vec3& d,
-              std::uint32_t material) {
+void add_quad(Scene& scene, const glm::vec3& a, const glm::vec3& b, const glm::vec3& c,
+              const glm::vec3& d, std::uint32_t material) {
   const auto base = static_cast<std::uint32_t>(scene.vertices.size());
   scene.vertices.insert(scene.vertices.end(), {a, b, c, d});
   scene.triangles.push_back(Triangle{{base, base + 1, base + 2}, material});
@@ -175,11 +179,11 @@ Scene make_room() {
 
   // The room spans x, z in [-1, 1] and y in [0, 2], open towards +z like the Cornell box; every
   // wall faces inwards.
-  add_quad(scene, {-1, 0, 1}, {1, 0, 1}, {1, 0, -1}, {-1, 0, -1}, white);   // floor
-  add_quad(scene, {-1, 2, -1}, {1, 2, -1}, {1, 2, 1}, {-1, 2, 1}, white);   // ceiling
-  add_quad(scene, {-1, 0, -1}, {1, 0, -1}, {1, 2, -1}, {-1, 2, -1}, white); // back wall
-  add_quad(scene, {-1, 0, 1}, {-1, 0, -1}, {-1, 2, -1}, {-1, 2, 1}, red);   // left wall
-  add_quad(scene, {1, 0, -1}, {1, 0, 1}, {1, 2, 1}, {1, 2, -1}, green);     // right wall
+  add_quad(scene, {-1, 0, 1}, {1, 0, 1}, {1, 0, -1}, {-1, 0, -1}, white);    // floor
+  add_quad(scene, {-1, 2, -1}, {1, 2, -1}, {1, 2, 1}, {-1, 2, 1}, white);    // ceiling
+  add_quad(scene, {-1, 0, -1}, {1, 0, -1}, {1, 2, -1}, {-1, 2, -1}, white);  // back wall
+  add_quad(scene, {-1, 0, 1}, {-1, 0, -1}, {-1, 2, -1}, {-1, 2, 1}, red);    // left wall
+  add_quad(scene, {1, 0, -1}, {1, 0, 1}, {1, 2, 1}, {1, 2, -1}, green);      // right wall
   add_quad(scene, {-0.25f, 1.98f, -0.25f}, {0.25f, 1.98f, -0.25f}, {0.25f, 1.98f, 0.25f},
            {-0.25f, 1.98f, 0.25f}, light);
 

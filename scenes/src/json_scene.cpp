@@ -5,11 +5,10 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <initializer_list>
-#include <string>
-
 #include <glm/gtc/matrix_transform.hpp>
+#include <initializer_list>
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "octrace/error.h"
 #include "octrace/scenes.h"
@@ -27,14 +26,16 @@ class JsonSceneReader {
 
   Scene read(const std::string& text) {
     const json doc = parse(text);
-    expect_keys(doc, "the scene", {"materials", "objects", "lights", "background", "camera", "comment"});
+    expect_keys(doc, "the scene",
+                {"materials", "objects", "lights", "background", "camera", "comment"});
     Scene scene;
     scene.source = path_;
     if (doc.contains("materials")) read_materials(doc["materials"], scene);
     if (!doc.contains("objects")) fail("the scene", "has no \"objects\" array");
     const json& objects = doc["objects"];
     if (!objects.is_array() || objects.empty()) fail("objects", "must be a non-empty array");
-    for (std::size_t i = 0; i < objects.size(); ++i) read_object(objects[i], "objects[" + std::to_string(i) + "]", scene);
+    for (std::size_t i = 0; i < objects.size(); ++i)
+      read_object(objects[i], "objects[" + std::to_string(i) + "]", scene);
     // Procedural objects that bring their own light (the room) light the scene unless the file
     // has a "lights" array of its own, which replaces them.
     if (doc.contains("lights")) {
@@ -79,8 +80,9 @@ class JsonSceneReader {
       const std::size_t colon = what.find(": ", column_at == std::string::npos ? 0 : column_at);
       if (colon != std::string::npos) what = what.substr(colon + 2);
       const std::size_t column = byte > line_start ? byte - line_start : 1;
-      throw InputError(path_, line, "column " + std::to_string(column) + " (byte " + std::to_string(e.byte) +
-                                        "): JSON parse error: " + what);
+      throw InputError(path_, line,
+                       "column " + std::to_string(column) + " (byte " + std::to_string(e.byte) +
+                           "): JSON parse error: " + what);
     }
   }
 
@@ -88,7 +90,8 @@ class JsonSceneReader {
     if (!v.is_object()) fail(where, "must be an object");
   }
 
-  void expect_keys(const json& v, const std::string& where, std::initializer_list<const char*> allowed) const {
+  void expect_keys(const json& v, const std::string& where,
+                   std::initializer_list<const char*> allowed) const {
     expect_object(v, where);
     for (const auto& [key, value] : v.items()) {
       if (std::none_of(allowed.begin(), allowed.end(), [&](const char* a) { return key == a; })) {
@@ -125,7 +128,8 @@ class JsonSceneReader {
 
   float in_range(const json& v, const std::string& where, float lo, float hi) const {
     const float f = number(v, where);
-    if (f < lo || f > hi) fail(where, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    if (f < lo || f > hi)
+      fail(where, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
     return f;
   }
 
@@ -134,15 +138,19 @@ class JsonSceneReader {
     for (const auto& [name, m] : table.items()) {
       const std::string where = "materials." + name;
       expect_keys(m, where,
-                  {"ambient", "diffuse", "specular", "shininess", "reflectivity", "transparency", "ior", "comment"});
+                  {"ambient", "diffuse", "specular", "shininess", "reflectivity", "transparency",
+                   "ior", "comment"});
       Material mat;
       mat.name = name;
       if (m.contains("ambient")) mat.ambient = colour(m["ambient"], where + ".ambient");
       if (m.contains("diffuse")) mat.diffuse = colour(m["diffuse"], where + ".diffuse");
       if (m.contains("specular")) mat.specular = colour(m["specular"], where + ".specular");
-      if (m.contains("shininess")) mat.shininess = in_range(m["shininess"], where + ".shininess", 0.0f, 1.0e6f);
-      if (m.contains("reflectivity")) mat.reflectivity = in_range(m["reflectivity"], where + ".reflectivity", 0, 1);
-      if (m.contains("transparency")) mat.transparency = in_range(m["transparency"], where + ".transparency", 0, 1);
+      if (m.contains("shininess"))
+        mat.shininess = in_range(m["shininess"], where + ".shininess", 0.0f, 1.0e6f);
+      if (m.contains("reflectivity"))
+        mat.reflectivity = in_range(m["reflectivity"], where + ".reflectivity", 0, 1);
+      if (m.contains("transparency"))
+        mat.transparency = in_range(m["transparency"], where + ".transparency", 0, 1);
       if (m.contains("ior")) mat.ior = in_range(m["ior"], where + ".ior", 1.0e-3f, 10.0f);
       materials_.push_back(name);
       scene.add_material(mat);
@@ -153,14 +161,17 @@ class JsonSceneReader {
     expect_keys(t, where, {"translate", "rotate", "scale", "comment"});
     glm::vec3 scale(1.0f);
     if (t.contains("scale")) {
-      scale = t["scale"].is_number() ? glm::vec3(number(t["scale"], where + ".scale")) : vec3(t["scale"], where + ".scale");
-      if (scale.x == 0.0f || scale.y == 0.0f || scale.z == 0.0f) fail(where + ".scale", "must not be zero");
+      scale = t["scale"].is_number() ? glm::vec3(number(t["scale"], where + ".scale"))
+                                     : vec3(t["scale"], where + ".scale");
+      if (scale.x == 0.0f || scale.y == 0.0f || scale.z == 0.0f)
+        fail(where + ".scale", "must not be zero");
     }
     glm::mat4 rotation(1.0f);
     if (t.contains("rotate")) {
       const std::string rw = where + ".rotate";
       expect_keys(t["rotate"], rw, {"axis", "angle"});
-      if (!t["rotate"].contains("axis") || !t["rotate"].contains("angle")) fail(rw, "needs \"axis\" and \"angle\"");
+      if (!t["rotate"].contains("axis") || !t["rotate"].contains("angle"))
+        fail(rw, "needs \"axis\" and \"angle\"");
       const glm::vec3 axis = vec3(t["rotate"]["axis"], rw + ".axis");
       if (glm::length(axis) == 0.0f) fail(rw + ".axis", "must not be the zero vector");
       const float angle = number(t["rotate"]["angle"], rw + ".angle");
@@ -169,11 +180,13 @@ class JsonSceneReader {
     glm::vec3 translate(0.0f);
     if (t.contains("translate")) translate = vec3(t["translate"], where + ".translate");
     // Scale first, then rotate, then translate: M = T * R * S.
-    return glm::translate(glm::mat4(1.0f), translate) * rotation * glm::scale(glm::mat4(1.0f), scale);
+    return glm::translate(glm::mat4(1.0f), translate) * rotation *
+           glm::scale(glm::mat4(1.0f), scale);
   }
 
   std::string resolve(const json& file, const std::string& where) const {
-    if (!file.is_string() || file.get<std::string>().empty()) fail(where, "must be a non-empty string");
+    if (!file.is_string() || file.get<std::string>().empty())
+      fail(where, "must be a non-empty string");
     std::filesystem::path p = file.get<std::string>();
     if (p.is_relative()) p = std::filesystem::path(path_).parent_path() / p;
     return p.lexically_normal().string();
@@ -204,10 +217,12 @@ class JsonSceneReader {
         if (scenes_detail::file_kind(file) == scenes_detail::FileKind::ply) return load_ply(file);
         throw InputError(file, 0, "a mesh file must end in .obj or .ply");
       });
-      if (part.triangles.empty()) fail(tw, file + " holds no triangles; use an object of type \"points\" for a cloud");
+      if (part.triangles.empty())
+        fail(tw, file + " holds no triangles; use an object of type \"points\" for a cloud");
     } else if (type == "points") {
       expect_keys(o, tw, {"type", "file", "radius", "material", "transform", "comment"});
-      if (!o.contains("file")) fail(tw, "needs \"file\" (a .ply); for generated points use type \"thesis_points\"");
+      if (!o.contains("file"))
+        fail(tw, "needs \"file\" (a .ply); for generated points use type \"thesis_points\"");
       const std::string file = resolve(o["file"], tw + ".file");
       PlyOptions opts;
       if (o.contains("radius")) {
@@ -222,7 +237,8 @@ class JsonSceneReader {
       // The vertices of a mesh file serve as a cloud too; its faces are dropped.
       if (part.spheres.empty()) {
         float radius = opts.point_radius;
-        if (radius == 0.0f) radius = std::max(0.005f * glm::length(part.bounds().hi - part.bounds().lo), 1.0e-6f);
+        if (radius == 0.0f)
+          radius = std::max(0.005f * glm::length(part.bounds().hi - part.bounds().lo), 1.0e-6f);
         for (const auto& v : part.vertices) part.spheres.push_back(Sphere{v, radius, 0});
         part.triangles.clear();
         part.vertices.clear();
@@ -238,7 +254,8 @@ class JsonSceneReader {
     } else if (type == "sphere") {
       expect_keys(o, tw, {"type", "subdivisions", "material", "transform", "comment"});
       std::uint64_t sub = 3;
-      if (o.contains("subdivisions")) sub = unsigned_integer(o["subdivisions"], tw + ".subdivisions");
+      if (o.contains("subdivisions"))
+        sub = unsigned_integer(o["subdivisions"], tw + ".subdivisions");
       if (sub > static_cast<std::uint64_t>(max_sphere_subdivisions))
         fail(tw + ".subdivisions", "must be in 0.." + std::to_string(max_sphere_subdivisions));
       part = make_subdivided_sphere(static_cast<int>(sub));
@@ -246,7 +263,8 @@ class JsonSceneReader {
       expect_keys(o, tw, {"type", "min", "max", "material", "transform", "comment"});
       const glm::vec3 lo = o.contains("min") ? vec3(o["min"], tw + ".min") : glm::vec3(-0.5f);
       const glm::vec3 hi = o.contains("max") ? vec3(o["max"], tw + ".max") : glm::vec3(0.5f);
-      if (!(lo.x < hi.x && lo.y < hi.y && lo.z < hi.z)) fail(tw, "every component of \"min\" must be below \"max\"");
+      if (!(lo.x < hi.x && lo.y < hi.y && lo.z < hi.z))
+        fail(tw, "every component of \"min\" must be below \"max\"");
       part = make_box(lo, hi);
     } else if (type == "boxes" || type == "room") {
       expect_keys(o, tw, {"type", "material", "transform", "comment"});
@@ -256,7 +274,8 @@ class JsonSceneReader {
                       "\" (known: mesh, points, thesis_points, sphere, box, boxes, room)");
     }
 
-    const glm::mat4 xf = o.contains("transform") ? read_transform(o["transform"], tw + ".transform") : glm::mat4(1.0f);
+    const glm::mat4 xf = o.contains("transform") ? read_transform(o["transform"], tw + ".transform")
+                                                 : glm::mat4(1.0f);
     std::optional<std::uint32_t> override_material;
     if (o.contains("material")) {
       const json& m = o["material"];
@@ -288,7 +307,8 @@ class JsonSceneReader {
     cam.target = vec3(c["target"], "camera.target");
     if (c.contains("up")) cam.up = vec3(c["up"], "camera.up");
     if (c.contains("fov")) cam.fov_deg = number(c["fov"], "camera.fov");
-    if (!(cam.fov_deg > 0.0f && cam.fov_deg < 180.0f)) fail("camera.fov", "must be between 0 and 180 degrees");
+    if (!(cam.fov_deg > 0.0f && cam.fov_deg < 180.0f))
+      fail("camera.fov", "must be between 0 and 180 degrees");
     const glm::vec3 dir = cam.target - cam.eye;
     if (glm::length(dir) == 0.0f) fail("camera", "\"eye\" and \"target\" must differ");
     if (glm::length(glm::cross(dir, cam.up)) <= 1.0e-6f * glm::length(dir) * glm::length(cam.up))

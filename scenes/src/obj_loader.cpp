@@ -2,6 +2,8 @@
 // unparsable number as 0, drops faces with fewer than three corners and only warns about indices
 // out of range, all without a usable line number. A validating pre-pass over the `v` and `f` lines
 // therefore runs first, so bad input is reported with its line before tinyobjloader sees it.
+#include <tiny_obj_loader.h>
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -10,8 +12,6 @@
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include <tiny_obj_loader.h>
 
 #include "octrace/error.h"
 #include "octrace/scenes.h"
@@ -45,7 +45,8 @@ std::size_t validate_obj_text(const std::string& path, const std::string& text) 
     std::int64_t line;
     long long index;
   };
-  std::vector<ForwardRef> positive_max;  // the largest 1-based index of each face, checked at the end
+  std::vector<ForwardRef>
+      positive_max;  // the largest 1-based index of each face, checked at the end
   long long vertex_count = 0;
   std::size_t faces = 0;
   std::int64_t line_no = 0;
@@ -85,7 +86,8 @@ std::size_t validate_obj_text(const std::string& path, const std::string& text) 
           if (num.empty() && k > 0) continue;
           long long idx = 0;
           if (!parse_int(num, idx)) fail("cannot parse face corner '" + std::string(w) + "'");
-          if (idx == 0) fail("face corner '" + std::string(w) + "' has index 0; OBJ indices start at 1");
+          if (idx == 0)
+            fail("face corner '" + std::string(w) + "' has index 0; OBJ indices start at 1");
           if (k > 0) continue;
           if (idx < 0) {
             // Relative indices count back from the last vertex defined so far.
@@ -105,8 +107,9 @@ std::size_t validate_obj_text(const std::string& path, const std::string& text) 
   for (const auto& ref : positive_max)
     if (ref.index > vertex_count)
       throw InputError(path, ref.line,
-                       "vertex index " + std::to_string(ref.index) + " out of range: the file has " +
-                           std::to_string(vertex_count) + " vertices");
+                       "vertex index " + std::to_string(ref.index) +
+                           " out of range: the file has " + std::to_string(vertex_count) +
+                           " vertices");
   return faces;
 }
 
@@ -118,7 +121,8 @@ Material to_material(const tinyobj::material_t& m, std::size_t index) {
   out.specular = {m.specular[0], m.specular[1], m.specular[2]};
   out.shininess = m.shininess;
   out.transparency = std::clamp(1.0f - m.dissolve, 0.0f, 1.0f);
-  // tinyobjloader reports 1 when Ni is absent, which is no refraction at all; keep our default then.
+  // tinyobjloader reports 1 when Ni is absent, which is no refraction at all; keep our default
+  // then.
   if (m.ior > 1.0f) out.ior = m.ior;
   return out;
 }
@@ -136,8 +140,9 @@ Scene load_obj(const std::string& path) {
   const std::string base_dir = std::filesystem::path(path).parent_path().string() + "/";
   // triangulate = false: tinyobjloader may split a quad along either diagonal, but primitive ids
   // must follow the documented fan order, so the fans are made here.
-  const bool ok = tinyobj::LoadObj(&attrib, &shapes, &materials, &warn, &err, path.c_str(), base_dir.c_str(),
-                                   /*triangulate=*/false);
+  const bool ok =
+      tinyobj::LoadObj(&attrib, &shapes, &materials, &warn, &err, path.c_str(), base_dir.c_str(),
+                       /*triangulate=*/false);
   if (!ok) throw InputError(path, 0, "tinyobjloader: " + err);
   // A missing MTL file only puts a message into err; the faces then get the default material.
 
@@ -148,7 +153,8 @@ Scene load_obj(const std::string& path) {
     scene.vertices.emplace_back(attrib.vertices[i], attrib.vertices[i + 1], attrib.vertices[i + 2]);
 
   std::vector<std::uint32_t> material_index(materials.size());
-  for (std::size_t i = 0; i < materials.size(); ++i) material_index[i] = scene.add_material(to_material(materials[i], i));
+  for (std::size_t i = 0; i < materials.size(); ++i)
+    material_index[i] = scene.add_material(to_material(materials[i], i));
   std::optional<std::uint32_t> fallback;
 
   std::size_t faces = 0;
@@ -166,10 +172,11 @@ Scene load_obj(const std::string& path) {
         material = *fallback;
       }
       for (std::size_t k = 1; k + 1 < corners; ++k)
-        scene.triangles.push_back(Triangle{{static_cast<std::uint32_t>(mesh.indices[offset].vertex_index),
-                                            static_cast<std::uint32_t>(mesh.indices[offset + k].vertex_index),
-                                            static_cast<std::uint32_t>(mesh.indices[offset + k + 1].vertex_index)},
-                                           material});
+        scene.triangles.push_back(
+            Triangle{{static_cast<std::uint32_t>(mesh.indices[offset].vertex_index),
+                      static_cast<std::uint32_t>(mesh.indices[offset + k].vertex_index),
+                      static_cast<std::uint32_t>(mesh.indices[offset + k + 1].vertex_index)},
+                     material});
       offset += corners;
     }
   }

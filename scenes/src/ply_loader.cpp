@@ -51,13 +51,17 @@ bool parse_type(std::string_view name, PlyType& type) {
 std::size_t type_size(PlyType t) {
   switch (t) {
     case PlyType::int8:
-    case PlyType::uint8: return 1;
+    case PlyType::uint8:
+      return 1;
     case PlyType::int16:
-    case PlyType::uint16: return 2;
+    case PlyType::uint16:
+      return 2;
     case PlyType::int32:
     case PlyType::uint32:
-    case PlyType::float32: return 4;
-    case PlyType::float64: return 8;
+    case PlyType::float32:
+      return 4;
+    case PlyType::float64:
+      return 8;
   }
   return 0;
 }
@@ -125,7 +129,8 @@ Header parse_header(const std::string& path, const std::string& bytes) {
     const auto words = split_words(line);
     auto fail = [&](const std::string& msg) { throw InputError(path, line_no, msg); };
     if (line_no == 1) {
-      if (words.size() != 1 || words[0] != "ply") fail("not a PLY file: the first line must be 'ply'");
+      if (words.size() != 1 || words[0] != "ply")
+        fail("not a PLY file: the first line must be 'ply'");
       continue;
     }
     if (words.empty()) continue;
@@ -133,11 +138,16 @@ Header parse_header(const std::string& path, const std::string& bytes) {
     if (key == "comment" || key == "obj_info") continue;
     if (key == "format") {
       if (words.size() != 3) fail("malformed format line, expected 'format <type> 1.0'");
-      if (words[1] == "ascii") header.format = Format::ascii;
-      else if (words[1] == "binary_little_endian") header.format = Format::binary_le;
-      else if (words[1] == "binary_big_endian") header.format = Format::binary_be;
-      else fail("unknown PLY format '" + std::string(words[1]) + "'");
-      if (words[2] != "1.0" && words[2] != "1") fail("unsupported PLY version '" + std::string(words[2]) + "'");
+      if (words[1] == "ascii")
+        header.format = Format::ascii;
+      else if (words[1] == "binary_little_endian")
+        header.format = Format::binary_le;
+      else if (words[1] == "binary_big_endian")
+        header.format = Format::binary_be;
+      else
+        fail("unknown PLY format '" + std::string(words[1]) + "'");
+      if (words[2] != "1.0" && words[2] != "1")
+        fail("unsupported PLY version '" + std::string(words[2]) + "'");
       have_format = true;
     } else if (key == "element") {
       Element e;
@@ -152,14 +162,18 @@ Header parse_header(const std::string& path, const std::string& bytes) {
       if (header.elements.empty()) fail("property before any element");
       Property p;
       if (words.size() >= 2 && words[1] == "list") {
-        if (words.size() != 5) fail("malformed list property, expected 'property list <count type> <type> <name>'");
+        if (words.size() != 5)
+          fail("malformed list property, expected 'property list <count type> <type> <name>'");
         p.is_list = true;
-        if (!parse_type(words[2], p.count_type)) fail("unknown property type '" + std::string(words[2]) + "'");
-        if (!parse_type(words[3], p.type)) fail("unknown property type '" + std::string(words[3]) + "'");
+        if (!parse_type(words[2], p.count_type))
+          fail("unknown property type '" + std::string(words[2]) + "'");
+        if (!parse_type(words[3], p.type))
+          fail("unknown property type '" + std::string(words[3]) + "'");
         p.name = std::string(words[4]);
       } else {
         if (words.size() != 3) fail("malformed property, expected 'property <type> <name>'");
-        if (!parse_type(words[1], p.type)) fail("unknown property type '" + std::string(words[1]) + "'");
+        if (!parse_type(words[1], p.type))
+          fail("unknown property type '" + std::string(words[1]) + "'");
         p.name = std::string(words[2]);
       }
       header.elements.back().props.push_back(std::move(p));
@@ -176,9 +190,12 @@ Header parse_header(const std::string& path, const std::string& bytes) {
 
   for (auto& e : header.elements) {
     auto fail = [&](const std::string& msg) { throw InputError(path, e.header_line, msg); };
-    if (e.name == "vertex") e.role = Role::vertex;
-    else if (e.name == "face") e.role = Role::face;
-    else if (e.name == "tristrips") e.role = Role::strips;
+    if (e.name == "vertex")
+      e.role = Role::vertex;
+    else if (e.name == "face")
+      e.role = Role::face;
+    else if (e.name == "tristrips")
+      e.role = Role::strips;
     for (int i = 0; i < static_cast<int>(e.props.size()); ++i) {
       const Property& p = e.props[i];
       if (e.role == Role::vertex && !p.is_list) {
@@ -188,7 +205,8 @@ Header parse_header(const std::string& path, const std::string& bytes) {
       }
       if ((e.role == Role::face || e.role == Role::strips) && p.is_list &&
           (p.name == "vertex_indices" || p.name == "vertex_index") && e.indices < 0) {
-        if (is_float(p.type)) fail("element '" + e.name + "': vertex indices must have an integer type");
+        if (is_float(p.type))
+          fail("element '" + e.name + "': vertex indices must have an integer type");
         e.indices = i;
       }
     }
@@ -204,7 +222,11 @@ Header parse_header(const std::string& path, const std::string& bytes) {
 class AsciiReader {
  public:
   AsciiReader(const std::string& path, const std::string& bytes, const Header& h)
-      : path_(path), data_(bytes.data()), pos_(h.body_offset), end_(bytes.size()), line_(h.body_line - 1) {}
+      : path_(path),
+        data_(bytes.data()),
+        pos_(h.body_offset),
+        end_(bytes.size()),
+        line_(h.body_line - 1) {}
 
   // Moves to the next non-blank line; false at the end of the file.
   bool begin_instance() {
@@ -224,8 +246,8 @@ class AsciiReader {
   void end_instance(const Element& e) {
     skip_blanks();
     if (cur_ < line_end_)
-      fail("element '" + e.name + "' has more values on this line than its " + std::to_string(e.props.size()) +
-           " properties");
+      fail("element '" + e.name + "' has more values on this line than its " +
+           std::to_string(e.props.size()) + " properties");
   }
 
   double real(PlyType t, const char* what) {
@@ -239,7 +261,8 @@ class AsciiReader {
     // Out of range leaves v untouched; strtod gives the overflowed infinity or underflowed zero.
     if (ec == std::errc::result_out_of_range) v = std::strtod(std::string(tok).c_str(), nullptr);
     if (!is_float(t) && v != std::floor(v))
-      fail(std::string(what) + " '" + std::string(tok) + "' is not an integer as its type requires");
+      fail(std::string(what) + " '" + std::string(tok) +
+           "' is not an integer as its type requires");
     return v;
   }
 
@@ -258,19 +281,22 @@ class AsciiReader {
   [[noreturn]] void fail(const std::string& msg) const { throw InputError(path_, line_, msg); }
   [[noreturn]] void fail_eof(const Element& e, std::uint64_t done) const {
     throw InputError(path_, line_,
-                     "unexpected end of file: element '" + e.name + "' has " + std::to_string(done) + " of the " +
-                         std::to_string(e.count) + " instances declared on line " + std::to_string(e.header_line));
+                     "unexpected end of file: element '" + e.name + "' has " +
+                         std::to_string(done) + " of the " + std::to_string(e.count) +
+                         " instances declared on line " + std::to_string(e.header_line));
   }
 
  private:
   void skip_blanks() {
-    while (cur_ < line_end_ && (data_[cur_] == ' ' || data_[cur_] == '\t' || data_[cur_] == '\r')) ++cur_;
+    while (cur_ < line_end_ && (data_[cur_] == ' ' || data_[cur_] == '\t' || data_[cur_] == '\r'))
+      ++cur_;
   }
   std::string_view token(const char* what) {
     skip_blanks();
     if (cur_ >= line_end_) fail(std::string("line ends before ") + what);
     const std::size_t start = cur_;
-    while (cur_ < line_end_ && data_[cur_] != ' ' && data_[cur_] != '\t' && data_[cur_] != '\r') ++cur_;
+    while (cur_ < line_end_ && data_[cur_] != ' ' && data_[cur_] != '\t' && data_[cur_] != '\r')
+      ++cur_;
     return {data_ + start, cur_ - start};
   }
 
@@ -285,8 +311,12 @@ class AsciiReader {
 class BinaryReader {
  public:
   BinaryReader(const std::string& path, const std::string& bytes, const Header& h)
-      : path_(path), data_(bytes.data()), pos_(h.body_offset), end_(bytes.size()),
-        swap_(h.format == (std::endian::native == std::endian::little ? Format::binary_be : Format::binary_le)) {}
+      : path_(path),
+        data_(bytes.data()),
+        pos_(h.body_offset),
+        end_(bytes.size()),
+        swap_(h.format == (std::endian::native == std::endian::little ? Format::binary_be
+                                                                      : Format::binary_le)) {}
 
   bool begin_instance() { return true; }
   void end_instance(const Element&) {}
@@ -294,21 +324,30 @@ class BinaryReader {
   double real(PlyType t, const char*) {
     value_at_ = pos_;
     switch (t) {
-      case PlyType::int8: return static_cast<std::int8_t>(raw<std::uint8_t>());
-      case PlyType::uint8: return raw<std::uint8_t>();
-      case PlyType::int16: return static_cast<std::int16_t>(raw<std::uint16_t>());
-      case PlyType::uint16: return raw<std::uint16_t>();
-      case PlyType::int32: return static_cast<std::int32_t>(raw<std::uint32_t>());
-      case PlyType::uint32: return raw<std::uint32_t>();
-      case PlyType::float32: return std::bit_cast<float>(raw<std::uint32_t>());
-      case PlyType::float64: return std::bit_cast<double>(raw<std::uint64_t>());
+      case PlyType::int8:
+        return static_cast<std::int8_t>(raw<std::uint8_t>());
+      case PlyType::uint8:
+        return raw<std::uint8_t>();
+      case PlyType::int16:
+        return static_cast<std::int16_t>(raw<std::uint16_t>());
+      case PlyType::uint16:
+        return raw<std::uint16_t>();
+      case PlyType::int32:
+        return static_cast<std::int32_t>(raw<std::uint32_t>());
+      case PlyType::uint32:
+        return raw<std::uint32_t>();
+      case PlyType::float32:
+        return std::bit_cast<float>(raw<std::uint32_t>());
+      case PlyType::float64:
+        return std::bit_cast<double>(raw<std::uint64_t>());
     }
     return 0.0;
   }
 
   std::int64_t integer(PlyType t, const char* what) {
     const double d = real(t, what);
-    if (!(d == std::floor(d)) || std::abs(d) > 9.0e15) fail(std::string(what) + " is not an integer");
+    if (!(d == std::floor(d)) || std::abs(d) > 9.0e15)
+      fail(std::string(what) + " is not an integer");
     return static_cast<std::int64_t>(d);
   }
 
@@ -322,7 +361,9 @@ class BinaryReader {
   void set_element(const Element* e) { element_ = e; }
 
   // Reports the offset where the offending value starts.
-  [[noreturn]] void fail(const std::string& msg) const { throw InputError::at_byte(path_, value_at_, msg); }
+  [[noreturn]] void fail(const std::string& msg) const {
+    throw InputError::at_byte(path_, value_at_, msg);
+  }
   [[noreturn]] void fail_eof(const Element& e, std::uint64_t) const { fail_truncated(e, 1); }
 
  private:
@@ -342,8 +383,9 @@ class BinaryReader {
 
   [[noreturn]] void fail_truncated(const Element& e, std::size_t need) const {
     throw InputError::at_byte(path_, pos_,
-                              "truncated binary body: element '" + e.name + "' needs " + std::to_string(need) +
-                                  " more bytes but the file ends at byte " + std::to_string(end_));
+                              "truncated binary body: element '" + e.name + "' needs " +
+                                  std::to_string(need) + " more bytes but the file ends at byte " +
+                                  std::to_string(end_));
   }
 
   const std::string& path_;
@@ -361,14 +403,16 @@ void check_binary_size(const std::string& path, const Header& h, std::size_t fil
   double need = 0.0;  // double: counts times sizes may overflow 64 bits in a hostile header
   for (const auto& e : h.elements) {
     double per = 0.0;
-    for (const auto& p : e.props) per += static_cast<double>(type_size(p.is_list ? p.count_type : p.type));
+    for (const auto& p : e.props)
+      per += static_cast<double>(type_size(p.is_list ? p.count_type : p.type));
     need += per * static_cast<double>(e.count);
   }
   if (need > static_cast<double>(available))
     throw InputError::at_byte(path, static_cast<std::int64_t>(h.body_offset),
-                              "header declares at least " + std::to_string(static_cast<std::uint64_t>(need)) +
-                                  " bytes of element data but the file holds only " + std::to_string(available) +
-                                  " after the header");
+                              "header declares at least " +
+                                  std::to_string(static_cast<std::uint64_t>(need)) +
+                                  " bytes of element data but the file holds only " +
+                                  std::to_string(available) + " after the header");
 }
 
 struct MeshData {
@@ -394,7 +438,8 @@ void read_body(Reader& r, const Header& h, std::size_t body_bytes, MeshData& out
 
     if constexpr (std::is_same_v<Reader, BinaryReader>) {
       // Elements of scalars only that we do not use are skipped as one block.
-      if (e.role == Role::other && std::none_of(e.props.begin(), e.props.end(), [](auto& p) { return p.is_list; })) {
+      if (e.role == Role::other &&
+          std::none_of(e.props.begin(), e.props.end(), [](auto& p) { return p.is_list; })) {
         std::size_t stride = 0;
         for (const auto& p : e.props) stride += type_size(p.type);
         r.skip(stride * e.count, e);
@@ -413,7 +458,8 @@ void read_body(Reader& r, const Header& h, std::size_t body_bytes, MeshData& out
             if (pi != e.xyz[a]) continue;
             const auto f = static_cast<float>(v);
             if (!std::isfinite(f))
-              r.fail("vertex " + std::to_string(n) + " has a non-finite " + "xyz"[a] + " coordinate");
+              r.fail("vertex " + std::to_string(n) + " has a non-finite " + "xyz"[a] +
+                     " coordinate");
             xyz[a] = f;
           }
           continue;
@@ -434,11 +480,14 @@ void read_body(Reader& r, const Header& h, std::size_t body_bytes, MeshData& out
           list.push_back(idx);
         }
         if (e.role == Role::face) {
-          if (count < 3) r.fail("face " + std::to_string(n) + " has " + std::to_string(count) + " vertices, fewer than 3");
+          if (count < 3)
+            r.fail("face " + std::to_string(n) + " has " + std::to_string(count) +
+                   " vertices, fewer than 3");
           for (std::int64_t k = 1; k + 1 < count; ++k)
-            out.triangles.push_back(Triangle{{static_cast<std::uint32_t>(list[0]), static_cast<std::uint32_t>(list[k]),
-                                              static_cast<std::uint32_t>(list[k + 1])},
-                                             0});
+            out.triangles.push_back(
+                Triangle{{static_cast<std::uint32_t>(list[0]), static_cast<std::uint32_t>(list[k]),
+                          static_cast<std::uint32_t>(list[k + 1])},
+                         0});
         } else {
           // Each run between restarts is a strip; every second triangle is flipped so all keep
           // the first one's winding. Triangles repeating a vertex are the stitches strippers
@@ -450,7 +499,8 @@ void read_body(Reader& r, const Header& h, std::size_t body_bytes, MeshData& out
               continue;
             }
             if (++run < 3) continue;
-            auto a = static_cast<std::uint32_t>(list[k - 2]), b = static_cast<std::uint32_t>(list[k - 1]),
+            auto a = static_cast<std::uint32_t>(list[k - 2]),
+                 b = static_cast<std::uint32_t>(list[k - 1]),
                  c = static_cast<std::uint32_t>(list[k]);
             if ((run - 3) % 2 == 1) std::swap(a, b);
             if (a == b || b == c || a == c) continue;
@@ -468,7 +518,8 @@ void read_body(Reader& r, const Header& h, std::size_t body_bytes, MeshData& out
 
 Scene load_ply(const std::string& path, const PlyOptions& opts) {
   if (!(opts.point_radius >= 0.0f) || !std::isfinite(opts.point_radius))
-    throw Error("PLY point radius must be a finite value >= 0, got " + std::to_string(opts.point_radius));
+    throw Error("PLY point radius must be a finite value >= 0, got " +
+                std::to_string(opts.point_radius));
   const std::string bytes = scenes_detail::read_file(path);
   const Header header = parse_header(path, bytes);
   MeshData mesh;
