@@ -30,9 +30,23 @@ void Scene::append(const Scene& other, const glm::mat4& xf,
   const auto base = static_cast<std::uint32_t>(vertices.size());
   vertices.reserve(vertices.size() + other.vertices.size());
   for (const auto& v : other.vertices) vertices.push_back(glm::vec3(xf * glm::vec4(v, 1.0f)));
+  // Normals follow the inverse transpose, which keeps them perpendicular to the surface under a
+  // non-uniform scale. A singular transform flattens the part, so its normals are dropped.
+  const glm::mat3 linear(xf);
+  const bool keep_normals = !other.normals.empty() && glm::determinant(linear) != 0.0f;
+  const auto normal_base = static_cast<std::uint32_t>(normals.size());
+  if (keep_normals) {
+    const glm::mat3 normal_xf = glm::transpose(glm::inverse(linear));
+    normals.reserve(normals.size() + other.normals.size());
+    for (const auto& n : other.normals) normals.push_back(glm::normalize(normal_xf * n));
+  }
   triangles.reserve(triangles.size() + other.triangles.size());
-  for (const auto& t : other.triangles)
-    triangles.push_back({{t.v[0] + base, t.v[1] + base, t.v[2] + base}, material_of(t.material)});
+  for (const auto& t : other.triangles) {
+    Triangle out{{t.v[0] + base, t.v[1] + base, t.v[2] + base}, material_of(t.material)};
+    if (keep_normals && t.has_normals())
+      for (int k = 0; k < 3; ++k) out.n[k] = t.n[k] + normal_base;
+    triangles.push_back(out);
+  }
   // A sphere stays a sphere only under a similarity; the largest axis scale keeps it covering.
   const float scale = std::max({glm::length(glm::vec3(xf[0])), glm::length(glm::vec3(xf[1])),
                                 glm::length(glm::vec3(xf[2]))});
@@ -80,13 +94,24 @@ namespace {
 bool finite3(const glm::vec3& v) {
   return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
 }
+
+// In double, because the float length of a tiny but valid vector (components near 1e-30)
+// underflows to zero while normalising it still gives a unit vector.
+bool has_direction(const glm::vec3& v) { return glm::length(glm::dvec3(v)) > 0.0; }
 }  // namespace
 
 void Scene::validate() const {
   for (std::size_t i = 0; i < vertices.size(); ++i)
     if (!finite3(vertices[i]))
       throw InputError(source, 0, fmt::format("vertex {} has a NaN or infinite coordinate", i));
+  for (std::size_t i = 0; i < normals.size(); ++i) {
+    if (!finite3(normals[i]))
+      throw InputError(source, 0, fmt::format("normal {} has a NaN or infinite component", i));
+    if (!has_direction(normals[i]))
+      throw InputError(source, 0, fmt::format("normal {} has zero length", i));
+  }
   const auto nv = vertices.size();
+  const auto nn = normals.size();
   const auto nm = materials.size();
   for (std::size_t i = 0; i < triangles.size(); ++i) {
     const auto& t = triangles[i];
@@ -95,6 +120,17 @@ void Scene::validate() const {
         throw InputError(
             source, 0,
             fmt::format("triangle {} uses vertex {} but there are {} vertices", i, vi, nv));
+    const int with_normal = (t.n[0] != kNoNormal) + (t.n[1] != kNoNormal) + (t.n[2] != kNoNormal);
+    if (with_normal != 0 && with_normal != 3)
+      throw InputError(source, 0,
+                       fmt::format("triangle {} has normals at {} of its 3 corners; it needs all "
+                                   "or none",
+                                   i, with_normal));
+    for (auto ni : t.n)
+      if (ni != kNoNormal && ni >= nn)
+        throw InputError(
+            source, 0,
+            fmt::format("triangle {} uses normal {} but there are {} normals", i, ni, nn));
     if (t.material >= nm)
       throw InputError(source, 0,
                        fmt::format("triangle {} uses material {} of {}", i, t.material, nm));
@@ -115,6 +151,65 @@ void Scene::validate() const {
   if (prim_count() > (OCT_PRIM_MATERIAL_MASK >> 1))
     throw InputError(source, 0,
                      fmt::format("{} primitives exceed the supported count", prim_count()));
+}
+
+void compute_vertex_normals(Scene& scene) {
+  // The cross product's length is twice the triangle's area, so summing it weights by area.
+  std::vector<glm::dvec3> sum(scene.vertices.size(), glm::dvec3(0.0));
+  std::vector<double> magnitude(scene.vertices.size(), 0.0);
+  const auto nv = scene.vertices.size();
+  for (const auto& t : scene.triangles) {
+    if (t.v[0] >= nv || t.v[1] >= nv || t.v[2] >= nv) continue;  // validate() reports these
+    const glm::dvec3 a(scene.vertices[t.v[0]]), b(scene.vertices[t.v[1]]),
+        c(scene.vertices[t.v[2]]);
+    const glm::dvec3 face = glm::cross(b - a, c - a);
+    for (auto vi : t.v) {
+      sum[vi] += face;
+      magnitude[vi] += glm::length(face);
+    }
+  }
+  // A vertex on a sheet seen from both sides (or only on degenerate triangles) sums to nearly
+  // nothing: the float vertices' rounding leaves a residue of order 1e-8 of the faces' total. A
+  // direction made of that would be arbitrary, so such a vertex gets no normal.
+  std::vector<std::uint32_t> normal_of(nv, kNoNormal);
+  scene.normals.clear();
+  for (std::size_t i = 0; i < nv; ++i) {
+    const double len = glm::length(sum[i]);
+    if (!(len > 1e-6 * magnitude[i]) || !std::isfinite(len)) continue;
+    normal_of[i] = static_cast<std::uint32_t>(scene.normals.size());
+    scene.normals.push_back(glm::vec3(sum[i] / len));
+  }
+  for (auto& t : scene.triangles) {
+    const bool smooth = t.v[0] < nv && t.v[1] < nv && t.v[2] < nv &&
+                        normal_of[t.v[0]] != kNoNormal && normal_of[t.v[1]] != kNoNormal &&
+                        normal_of[t.v[2]] != kNoNormal;
+    for (int k = 0; k < 3; ++k) t.n[k] = smooth ? normal_of[t.v[k]] : kNoNormal;
+  }
+}
+
+void clear_normals(Scene& scene) {
+  scene.normals.clear();
+  for (auto& t : scene.triangles) t.n[0] = t.n[1] = t.n[2] = kNoNormal;
+}
+
+std::optional<NormalMode> parse_normal_mode(std::string_view text) {
+  if (text == "file") return NormalMode::File;
+  if (text == "computed") return NormalMode::Computed;
+  if (text == "flat") return NormalMode::Flat;
+  return std::nullopt;
+}
+
+void apply_normal_mode(Scene& scene, NormalMode mode) {
+  switch (mode) {
+    case NormalMode::File:
+      break;
+    case NormalMode::Computed:
+      compute_vertex_normals(scene);
+      break;
+    case NormalMode::Flat:
+      clear_normals(scene);
+      break;
+  }
 }
 
 Camera default_camera_for(const Bounds& b) {

@@ -1,5 +1,6 @@
-// The host scene: triangle meshes (one shared vertex list plus index triples), point clouds (each
-// point a sphere), Phong materials, point lights and an optional camera.
+// The host scene: triangle meshes (one shared vertex list plus index triples, with optional
+// per-corner shading normals), point clouds (each point a sphere), Phong materials, point lights
+// and an optional camera.
 //
 // Primitive ids, used by the kernel, the hits files and the tests: triangles first, in the order
 // they were added (file order for loaded meshes), then spheres in the order they were added.
@@ -9,6 +10,7 @@
 #include <glm/glm.hpp>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace octrace {
@@ -37,9 +39,19 @@ struct Camera {
   float fov_deg = 45.0f;
 };
 
+// Marks a triangle corner without a shading normal (Triangle::n).
+inline constexpr std::uint32_t kNoNormal = 0xffffffffu;
+
+// n[] indexes Scene::normals per corner. A triangle has normals at all three corners or at none
+// (validate() enforces it), so the kernel interpolates three or uses the geometric normal, never a
+// mix. n comes after material with a default so that Triangle{{a, b, c}, material} still means a
+// flat triangle.
 struct Triangle {
   std::uint32_t v[3];
   std::uint32_t material;
+  std::uint32_t n[3] = {kNoNormal, kNoNormal, kNoNormal};
+
+  bool has_normals() const { return n[0] != kNoNormal; }
 };
 
 struct Sphere {
@@ -62,6 +74,7 @@ class Scene {
  public:
   std::string source = "<scene>";  // file or generator name, for messages
   std::vector<glm::vec3> vertices;
+  std::vector<glm::vec3> normals;  // shading normals, unit length, indexed by Triangle::n
   std::vector<Triangle> triangles;
   std::vector<Sphere> spheres;
   std::vector<Material> materials;  // a scene with primitives has at least one
@@ -75,8 +88,9 @@ class Scene {
   std::uint32_t add_material(const Material& m);
 
   // Appends another scene's primitives, with its vertices and sphere centres transformed by
-  // `xf` (sphere radii by its largest axis scale); materials are merged by name unless
-  // `material_override` is set, in which case every appended primitive gets that material.
+  // `xf` (sphere radii by its largest axis scale, normals by the inverse transpose of its linear
+  // part, renormalised); materials are merged by name unless `material_override` is set, in which
+  // case every appended primitive gets that material.
   void append(const Scene& other, const glm::mat4& xf,
               std::optional<std::uint32_t> material_override = std::nullopt);
 
@@ -86,9 +100,26 @@ class Scene {
   std::uint32_t features() const;
 
   // Throws InputError (file = source) on a NaN or Inf coordinate, a non-positive or non-finite
-  // radius, an index out of range or a material index out of range.
+  // radius, a NaN, Inf or zero-length normal, a vertex, normal or material index out of range, or
+  // a triangle with normals at some corners only.
   void validate() const;
 };
+
+// Replaces every shading normal with the area-weighted average of the geometric normals of the
+// triangles sharing each vertex (one normal per vertex, every triangle smooth). A vertex whose
+// triangles' normals cancel or vanish gets none, and the triangles using it stay flat.
+void compute_vertex_normals(Scene& scene);
+
+// Removes every shading normal: every triangle is shaded with its geometric normal.
+void clear_normals(Scene& scene);
+
+// Where shading normals come from: `--normals` on the command line and the JSON objects'
+// "normals". File keeps what the input brings (flat where it brings none), Computed applies
+// compute_vertex_normals, Flat applies clear_normals.
+enum class NormalMode { File, Computed, Flat };
+// "file", "computed" or "flat"; nullopt for anything else.
+std::optional<NormalMode> parse_normal_mode(std::string_view text);
+void apply_normal_mode(Scene& scene, NormalMode mode);
 
 // A camera that frames the scene's bounds from the front (+z), and a light above and behind it;
 // used for meshes and point clouds loaded without a scene file.
