@@ -1,5 +1,6 @@
 // The host scene model on its own: shading normals (validation, append's transform,
-// compute_vertex_normals, the normal modes).
+// compute_vertex_normals, the normal modes), the feature rules of Scene::features() and the
+// --features names of feature_mask.h.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,6 +10,8 @@
 #include <vector>
 
 #include "octrace/error.h"
+#include "octrace/feature_mask.h"
+#include "octrace/kernel_types.h"
 #include "octrace/scene.h"
 #include "octrace/scenes.h"
 
@@ -196,4 +199,165 @@ TEST(SceneNormals, ModesReplaceOrClearNormals) {
   apply_normal_mode(s, NormalMode::Flat);
   EXPECT_TRUE(s.normals.empty());
   for (const auto& t : s.triangles) EXPECT_FALSE(t.has_normals());
+}
+
+namespace {
+
+Material named(const std::string& name) {
+  Material m;
+  m.name = name;
+  return m;
+}
+
+// n triangles (side by side in z = 0) with material `material`, and `lights` lights.
+Scene triangles(int n, int lights, std::uint32_t material = 0) {
+  Scene s;
+  Material plain = named("plain");
+  plain.specular = glm::vec3(0.0f);
+  s.add_material(plain);
+  for (int i = 0; i < n; ++i) {
+    const auto base = static_cast<std::uint32_t>(s.vertices.size());
+    const float x = 2.0f * static_cast<float>(i);
+    s.vertices.insert(s.vertices.end(), {{x, 0, 0}, {x + 1, 0, 0}, {x, 1, 0}});
+    s.triangles.push_back(Triangle{{base, base + 1, base + 2}, material});
+  }
+  for (int i = 0; i < lights; ++i) s.lights.push_back(PointLight{{0, 0, 5}, glm::vec3(1.0f)});
+  return s;
+}
+
+bool has(std::uint32_t mask, std::uint32_t bit) { return (mask & bit) != 0; }
+
+}  // namespace
+
+TEST(SceneFeatures, PrimitiveKindsPresent) {
+  EXPECT_EQ(Scene{}.features(), 0u);
+  EXPECT_EQ(triangles(1, 0).features(), OCT_FEATURE_TRIANGLES);
+  Scene spheres;
+  spheres.add_material(named("plain"));
+  spheres.materials[0].specular = glm::vec3(0.0f);
+  spheres.spheres.push_back(Sphere{{0, 0, 0}, 1.0f, 0});
+  EXPECT_EQ(spheres.features(), OCT_FEATURE_SPHERES);
+  Scene both = triangles(1, 0);
+  both.spheres.push_back(Sphere{{0, 0, 0}, 1.0f, 0});
+  EXPECT_EQ(both.features(), OCT_FEATURE_TRIANGLES | OCT_FEATURE_SPHERES);
+}
+
+TEST(SceneFeatures, ShadowsNeedALightAndTwoPrimitives) {
+  EXPECT_FALSE(has(triangles(3, 0).features(), OCT_FEATURE_SHADOWS)) << "a mesh without lights";
+  EXPECT_FALSE(has(triangles(1, 1).features(), OCT_FEATURE_SHADOWS)) << "a single triangle";
+  EXPECT_TRUE(has(triangles(2, 1).features(), OCT_FEATURE_SHADOWS));
+  Scene sphere;
+  sphere.add_material(named("plain"));
+  sphere.spheres.push_back(Sphere{{0, 0, 0}, 1.0f, 0});
+  sphere.lights.push_back(PointLight{{0, 5, 0}, glm::vec3(1.0f)});
+  EXPECT_FALSE(has(sphere.features(), OCT_FEATURE_SHADOWS)) << "a single sphere";
+  sphere.spheres.push_back(Sphere{{0, 3, 0}, 1.0f, 0});
+  EXPECT_TRUE(has(sphere.features(), OCT_FEATURE_SHADOWS));
+  Scene black = triangles(2, 1);
+  black.lights[0].color = glm::vec3(0.0f);
+  EXPECT_FALSE(has(black.features(), OCT_FEATURE_SHADOWS)) << "a black light";
+  EXPECT_TRUE(has(make_subdivided_sphere(1).features(), OCT_FEATURE_TRIANGLES));
+}
+
+TEST(SceneFeatures, ReflectionOnlyFromAUsedMirror) {
+  Scene s = triangles(2, 1);
+  Material mirror = named("mirror");
+  mirror.specular = glm::vec3(0.0f);
+  mirror.reflectivity = 0.8f;
+  const std::uint32_t m = s.add_material(mirror);
+  EXPECT_FALSE(has(s.features(), OCT_FEATURE_REFLECTION)) << "the mirror material is unused";
+  s.triangles[1].material = m;
+  EXPECT_TRUE(has(s.features(), OCT_FEATURE_REFLECTION));
+  s.triangles[1].material = 0;
+  s.spheres.push_back(Sphere{{0, 0, 0}, 1.0f, m});
+  EXPECT_TRUE(has(s.features(), OCT_FEATURE_REFLECTION)) << "a mirror sphere";
+}
+
+TEST(SceneFeatures, RefractionOnlyFromAUsedTransparentMaterial) {
+  Scene s = triangles(2, 1);
+  Material glass = named("glass");
+  glass.specular = glm::vec3(0.0f);
+  glass.transparency = 0.5f;
+  const std::uint32_t g = s.add_material(glass);
+  EXPECT_FALSE(has(s.features(), OCT_FEATURE_REFRACTION)) << "the glass material is unused";
+  s.triangles[0].material = g;
+  const std::uint32_t f = s.features();
+  EXPECT_TRUE(has(f, OCT_FEATURE_REFRACTION));
+  EXPECT_FALSE(has(f, OCT_FEATURE_REFLECTION)) << "transparency alone asks for no mirror";
+}
+
+TEST(SceneFeatures, SpecularNeedsAUsedHighlightAndALight) {
+  Scene s = triangles(2, 1);
+  EXPECT_FALSE(has(s.features(), OCT_FEATURE_SPECULAR)) << "specular colour 0";
+  Material shiny = named("shiny");
+  shiny.specular = glm::vec3(0.0f, 0.1f, 0.0f);
+  const std::uint32_t m = s.add_material(shiny);
+  EXPECT_FALSE(has(s.features(), OCT_FEATURE_SPECULAR)) << "the shiny material is unused";
+  s.triangles[0].material = m;
+  EXPECT_TRUE(has(s.features(), OCT_FEATURE_SPECULAR));
+  s.lights.clear();
+  EXPECT_FALSE(has(s.features(), OCT_FEATURE_SPECULAR)) << "no light, no highlight";
+}
+
+TEST(SceneFeatures, EveryBitOfTheDefaultScene) {
+  EXPECT_EQ(make_default_scene().features(), OCT_FEATURE_ALL);
+}
+
+namespace {
+
+std::string features_error(const std::string& text, std::uint32_t scene_mask) {
+  try {
+    parse_features(text, scene_mask);
+  } catch (const OptionError& e) {
+    const std::string msg = e.what();
+    EXPECT_EQ(msg.rfind("--features: ", 0), 0u) << msg;
+    return msg;
+  }
+  ADD_FAILURE() << "--features " << text << " was accepted";
+  return {};
+}
+
+}  // namespace
+
+TEST(SceneFeatureMask, AutoAllAndLists) {
+  const std::uint32_t scene = OCT_FEATURE_TRIANGLES | OCT_FEATURE_SHADOWS | OCT_FEATURE_SPECULAR;
+  EXPECT_EQ(parse_features("auto", scene), scene);
+  EXPECT_EQ(parse_features("all", scene), OCT_FEATURE_ALL);
+  EXPECT_EQ(parse_features("triangles", scene), OCT_FEATURE_TRIANGLES);
+  EXPECT_EQ(parse_features("shadows,triangles", scene),
+            OCT_FEATURE_TRIANGLES | OCT_FEATURE_SHADOWS);
+  EXPECT_EQ(parse_features("triangles,spheres,shadows,reflection,refraction,specular", scene),
+            OCT_FEATURE_ALL);
+  // Effects and kinds the scene does not have may be added; they change nothing.
+  EXPECT_EQ(parse_features("triangles,spheres,reflection", scene),
+            OCT_FEATURE_TRIANGLES | OCT_FEATURE_SPHERES | OCT_FEATURE_REFLECTION);
+}
+
+TEST(SceneFeatureMask, RefusesUnknownNamesAndMissingKinds) {
+  const std::uint32_t both = OCT_FEATURE_TRIANGLES | OCT_FEATURE_SPHERES;
+  const std::string spheres = features_error("triangles,shadows", both);
+  expect_contains(spheres, "spheres");
+  expect_contains(features_error("spheres", both), "'triangles'");
+  expect_contains(features_error("triangles,shadow", OCT_FEATURE_TRIANGLES),
+                  "unknown feature 'shadow'");
+  expect_contains(features_error("Triangles", OCT_FEATURE_TRIANGLES), "unknown feature");
+  expect_contains(features_error("", OCT_FEATURE_TRIANGLES), "empty feature name");
+  expect_contains(features_error("triangles,", OCT_FEATURE_TRIANGLES), "empty feature name");
+  expect_contains(features_error("auto,shadows", OCT_FEATURE_TRIANGLES), "stands alone");
+}
+
+TEST(SceneFeatureMask, NamesInBitOrderAndRoundTrip) {
+  EXPECT_EQ(feature_names(OCT_FEATURE_SHADOWS | OCT_FEATURE_TRIANGLES),
+            (std::vector<std::string>{"triangles", "shadows"}));
+  EXPECT_EQ(feature_names(OCT_FEATURE_ALL),
+            (std::vector<std::string>{"triangles", "spheres", "shadows", "reflection", "refraction",
+                                      "specular"}));
+  EXPECT_TRUE(feature_names(0).empty());
+  for (std::uint32_t mask = 1; mask <= OCT_FEATURE_ALL; ++mask) {
+    if (mask & ~OCT_FEATURE_ALL) continue;
+    std::string list;
+    for (const auto& n : feature_names(mask)) list += (list.empty() ? "" : ",") + n;
+    EXPECT_EQ(parse_features(list, mask & (OCT_FEATURE_TRIANGLES | OCT_FEATURE_SPHERES)), mask)
+        << list;
+  }
 }

@@ -73,6 +73,12 @@ std::uint32_t Scene::features() const {
   std::uint32_t f = 0;
   if (!triangles.empty()) f |= OCT_FEATURE_TRIANGLES;
   if (!spheres.empty()) f |= OCT_FEATURE_SPHERES;
+  // A black light adds nothing, so neither highlights nor shadows can come from it.
+  const bool lit = std::any_of(lights.begin(), lights.end(),
+                               [](const PointLight& l) { return l.color != glm::vec3(0.0f); });
+  // One primitive cannot shadow itself: a lone triangle is flat and a lone sphere convex, so every
+  // point they show lit sees the light. With two, one may stand between the light and the other.
+  if (lit && prim_count() >= 2) f |= OCT_FEATURE_SHADOWS;
   // Only materials that some primitive uses can ask for an effect.
   std::vector<bool> used(materials.size(), false);
   for (const auto& t : triangles)
@@ -82,11 +88,10 @@ std::uint32_t Scene::features() const {
   for (std::size_t i = 0; i < materials.size(); ++i) {
     if (!used[i]) continue;
     const Material& m = materials[i];
-    if (m.specular != glm::vec3(0.0f)) f |= OCT_FEATURE_SPECULAR;
+    if (lit && m.specular != glm::vec3(0.0f)) f |= OCT_FEATURE_SPECULAR;
     if (m.reflectivity > 0.0f) f |= OCT_FEATURE_REFLECTION;
     if (m.transparency > 0.0f) f |= OCT_FEATURE_REFRACTION;
   }
-  if (!lights.empty() && prim_count() > 0) f |= OCT_FEATURE_SHADOWS;
   return f;
 }
 

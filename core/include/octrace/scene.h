@@ -96,7 +96,11 @@ class Scene {
 
   Bounds bounds() const;
 
-  // OCT_FEATURE_* bits derived from content (core/kernel/base/feature_bits.h).
+  // OCT_FEATURE_* bits derived from content (core/kernel/base/feature_bits.h), by the rules of
+  // docs/scene-format.md ("Effects a scene calls for"): each primitive kind present; SHADOWS when
+  // a light with a non-zero colour shines on at least two primitives; REFLECTION, REFRACTION and
+  // SPECULAR when a material that some primitive uses has reflectivity > 0, transparency > 0 or a
+  // non-zero specular colour (SPECULAR also needs a light with a non-zero colour).
   std::uint32_t features() const;
 
   // Throws InputError (file = source) on a NaN or Inf coordinate, a non-positive or non-finite
