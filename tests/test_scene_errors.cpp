@@ -248,6 +248,61 @@ TEST(ObjErrors, FaceWithTwoCorners) {
   expect_line(obj_error("two.obj", "v 0 0 0\nv 1 0 0\nf 1 2\n"), p, 3, "fewer than 3");
 }
 
+TEST(ObjErrors, BadNormalsNameTheirLine) {
+  const std::string tri = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+  const auto a = write_scratch("vn_word.obj", "").string();
+  expect_line(obj_error("vn_word.obj", tri + "vn 0 x 1\n"), a, 4,
+              "cannot parse normal component 'x'");
+  const auto b = write_scratch("vn_nan.obj", "").string();
+  expect_line(obj_error("vn_nan.obj", tri + "vn 0 0 1\nvn 0 0 nan\n"), b, 5, "not a finite float");
+  const auto c = write_scratch("vn_inf.obj", "").string();
+  expect_line(obj_error("vn_inf.obj", tri + "vn 1e39 0 0\n"), c, 4, "not a finite float");
+  const auto d = write_scratch("vn_two.obj", "").string();
+  expect_line(obj_error("vn_two.obj", tri + "vn 0 1\n"), d, 4, "2 components");
+  const auto e = write_scratch("vn_zero.obj", "").string();
+  expect_line(obj_error("vn_zero.obj", tri + "vn 0 0 0\nf 1//1 2//1 3//1\n"), e, 4, "zero length");
+  const auto f = write_scratch("vn_range.obj", "").string();
+  expect_line(
+      obj_error("vn_range.obj", tri + "vn 0 0 1\n\nf 1//1 2//2 3//1\nvn 0 1 0\nf 1//3 2//1 3//1\n"),
+      f, 8, "normal index 3 out of range: the file has 2 normals");
+  const auto g = write_scratch("vn_rel.obj", "").string();
+  expect_line(obj_error("vn_rel.obj", tri + "vn 0 0 1\nf 1//-1 2//-2 3//-1\nvn 0 1 0\n"), g, 5,
+              "relative normal index -2 out of range: only 1 normals precede this face");
+  const auto h = write_scratch("vn_zeroidx.obj", "").string();
+  expect_line(obj_error("vn_zeroidx.obj", tri + "vn 0 0 1\nf 1//0 2//1 3//1\n"), h, 5, "index 0");
+}
+
+namespace {
+// The error of an OBJ that uses the MTL `text`, which must name the MTL file and line.
+void expect_mtl_line(const std::string& text, int line, const std::string& words) {
+  SCOPED_TRACE(text);
+  const std::string mtl = write_scratch("bad.mtl", text).string();
+  const std::string obj =
+      write_scratch("uses.obj", "mtllib bad.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl m\nf 1 2 3\n")
+          .string();
+  expect_line(input_error_of([&] { load_obj(obj); }), mtl, line, words);
+}
+}  // namespace
+
+TEST(ObjErrors, MtlBadValuesNameTheMtlFileAndLine) {
+  expect_mtl_line("newmtl m\nKd 0.5 x 0.5\n", 2, "cannot parse Kd value 'x'");
+  expect_mtl_line("newmtl m\n\nKa 0.5 0.5\n", 3, "Ka needs 1 or 3 values");
+  expect_mtl_line("newmtl m\nKs -1 0 0\n", 2, "components must be >= 0");
+  expect_mtl_line("newmtl m\nKd spectral wood.rfl 1\n", 2, "not supported");
+  expect_mtl_line("newmtl m\nNs -3\n", 2, "Ns (shininess) must be >= 0");
+  expect_mtl_line("newmtl m\nNs 1 2\n", 2, "Ns needs 1 value, got 2");
+  expect_mtl_line("newmtl m\nNi 0\n", 2, "Ni (index of refraction) must be in [0.001, 10]");
+  expect_mtl_line("newmtl m\nd 1.5\n", 2, "d must be in [0, 1]");
+  expect_mtl_line("newmtl m\nd -halo\n", 2, "d needs 1 value, got 0");
+  expect_mtl_line("newmtl m\nTr nan\n", 2, "not a finite float");
+  expect_mtl_line("newmtl m\nillum 11\n", 2, "illum must be an integer in 0..10");
+  expect_mtl_line("newmtl m\nillum 2.5\n", 2, "illum must be an integer");
+  expect_mtl_line("Kd 1 1 1\nnewmtl m\n", 1, "before any newmtl");
+  expect_mtl_line("newmtl m\nnewmtl \n", 2, "newmtl needs a material name");
+  expect_mtl_line("newmtl other\nKd 1 1 1\nnewmtl m\nKd 1 1 1\r\nNs 1e39\n", 5,
+                  "not a finite float");
+}
+
 TEST(ObjErrors, MissingFile) {
   const std::string missing = (octrace::test::scratch_dir() / "nothere.obj").string();
   const std::string msg = input_error_of([&] { load_obj(missing); });

@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -356,6 +357,7 @@ TEST(ObjLoader, QuadsNegativeIndicesGroupsAndMaterials) {
                                   "v 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\nv 0.5 1.5 1\n"
                                   "g second\nusemtl blue\n"
                                   "f -5/1 -4/1 -3/1 -1/1 -2/1\n"
+                                  "vn 0 0 2\n"
                                   "usemtl red\n"
                                   "f 1//1 5//1 6//1\n"
                                   "g third\nusemtl nosuch\n"
@@ -380,6 +382,126 @@ TEST(ObjLoader, QuadsNegativeIndicesGroupsAndMaterials) {
   const Material blue = material_of(2);
   EXPECT_FLOAT_EQ(blue.transparency, 0.75f);
   EXPECT_FLOAT_EQ(blue.ior, 1.33f);
+  // Only the face with normal indices is smooth; its normal is stored unit length.
+  ASSERT_EQ(s.normals.size(), 1u);
+  EXPECT_EQ(s.normals[0], glm::vec3(0, 0, 1));
+  for (std::size_t t = 0; t < s.triangles.size(); ++t)
+    EXPECT_EQ(s.triangles[t].has_normals(), t == 5) << "triangle " << t;
+}
+
+TEST(ObjLoader, NormalsFromVnWithAbsoluteAndRelativeIndices) {
+  const auto path = write_scratch("normals.obj",
+                                  "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\n"
+                                  "vn 0 0 1\nvn 0 0 3\nvn 1e-30 0 0\n"
+                                  "f 1//1 2//2 3//3 4//1\n"   // a quad: two smooth triangles
+                                  "f 1/1/-1 2/1/-2 3/1/-3\n"  // relative normal indices
+                                  "f 1 2 3\n"                 // no normals: flat
+                                  "f 1//1 2 3//2\n");         // a mixed face: flat
+  const Scene s = load_obj(path.string());
+  ASSERT_EQ(s.normals.size(), 3u);
+  EXPECT_EQ(s.normals[0], glm::vec3(0, 0, 1));
+  EXPECT_EQ(s.normals[1], glm::vec3(0, 0, 1));
+  EXPECT_EQ(s.normals[2], glm::vec3(1, 0, 0));
+  ASSERT_EQ(s.triangles.size(), 5u);
+  auto normals_of = [&](std::size_t t) {
+    const auto& n = s.triangles[t].n;
+    return std::array<std::uint32_t, 3>{n[0], n[1], n[2]};
+  };
+  EXPECT_EQ(normals_of(0), (std::array<std::uint32_t, 3>{0, 1, 2}));
+  EXPECT_EQ(normals_of(1), (std::array<std::uint32_t, 3>{0, 2, 0}));
+  EXPECT_EQ(normals_of(2), (std::array<std::uint32_t, 3>{2, 1, 0}));
+  EXPECT_FALSE(s.triangles[3].has_normals());
+  EXPECT_FALSE(s.triangles[4].has_normals());
+}
+
+namespace {
+
+// The Material an MTL material (its lines after newmtl) becomes, through an OBJ that uses it.
+Material mtl_material(const std::string& lines) {
+  write_scratch("m.mtl", "# one material\nnewmtl m\n" + lines);
+  const auto obj =
+      write_scratch("m.obj", "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl m\nf 1 2 3\n");
+  const Scene s = load_obj(obj.string());
+  EXPECT_EQ(s.materials.size(), 1u);
+  return s.materials[s.triangles.at(0).material];
+}
+
+struct IllumRow {
+  const char* what;
+  const char* lines;
+  glm::vec3 ambient, diffuse, specular;
+  float reflectivity, transparency, ior;
+};
+
+}  // namespace
+
+// One row per line of the illum table of docs/scene-format.md.
+TEST(ObjLoader, MtlIllumMapping) {
+  const glm::vec3 ka(0.1f, 0.2f, 0.3f), kd(0.4f, 0.5f, 0.6f), ks(0.2f, 0.4f, 0.9f);
+  const std::string colours = "Ka 0.1 0.2 0.3\nKd 0.4 0.5 0.6\nKs 0.2 0.4 0.9\nNs 40\n";
+  const glm::vec3 zero(0.0f);
+  const float ks_mean = (0.2f + 0.4f + 0.9f) / 3.0f;
+  const IllumRow rows[] = {
+      {"0: flat colour Kd", "illum 0\n", kd, zero, zero, 0, 0, 1.5f},
+      {"1: Lambert", "illum 1\n", ka, kd, zero, 0, 0, 1.5f},
+      {"2: Phong", "illum 2\n", ka, kd, ks, 0, 0, 1.5f},
+      {"no illum: as 2", "", ka, kd, ks, 0, 0, 1.5f},
+      {"3: mirror", "illum 3\n", ka, kd, ks, ks_mean, 0, 1.5f},
+      {"4: glass", "illum 4\nNi 1.6\n", ka, kd, ks, 0, 1, 1.6f},
+      {"4 with d", "illum 4\nd 0.3\n", ka, kd, ks, 0, 0.7f, 1.5f},
+      {"5: Fresnel mirror, as 3", "illum 5\n", ka, kd, ks, ks_mean, 0, 1.5f},
+      {"6: refraction", "illum 6\nTr 0.4\nNi 1.33\n", ka, kd, ks, 0, 0.4f, 1.33f},
+      {"7: refraction and Fresnel, d wins over Tr", "illum 7\nTr 0.9\nd 0.5\n", ka, kd, ks, 0, 0.5f,
+       1.5f},
+      {"8: reflection without ray tracing, as 2", "illum 8\n", ka, kd, ks, 0, 0, 1.5f},
+      {"9: glass without ray-traced reflection", "illum 9\n", ka, kd, ks, 0, 1, 1.5f},
+      {"10: shadow matte, as 2", "illum 10\n", ka, kd, ks, 0, 0, 1.5f},
+      {"d applies to every model", "illum 2\nd -halo 0.25\n", ka, kd, ks, 0, 0.75f, 1.5f},
+  };
+  for (const auto& row : rows) {
+    SCOPED_TRACE(row.what);
+    const Material m = mtl_material(colours + row.lines);
+    EXPECT_EQ(m.name, "m");
+    EXPECT_EQ(m.ambient, row.ambient);
+    EXPECT_EQ(m.diffuse, row.diffuse);
+    EXPECT_EQ(m.specular, row.specular);
+    EXPECT_EQ(m.shininess, 40.0f);
+    EXPECT_FLOAT_EQ(m.reflectivity, row.reflectivity);
+    EXPECT_FLOAT_EQ(m.transparency, row.transparency);
+    EXPECT_FLOAT_EQ(m.ior, row.ior);
+  }
+}
+
+TEST(ObjLoader, MtlDefaultsGreysAndClamping) {
+  const Material defaults = mtl_material("");
+  const Material plain;
+  EXPECT_EQ(defaults.ambient, plain.ambient);
+  EXPECT_EQ(defaults.diffuse, plain.diffuse);
+  EXPECT_EQ(defaults.specular, plain.specular);
+  EXPECT_EQ(defaults.shininess, plain.shininess);
+  EXPECT_EQ(defaults.ior, plain.ior);
+  EXPECT_EQ(mtl_material("Kd 0.3\n").diffuse, glm::vec3(0.3f));
+  // A mirror's weight is at most 1 however bright its Ks.
+  EXPECT_EQ(mtl_material("Ks 2 2 2\nillum 3\n").reflectivity, 1.0f);
+  // illum 3 without Ks reflects with the default specular colour's weight.
+  EXPECT_FLOAT_EQ(mtl_material("illum 3\n").reflectivity, 0.2f);
+  // Unused statements are skipped.
+  EXPECT_EQ(mtl_material("map_Kd wood.png\nKe 1 1 1\nTf 1 1 1\nKd 0.5 0.5 0.5 # grey\n").diffuse,
+            glm::vec3(0.5f));
+}
+
+TEST(ObjLoader, MtlNextToABareObjFileName) {
+  // An OBJ named without a folder finds its MTL in the working directory, not in "/".
+  const auto dir = octrace::test::scratch_dir();
+  write_scratch("bare.mtl", "newmtl red\nKd 1 0 0\n");
+  write_scratch("bare.obj", "mtllib bare.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl red\nf 1 2 3\n");
+  const auto cwd = std::filesystem::current_path();
+  std::filesystem::current_path(dir);
+  Scene s;
+  EXPECT_NO_THROW(s = load_obj("bare.obj"));
+  std::filesystem::current_path(cwd);
+  ASSERT_EQ(s.triangles.size(), 1u);
+  EXPECT_EQ(s.materials[s.triangles[0].material].name, "red");
 }
 
 TEST(ObjLoader, MissingMtlGivesDefaultMaterial) {

@@ -1,14 +1,19 @@
 // Wavefront OBJ with its MTL, read through tinyobjloader. tinyobjloader is lenient: it reads an
 // unparsable number as 0, drops faces with fewer than three corners and only warns about indices
-// out of range, all without a usable line number. A validating pre-pass over the `v` and `f` lines
-// therefore runs first, so bad input is reported with its line before tinyobjloader sees it.
+// out of range, all without a usable line number. A validating pre-pass over the `v`, `vn` and `f`
+// lines therefore runs first, so bad input is reported with its line before tinyobjloader sees it.
+// MTL files are read here (MtlReader, handed to tinyobjloader for each `mtllib`), both to report
+// bad values with their line and to know which keys a material gives, which the illum mapping of
+// docs/scene-format.md depends on and tinyobjloader's material_t cannot tell.
 #include <tiny_obj_loader.h>
 
 #include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <filesystem>
+#include <map>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -38,16 +43,32 @@ bool parse_int(std::string_view s, long long& v) {
   return ec == std::errc() && p == s.data() + s.size();
 }
 
-// Checks every vertex and face line; returns the number of faces, which must match what
+enum class Number { ok, unparsable, not_finite };
+
+// A number as a finite float; from_chars takes no leading '+', which some writers emit.
+Number parse_float(std::string_view w, float& out) {
+  const char* first = w.data() + (w.size() > 1 && w[0] == '+' ? 1 : 0);
+  double d = 0.0;
+  const auto [p, ec] = std::from_chars(first, w.data() + w.size(), d);
+  if (w.empty() || p != w.data() + w.size() ||
+      (ec != std::errc() && ec != std::errc::result_out_of_range))
+    return Number::unparsable;
+  if (ec == std::errc::result_out_of_range || !std::isfinite(static_cast<float>(d)))
+    return Number::not_finite;
+  out = static_cast<float>(d);
+  return Number::ok;
+}
+
+// Checks every vertex, normal and face line; returns the number of faces, which must match what
 // tinyobjloader produces.
 std::size_t validate_obj_text(const std::string& path, const std::string& text) {
   struct ForwardRef {
     std::int64_t line;
     long long index;
   };
-  std::vector<ForwardRef>
-      positive_max;  // the largest 1-based index of each face, checked at the end
-  long long vertex_count = 0;
+  // The largest 1-based vertex and normal index of each face, checked once the counts are known.
+  std::vector<ForwardRef> vertex_max, normal_max;
+  long long vertex_count = 0, normal_count = 0;
   std::size_t faces = 0;
   std::int64_t line_no = 0;
   std::size_t pos = 0;
@@ -59,25 +80,34 @@ std::size_t validate_obj_text(const std::string& path, const std::string& text) 
     ++line_no;
     auto fail = [&](const std::string& msg) { throw InputError(path, line_no, msg); };
     const std::string_view key = next_word(rest);
-    if (key == "v") {
+    if (key == "v" || key == "vn") {
+      const char* what = key == "v" ? "vertex coordinate" : "normal component";
+      glm::dvec3 xyz(0.0);
       int n = 0;
       for (std::string_view w = next_word(rest); !w.empty(); w = next_word(rest), ++n) {
         if (n >= 3) continue;  // w and vertex colours are tinyobjloader's business
-        const char* first = w.data() + (w.size() > 1 && w[0] == '+' ? 1 : 0);
-        double d = 0.0;
-        const auto [p, ec] = std::from_chars(first, w.data() + w.size(), d);
-        if (p != w.data() + w.size() || (ec != std::errc() && ec != std::errc::result_out_of_range))
-          fail("cannot parse vertex coordinate '" + std::string(w) + "'");
-        if (ec == std::errc::result_out_of_range || !std::isfinite(static_cast<float>(d)))
-          fail("vertex coordinate '" + std::string(w) + "' is not a finite float");
+        float f = 0.0f;
+        const Number r = parse_float(w, f);
+        if (r == Number::unparsable)
+          fail(std::string("cannot parse ") + what + " '" + std::string(w) + "'");
+        if (r == Number::not_finite)
+          fail(std::string(what) + " '" + std::string(w) + "' is not a finite float");
+        xyz[n] = f;
       }
-      if (n < 3) fail("vertex has " + std::to_string(n) + " coordinates, expected 3");
-      ++vertex_count;
+      if (key == "v") {
+        if (n < 3) fail("vertex has " + std::to_string(n) + " coordinates, expected 3");
+        ++vertex_count;
+      } else {
+        if (n < 3) fail("normal has " + std::to_string(n) + " components, expected 3");
+        if (!(glm::length(xyz) > 0.0)) fail("normal has zero length");
+        ++normal_count;
+      }
     } else if (key == "f") {
       int corners = 0;
-      long long largest = 0;
+      long long largest_v = 0, largest_vn = 0;
       for (std::string_view w = next_word(rest); !w.empty(); w = next_word(rest), ++corners) {
-        // v, v/vt, v//vn or v/vt/vn; only v is used, but tinyobjloader rejects a zero anywhere.
+        // v, v/vt, v//vn or v/vt/vn. Texture indices are not used, so only their syntax is
+        // checked (tinyobjloader rejects a zero anywhere); vertex and normal indices must exist.
         std::string_view part = w;
         for (int k = 0; k < 3 && !part.empty(); ++k) {
           const std::size_t slash = part.find('/');
@@ -88,44 +118,209 @@ std::size_t validate_obj_text(const std::string& path, const std::string& text) 
           if (!parse_int(num, idx)) fail("cannot parse face corner '" + std::string(w) + "'");
           if (idx == 0)
             fail("face corner '" + std::string(w) + "' has index 0; OBJ indices start at 1");
-          if (k > 0) continue;
+          if (k == 1) continue;
+          const bool normal = k == 2;
+          const long long count = normal ? normal_count : vertex_count;
+          long long& largest = normal ? largest_vn : largest_v;
           if (idx < 0) {
-            // Relative indices count back from the last vertex defined so far.
-            if (vertex_count + idx < 0)
-              fail("relative vertex index " + std::to_string(idx) + " out of range: only " +
-                   std::to_string(vertex_count) + " vertices precede this face");
+            // Relative indices count back from the last vertex (or normal) defined so far.
+            if (count + idx < 0)
+              fail(std::string("relative ") + (normal ? "normal" : "vertex") + " index " +
+                   std::to_string(idx) + " out of range: only " + std::to_string(count) +
+                   (normal ? " normals" : " vertices") + " precede this face");
           } else if (idx > largest) {
             largest = idx;
           }
         }
       }
       if (corners < 3) fail("face has " + std::to_string(corners) + " corners, fewer than 3");
-      if (largest > 0) positive_max.push_back({line_no, largest});
+      if (largest_v > 0) vertex_max.push_back({line_no, largest_v});
+      if (largest_vn > 0) normal_max.push_back({line_no, largest_vn});
       ++faces;
     }
   }
-  for (const auto& ref : positive_max)
+  for (const auto& ref : vertex_max)
     if (ref.index > vertex_count)
       throw InputError(path, ref.line,
                        "vertex index " + std::to_string(ref.index) +
                            " out of range: the file has " + std::to_string(vertex_count) +
                            " vertices");
+  for (const auto& ref : normal_max)
+    if (ref.index > normal_count)
+      throw InputError(path, ref.line,
+                       "normal index " + std::to_string(ref.index) +
+                           " out of range: the file has " + std::to_string(normal_count) +
+                           " normals");
   return faces;
 }
 
-Material to_material(const tinyobj::material_t& m, std::size_t index) {
-  Material out;
-  out.name = m.name.empty() ? "mtl_" + std::to_string(index) : m.name;
-  out.ambient = {m.ambient[0], m.ambient[1], m.ambient[2]};
-  out.diffuse = {m.diffuse[0], m.diffuse[1], m.diffuse[2]};
-  out.specular = {m.specular[0], m.specular[1], m.specular[2]};
-  out.shininess = m.shininess;
-  out.transparency = std::clamp(1.0f - m.dissolve, 0.0f, 1.0f);
-  // tinyobjloader reports 1 when Ni is absent, which is no refraction at all; keep our default
-  // then.
-  if (m.ior > 1.0f) out.ior = m.ior;
+// What one MTL material's lines say, before the illum mapping turns it into a Material.
+struct MtlValues {
+  std::string name;
+  std::optional<glm::vec3> ka, kd, ks;
+  std::optional<float> ns, ni, d, tr;
+  std::optional<int> illum;
+};
+
+float mean(const glm::vec3& c) { return (c.x + c.y + c.z) / 3.0f; }
+
+// The mapping table of docs/scene-format.md ("MTL materials"). Keys a material leaves out keep the
+// Material defaults of scene.h, as in JSON scenes; a material without illum reads as illum 2.
+Material material_from_mtl(const MtlValues& v) {
+  Material m;
+  m.name = v.name;
+  if (v.ka) m.ambient = *v.ka;
+  if (v.kd) m.diffuse = *v.kd;
+  if (v.ks) m.specular = *v.ks;
+  if (v.ns) m.shininess = *v.ns;
+  if (v.ni) m.ior = *v.ni;
+  // d wins over Tr when a material has both, as in tinyobjloader: d is the MTL standard and Tr an
+  // exporter extension read as its complement.
+  if (v.d)
+    m.transparency = 1.0f - *v.d;
+  else if (v.tr)
+    m.transparency = *v.tr;
+  switch (v.illum.value_or(2)) {
+    case 0:  // colour on, ambient off: the flat colour Kd, lit or not
+      m.ambient = m.diffuse;
+      m.diffuse = glm::vec3(0.0f);
+      m.specular = glm::vec3(0.0f);
+      break;
+    case 1:  // colour and ambient on: Lambert without highlights
+      m.specular = glm::vec3(0.0f);
+      break;
+    case 3:  // reflection on, ray trace on
+    case 5:  // the same with Fresnel, which opaque materials do not model here
+      m.reflectivity = std::clamp(mean(m.specular), 0.0f, 1.0f);
+      break;
+    case 4:  // glass on, ray trace on
+    case 6:  // refraction on, Fresnel off
+    case 7:  // refraction on, Fresnel on
+    case 9:  // glass on, ray trace off
+      // These models are transparent by definition, so a material that does not say how much
+      // lets all light through; the surface reflection of glass is the kernel's Fresnel term.
+      if (!v.d && !v.tr) m.transparency = 1.0f;
+      break;
+    default:  // 2 highlight on; 8 reflection without ray tracing (a reflection map, not read
+              // here); 10 shadows on invisible surfaces: all plain Phong
+      break;
+  }
+  return m;
+}
+
+// Parses one MTL file: `newmtl`, and the values of Ka, Kd, Ks, Ns, Ni, d, Tr and illum, each
+// checked with its line; every other statement (maps, Ke, Tf, ...) is skipped.
+std::vector<MtlValues> parse_mtl(const std::string& path, const std::string& text) {
+  std::vector<MtlValues> out;
+  std::int64_t line_no = 0;
+  std::size_t pos = 0;
+  while (pos < text.size()) {
+    std::size_t eol = text.find('\n', pos);
+    if (eol == std::string::npos) eol = text.size();
+    std::string_view rest(text.data() + pos, eol - pos);
+    pos = eol + 1;
+    ++line_no;
+    auto fail = [&](const std::string& msg) { throw InputError(path, line_no, msg); };
+    const std::string_view key = next_word(rest);
+    if (key.empty() || key[0] == '#') continue;
+    if (key == "newmtl") {
+      // The name is the rest of the line, as tinyobjloader reads it.
+      std::size_t b = 0, e = rest.size();
+      while (b < e && is_blank(rest[b])) ++b;
+      while (e > b && is_blank(rest[e - 1])) --e;
+      if (b == e) fail("newmtl needs a material name");
+      out.emplace_back().name = std::string(rest.substr(b, e - b));
+      continue;
+    }
+    const bool colour = key == "Ka" || key == "Kd" || key == "Ks";
+    const bool scalar = key == "Ns" || key == "Ni" || key == "d" || key == "Tr" || key == "illum";
+    if (!colour && !scalar) continue;
+    if (out.empty()) fail(std::string(key) + " before any newmtl belongs to no material");
+    MtlValues& m = out.back();
+    std::vector<std::string_view> words;
+    for (std::string_view w = next_word(rest); !w.empty() && w[0] != '#'; w = next_word(rest))
+      words.push_back(w);
+    // d may carry the -halo option, which changes how dissolve varies over a surface; the
+    // renderer has no such variation, so only the factor is used.
+    if (key == "d" && !words.empty() && words[0] == "-halo") words.erase(words.begin());
+    if (colour && !words.empty() && (words[0] == "spectral" || words[0] == "xyz"))
+      fail(std::string(key) + " " + std::string(words[0]) +
+           " colours are not supported; give r g b");
+    std::vector<float> values;
+    for (std::string_view w : words) {
+      float f = 0.0f;
+      const Number r = parse_float(w, f);
+      if (r == Number::unparsable)
+        fail("cannot parse " + std::string(key) + " value '" + std::string(w) + "'");
+      if (r == Number::not_finite)
+        fail(std::string(key) + " value '" + std::string(w) + "' is not a finite float");
+      values.push_back(f);
+    }
+    if (colour) {
+      // One value is a grey, as the MTL specification allows.
+      if (values.size() != 1 && values.size() != 3)
+        fail(std::string(key) + " needs 1 or 3 values (r g b), got " +
+             std::to_string(values.size()));
+      const glm::vec3 c =
+          values.size() == 1 ? glm::vec3(values[0]) : glm::vec3(values[0], values[1], values[2]);
+      if (c.x < 0.0f || c.y < 0.0f || c.z < 0.0f)
+        fail(std::string(key) + " components must be >= 0");
+      (key == "Ka" ? m.ka : key == "Kd" ? m.kd : m.ks) = c;
+      continue;
+    }
+    if (values.size() != 1)
+      fail(std::string(key) + " needs 1 value, got " + std::to_string(values.size()));
+    const float x = values[0];
+    if (key == "Ns") {
+      if (x < 0.0f) fail("Ns (shininess) must be >= 0");
+      m.ns = x;
+    } else if (key == "Ni") {
+      // The MTL specification's range for the optical density.
+      if (x < 0.001f || x > 10.0f) fail("Ni (index of refraction) must be in [0.001, 10]");
+      m.ni = x;
+    } else if (key == "d" || key == "Tr") {
+      if (x < 0.0f || x > 1.0f) fail(std::string(key) + " must be in [0, 1]");
+      (key == "d" ? m.d : m.tr) = x;
+    } else {
+      if (x != std::floor(x) || x < 0.0f || x > 10.0f) fail("illum must be an integer in 0..10");
+      m.illum = static_cast<int>(x);
+    }
+  }
   return out;
 }
+
+// Hands tinyobjloader the materials of each `mtllib` file, read and mapped by parse_mtl and
+// material_from_mtl. tinyobjloader only needs the names, to resolve `usemtl`; the Materials are
+// collected in `out` at the same indices.
+class MtlReader : public tinyobj::MaterialReader {
+ public:
+  MtlReader(std::filesystem::path dir, std::vector<Material>& out)
+      : dir_(std::move(dir)), out_(out) {}
+
+  bool operator()(const std::string& id, std::vector<tinyobj::material_t>* materials,
+                  std::map<std::string, int>* names, std::string* warn, std::string*) override {
+    const std::string path = (dir_ / id).string();
+    std::error_code ec;
+    // A missing MTL file is not an error: its faces get the material `default`.
+    if (!std::filesystem::is_regular_file(path, ec)) {
+      if (warn) *warn += "material file " + path + " not found\n";
+      return false;
+    }
+    for (const MtlValues& v : parse_mtl(path, scenes_detail::read_file(path))) {
+      // The first material of a name wins, as in tinyobjloader and Scene::add_material.
+      names->emplace(v.name, static_cast<int>(materials->size()));
+      tinyobj::material_t named{};
+      named.name = v.name;
+      materials->push_back(named);
+      out_.push_back(material_from_mtl(v));
+    }
+    return true;
+  }
+
+ private:
+  std::filesystem::path dir_;
+  std::vector<Material>& out_;
+};
 
 }  // namespace
 
@@ -136,25 +331,33 @@ Scene load_obj(const std::string& path) {
   tinyobj::attrib_t attrib;
   std::vector<tinyobj::shape_t> shapes;
   std::vector<tinyobj::material_t> materials;
+  std::vector<Material> mapped;  // the Material of each entry of `materials`
   std::string warn, err;
-  const std::string base_dir = std::filesystem::path(path).parent_path().string() + "/";
+  // MTL paths are relative to the OBJ's folder (the working directory for a bare file name).
+  MtlReader mtl_reader(std::filesystem::path(path).parent_path(), mapped);
+  std::istringstream in(text);
   // triangulate = false: tinyobjloader may split a quad along either diagonal, but primitive ids
   // must follow the documented fan order, so the fans are made here.
-  const bool ok =
-      tinyobj::LoadObj(&attrib, &shapes, &materials, &warn, &err, path.c_str(), base_dir.c_str(),
-                       /*triangulate=*/false);
+  const bool ok = tinyobj::LoadObj(&attrib, &shapes, &materials, &warn, &err, &in, &mtl_reader,
+                                   /*triangulate=*/false);
   if (!ok) throw InputError(path, 0, "tinyobjloader: " + err);
-  // A missing MTL file only puts a message into err; the faces then get the default material.
+  // A missing MTL file only puts a message into warn; the faces then get the default material.
 
   Scene scene;
   scene.source = path;
   scene.vertices.reserve(attrib.vertices.size() / 3);
   for (std::size_t i = 0; i + 2 < attrib.vertices.size(); i += 3)
     scene.vertices.emplace_back(attrib.vertices[i], attrib.vertices[i + 1], attrib.vertices[i + 2]);
+  // Normals are stored unit length; the pre-pass refused zero ones. Double keeps a tiny but valid
+  // normal from underflowing while it is normalised.
+  scene.normals.reserve(attrib.normals.size() / 3);
+  for (std::size_t i = 0; i + 2 < attrib.normals.size(); i += 3)
+    scene.normals.emplace_back(glm::normalize(
+        glm::dvec3(attrib.normals[i], attrib.normals[i + 1], attrib.normals[i + 2])));
 
   std::vector<std::uint32_t> material_index(materials.size());
   for (std::size_t i = 0; i < materials.size(); ++i)
-    material_index[i] = scene.add_material(to_material(materials[i], i));
+    material_index[i] = scene.add_material(mapped.at(i));
   std::optional<std::uint32_t> fallback;
 
   std::size_t faces = 0;
@@ -171,12 +374,20 @@ Scene load_obj(const std::string& path) {
         if (!fallback) fallback = scene.add_material(Material{});
         material = *fallback;
       }
-      for (std::size_t k = 1; k + 1 < corners; ++k)
-        scene.triangles.push_back(
-            Triangle{{static_cast<std::uint32_t>(mesh.indices[offset].vertex_index),
-                      static_cast<std::uint32_t>(mesh.indices[offset + k].vertex_index),
-                      static_cast<std::uint32_t>(mesh.indices[offset + k + 1].vertex_index)},
-                     material});
+      for (std::size_t k = 1; k + 1 < corners; ++k) {
+        const tinyobj::index_t* corner[3] = {&mesh.indices[offset], &mesh.indices[offset + k],
+                                             &mesh.indices[offset + k + 1]};
+        Triangle t{{static_cast<std::uint32_t>(corner[0]->vertex_index),
+                    static_cast<std::uint32_t>(corner[1]->vertex_index),
+                    static_cast<std::uint32_t>(corner[2]->vertex_index)},
+                   material};
+        // A triangle is smooth only when all three of its corners name a normal; a face that
+        // mixes corners with and without one is shaded flat where it lacks them.
+        if (corner[0]->normal_index >= 0 && corner[1]->normal_index >= 0 &&
+            corner[2]->normal_index >= 0)
+          for (int c = 0; c < 3; ++c) t.n[c] = static_cast<std::uint32_t>(corner[c]->normal_index);
+        scene.triangles.push_back(t);
+      }
       offset += corners;
     }
   }
