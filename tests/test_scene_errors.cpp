@@ -160,6 +160,46 @@ TEST(PlyErrors, HeaderProblemsNameTheirLine) {
       f, 3, "x, y and z");
 }
 
+TEST(PlyErrors, BadNormalsNameTheirLineOrByte) {
+  const std::string header =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\nproperty float nx\nproperty float ny\nproperty float nz\n"
+      "element face 1\nproperty list uchar int vertex_indices\nend_header\n";  // 12 lines
+  const auto a = write_scratch("nzero.ply", "").string();
+  expect_line(ply_error("nzero.ply", header + "0 0 0 0 0 1\n1 0 0 0 0 0\n0 1 0 0 0 1\n3 0 1 2\n"),
+              a, 14, "vertex 1 has a zero-length normal");
+  const auto b = write_scratch("nnan.ply", "").string();
+  expect_line(ply_error("nnan.ply", header + "0 0 0 0 0 1\n1 0 0 0 0 1\n0 1 0 nan 0 1\n3 0 1 2\n"),
+              b, 15, "non-finite normal component nx");
+  // Binary: a zero normal names the byte where its vertex starts, an infinite component its own.
+  std::string bin =
+      "ply\nformat binary_little_endian 1.0\nelement vertex 2\nproperty float x\nproperty float y\n"
+      "property float z\nproperty float nx\nproperty float ny\nproperty float nz\n"
+      "element face 0\nproperty list uchar int vertex_indices\nend_header\n";
+  const long long body = static_cast<long long>(bin.size());
+  std::string zero = bin, inf = bin;
+  for (float v : {0.f, 0.f, 0.f, 0.f, 0.f, 1.f, 1.f, 0.f, 0.f, 0.f, 0.f, 0.f}) put_f32(zero, v);
+  for (float v : {0.f, 0.f, 0.f, 0.f, 0.f, 1.f, 1.f, 0.f, 0.f, 0.f, INFINITY, 0.f}) put_f32(inf, v);
+  const auto c = write_scratch("bnzero.ply", "").string();
+  expect_byte(ply_error("bnzero.ply", zero), c, body + 24, "vertex 1 has a zero-length normal");
+  const auto d = write_scratch("bninf.ply", "").string();
+  expect_byte(ply_error("bninf.ply", inf), d, body + 24 + 16, "non-finite normal component ny");
+  // Header: a normal needs all three components, of a floating-point type.
+  const auto e = write_scratch("npart.ply", "").string();
+  expect_line(
+      ply_error("npart.ply",
+                "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+                "property float z\nproperty float nx\nproperty float ny\nend_header\n0 0 0 0 1\n"),
+      e, 3, "2 of the normal properties");
+  const auto f = write_scratch("nint.ply", "").string();
+  expect_line(
+      ply_error("nint.ply",
+                "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+                "property float z\nproperty int nx\nproperty float ny\nproperty float nz\n"
+                "end_header\n0 0 0 0 1 0\n"),
+      f, 3, "nx (a normal component) must be float or double");
+}
+
 TEST(PlyErrors, BinaryIndexOutOfRangeNamesItsByte) {
   const std::string text = binary_triangle(0, 1, 7);
   const long long offset =

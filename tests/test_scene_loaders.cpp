@@ -276,6 +276,50 @@ TEST(PlyLoader, VerticesWithoutFacesArePointCloud) {
   EXPECT_TRUE(s.triangles.empty());
 }
 
+TEST(PlyLoader, VertexNormalsInEveryEncodingAndFloatType) {
+  const double xyz[4][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+  const double nxyz[4][3] = {{0, 0, 1}, {0, 0, 2}, {0.6, 0, 0.8}, {0, 1e-30, 0}};
+  const glm::vec3 unit[4] = {{0, 0, 1}, {0, 0, 1}, {0.6f, 0, 0.8f}, {0, 1, 0}};
+  for (const char* type : {"float", "double"}) {
+    // The normal properties come before the position and between other properties, to show that
+    // they are found by name.
+    Elem vertex{"vertex",
+                {{type, "nx", ""},
+                 {"float", "x", ""},
+                 {"float", "y", ""},
+                 {"uchar", "red", ""},
+                 {type, "ny", ""},
+                 {"float", "z", ""},
+                 {type, "nz", ""}},
+                {}};
+    for (int i = 0; i < 4; ++i)
+      vertex.rows.push_back(
+          {{nxyz[i][0]}, {xyz[i][0]}, {xyz[i][1]}, {7}, {nxyz[i][1]}, {xyz[i][2]}, {nxyz[i][2]}});
+    Elem face{"face", {{"int", "vertex_indices", "uchar"}}, {{{0, 1, 2, 3}}}};
+    for (const char* f : kFormats) {
+      SCOPED_TRACE(std::string(type) + " " + f);
+      const Scene s =
+          load_ply(write_scratch(std::string("n_") + type + f + ".ply", make_ply(f, {vertex, face}))
+                       .string());
+      ASSERT_EQ(s.normals.size(), 4u);
+      for (int i = 0; i < 4; ++i) {
+        EXPECT_NEAR(s.normals[i].x, unit[i].x, 1e-6f) << i;
+        EXPECT_NEAR(s.normals[i].y, unit[i].y, 1e-6f) << i;
+        EXPECT_NEAR(s.normals[i].z, unit[i].z, 1e-6f) << i;
+      }
+      ASSERT_EQ(s.triangles.size(), 2u);
+      for (const auto& t : s.triangles)
+        for (int k = 0; k < 3; ++k) EXPECT_EQ(t.n[k], t.v[k]);
+      EXPECT_EQ(s.vertices[2], glm::vec3(1, 1, 0));
+    }
+    // A cloud's spheres need no vertex normals.
+    const Scene cloud = load_ply(
+        write_scratch(std::string("nc_") + type + ".ply", make_ply("ascii", {vertex})).string());
+    EXPECT_EQ(cloud.spheres.size(), 4u);
+    EXPECT_TRUE(cloud.normals.empty());
+  }
+}
+
 TEST(PlyLoader, SinglePointGetsAUsableRadius) {
   Elem vertex{
       "vertex", {{"float", "x", ""}, {"float", "y", ""}, {"float", "z", ""}}, {{{1}, {2}, {3}}}};

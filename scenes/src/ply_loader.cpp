@@ -1,10 +1,11 @@
 // PLY reader (ascii, binary_little_endian, binary_big_endian), written here rather than taken
 // from a library so that every malformed file is reported with its line or byte offset.
 //
-// Elements: `vertex` (x, y, z; other properties skipped), `face` (the list `vertex_indices` or
-// `vertex_index`, fan-triangulated in order), `tristrips` (a list of indices with -1 restarts,
-// alternating winding) and anything else, which is read and discarded so that the elements after
-// it stay aligned. A file whose faces and strips give no triangle is a point cloud.
+// Elements: `vertex` (x, y, z and the optional normal nx, ny, nz; other properties skipped), `face`
+// (the list `vertex_indices` or `vertex_index`, fan-triangulated in order), `tristrips` (a list of
+// indices with -1 restarts, alternating winding) and anything else, which is read and discarded so
+// that the elements after it stay aligned. A file whose faces and strips give no triangle is a
+// point cloud.
 #include <algorithm>
 #include <bit>
 #include <charconv>
@@ -83,8 +84,9 @@ struct Element {
   std::int64_t header_line = 0;
   std::vector<Property> props;
   Role role = Role::other;
-  int xyz[3] = {-1, -1, -1};  // property indices of x, y, z for the vertex element
-  int indices = -1;           // property index of the index list for faces and strips
+  int xyz[3] = {-1, -1, -1};   // property indices of x, y, z for the vertex element
+  int nxyz[3] = {-1, -1, -1};  // property indices of nx, ny, nz, or -1 without normals
+  int indices = -1;            // property index of the index list for faces and strips
 };
 
 enum class Format { ascii, binary_le, binary_be };
@@ -202,6 +204,12 @@ Header parse_header(const std::string& path, const std::string& bytes) {
         if (p.name == "x") e.xyz[0] = i;
         if (p.name == "y") e.xyz[1] = i;
         if (p.name == "z") e.xyz[2] = i;
+        for (int a = 0; a < 3; ++a) {
+          if (p.name != std::string("n") + "xyz"[a]) continue;
+          if (!is_float(p.type))
+            fail("vertex property " + p.name + " (a normal component) must be float or double");
+          e.nxyz[a] = i;
+        }
       }
       if ((e.role == Role::face || e.role == Role::strips) && p.is_list &&
           (p.name == "vertex_indices" || p.name == "vertex_index") && e.indices < 0) {
@@ -212,6 +220,10 @@ Header parse_header(const std::string& path, const std::string& bytes) {
     }
     if (e.role == Role::vertex && (e.xyz[0] < 0 || e.xyz[1] < 0 || e.xyz[2] < 0))
       fail("vertex element needs scalar properties x, y and z");
+    const int normal_parts = (e.nxyz[0] >= 0) + (e.nxyz[1] >= 0) + (e.nxyz[2] >= 0);
+    if (normal_parts != 0 && normal_parts != 3)
+      fail("vertex element has " + std::to_string(normal_parts) +
+           " of the normal properties nx, ny, nz; a normal needs all three");
     if ((e.role == Role::face || e.role == Role::strips) && e.indices < 0)
       fail("element '" + e.name + "' has no list property vertex_indices");
   }
@@ -279,6 +291,8 @@ class AsciiReader {
   }
 
   [[noreturn]] void fail(const std::string& msg) const { throw InputError(path_, line_, msg); }
+  // A problem with the instance as a whole: its line.
+  [[noreturn]] void fail_instance(const std::string& msg) const { fail(msg); }
   [[noreturn]] void fail_eof(const Element& e, std::uint64_t done) const {
     throw InputError(path_, line_,
                      "unexpected end of file: element '" + e.name + "' has " +
@@ -318,7 +332,10 @@ class BinaryReader {
         swap_(h.format == (std::endian::native == std::endian::little ? Format::binary_be
                                                                       : Format::binary_le)) {}
 
-  bool begin_instance() { return true; }
+  bool begin_instance() {
+    instance_at_ = pos_;
+    return true;
+  }
   void end_instance(const Element&) {}
 
   double real(PlyType t, const char*) {
@@ -365,6 +382,10 @@ class BinaryReader {
     throw InputError::at_byte(path_, value_at_, msg);
   }
   [[noreturn]] void fail_eof(const Element& e, std::uint64_t) const { fail_truncated(e, 1); }
+  // A problem with the instance as a whole: the offset where it starts.
+  [[noreturn]] void fail_instance(const std::string& msg) const {
+    throw InputError::at_byte(path_, instance_at_, msg);
+  }
 
  private:
   template <class U>
@@ -393,6 +414,7 @@ class BinaryReader {
   std::size_t pos_, end_;
   bool swap_;
   std::size_t value_at_ = 0;
+  std::size_t instance_at_ = 0;
   const Element* element_ = nullptr;
 };
 
@@ -417,6 +439,7 @@ void check_binary_size(const std::string& path, const Header& h, std::size_t fil
 
 struct MeshData {
   std::vector<glm::vec3> vertices;
+  std::vector<glm::vec3> normals;  // one per vertex when the vertex element has nx, ny, nz
   std::vector<Triangle> triangles;
 };
 
@@ -434,6 +457,8 @@ void read_body(Reader& r, const Header& h, std::size_t body_bytes, MeshData& out
     // Reserve no more than the body could hold, so a lying header cannot force a huge allocation.
     const std::uint64_t plausible = std::min<std::uint64_t>(e.count, body_bytes / 2 + 1);
     if (e.role == Role::vertex) out.vertices.reserve(plausible);
+    const bool with_normals = e.role == Role::vertex && e.nxyz[0] >= 0;
+    if (with_normals) out.normals.reserve(plausible);
     if (e.role == Role::face) out.triangles.reserve(out.triangles.size() + plausible);
 
     if constexpr (std::is_same_v<Reader, BinaryReader>) {
@@ -450,17 +475,26 @@ void read_body(Reader& r, const Header& h, std::size_t body_bytes, MeshData& out
     for (std::uint64_t n = 0; n < e.count; ++n) {
       if (!r.begin_instance()) r.fail_eof(e, n);
       glm::vec3 xyz(0.0f);
+      glm::dvec3 normal(0.0);
       for (int pi = 0; pi < static_cast<int>(e.props.size()); ++pi) {
         const Property& p = e.props[pi];
         if (!p.is_list) {
           const double v = r.real(p.type, "a value");
           for (int a = 0; a < 3; ++a) {
-            if (pi != e.xyz[a]) continue;
-            const auto f = static_cast<float>(v);
-            if (!std::isfinite(f))
-              r.fail("vertex " + std::to_string(n) + " has a non-finite " + "xyz"[a] +
-                     " coordinate");
-            xyz[a] = f;
+            if (pi == e.xyz[a]) {
+              const auto f = static_cast<float>(v);
+              if (!std::isfinite(f))
+                r.fail("vertex " + std::to_string(n) + " has a non-finite " + "xyz"[a] +
+                       " coordinate");
+              xyz[a] = f;
+            }
+            if (pi == e.nxyz[a]) {
+              const auto f = static_cast<float>(v);
+              if (!std::isfinite(f))
+                r.fail("vertex " + std::to_string(n) + " has a non-finite normal component n" +
+                       "xyz"[a]);
+              normal[a] = f;
+            }
           }
           continue;
         }
@@ -509,6 +543,12 @@ void read_body(Reader& r, const Header& h, std::size_t body_bytes, MeshData& out
         }
       }
       if (e.role == Role::vertex) out.vertices.push_back(xyz);
+      if (with_normals) {
+        // Stored unit length; double keeps a tiny but valid normal from underflowing.
+        if (!(glm::length(normal) > 0.0))
+          r.fail_instance("vertex " + std::to_string(n) + " has a zero-length normal");
+        out.normals.emplace_back(glm::normalize(normal));
+      }
       r.end_instance(e);
     }
   }
@@ -541,8 +581,16 @@ Scene load_ply(const std::string& path, const PlyOptions& opts) {
   if (!mesh.triangles.empty()) {
     scene.vertices = std::move(mesh.vertices);
     scene.triangles = std::move(mesh.triangles);
-    for (auto& t : scene.triangles) t.material = material;
+    // PLY normals belong to vertices, so each corner uses its vertex's normal.
+    const bool smooth = !mesh.normals.empty();
+    scene.normals = std::move(mesh.normals);
+    for (auto& t : scene.triangles) {
+      t.material = material;
+      if (smooth)
+        for (int k = 0; k < 3; ++k) t.n[k] = t.v[k];
+    }
   } else {
+    // A point cloud's spheres have their own exact normals; vertex normals are not needed.
     float radius = opts.point_radius;
     if (radius == 0.0f) {
       Bounds b;
