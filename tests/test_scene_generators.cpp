@@ -147,6 +147,22 @@ TEST(SubdividedSphere, CountsUnitRadiusOutwardAndClosed) {
   EXPECT_THROW(make_subdivided_sphere(max_sphere_subdivisions + 1), Error);
 }
 
+TEST(SubdividedSphere, ExactRadialNormalsPerVertex) {
+  for (int sub : {0, 3}) {
+    SCOPED_TRACE(sub);
+    const Scene s = make_subdivided_sphere(sub);
+    ASSERT_EQ(s.normals.size(), s.vertices.size());
+    for (std::size_t i = 0; i < s.vertices.size(); ++i) {
+      EXPECT_NEAR(glm::length(s.normals[i]), 1.0f, 1e-7f);
+      // On the unit sphere the normal is the position itself.
+      EXPECT_NEAR(glm::distance(s.normals[i], s.vertices[i]), 0.0f, 1e-7f) << i;
+    }
+    for (const auto& t : s.triangles)
+      for (int k = 0; k < 3; ++k) EXPECT_EQ(t.n[k], t.v[k]);
+    EXPECT_NO_THROW(s.validate());
+  }
+}
+
 TEST(Box, TwelveOutwardTriangles) {
   const Scene s = make_box({-1, 0, 2}, {3, 1, 5});
   ASSERT_EQ(s.triangles.size(), 12u);

@@ -172,6 +172,42 @@ TEST(JsonScene, PointCloudsFromFilesAndGenerator) {
   EXPECT_TRUE(s.lights.empty());
 }
 
+TEST(JsonScene, NormalsPerObject) {
+  // One triangle whose vertices carry the normal (1, 1, 0).
+  write_scratch("smooth.ply",
+                "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                "property float z\nproperty float nx\nproperty float ny\nproperty float nz\n"
+                "element face 1\nproperty list uchar int vertex_indices\nend_header\n"
+                "0 0 0 1 1 0\n1 0 0 1 1 0\n0 1 0 1 1 0\n3 0 1 2\n");
+  write_scratch("tri.ply", kTrianglePly);
+  const std::string path = write_scratch("normals.json", R"({
+    "objects": [
+      { "type": "mesh", "file": "smooth.ply", "transform": { "scale": [2, 1, 1] } },
+      { "type": "mesh", "file": "smooth.ply", "normals": "flat" },
+      { "type": "mesh", "file": "tri.ply", "normals": "computed" },
+      { "type": "sphere", "subdivisions": 0 },
+      { "type": "sphere", "subdivisions": 0, "normals": "flat" },
+      { "type": "box", "normals": "computed" },
+      { "type": "room", "normals": "file" }
+    ] })")
+                               .string();
+  const Scene s = load_json_scene(path);
+  ASSERT_EQ(s.triangles.size(), 1u + 1u + 1u + 20u + 20u + 12u + 12u);
+  // The file's normals, through the inverse transpose of the scale.
+  ASSERT_TRUE(s.triangles[0].has_normals());
+  expect_vec_near(s.normals[s.triangles[0].n[0]], glm::normalize(glm::vec3(0.5f, 1.0f, 0.0f)));
+  EXPECT_FALSE(s.triangles[1].has_normals());
+  // Computed for a file without normals: the triangle's own normal, (1, 1, 1) normalised.
+  ASSERT_TRUE(s.triangles[2].has_normals());
+  expect_vec_near(s.normals[s.triangles[2].n[1]], glm::normalize(glm::vec3(1.0f)));
+  for (std::size_t t = 3; t < 23; ++t) EXPECT_TRUE(s.triangles[t].has_normals()) << t;
+  for (std::size_t t = 23; t < 43; ++t) EXPECT_FALSE(s.triangles[t].has_normals()) << t;
+  for (std::size_t t = 43; t < 55; ++t) EXPECT_TRUE(s.triangles[t].has_normals()) << t;
+  for (std::size_t t = 55; t < 67; ++t) EXPECT_FALSE(s.triangles[t].has_normals()) << t;
+  // One per vertex: 3 from the file, 3 computed, 12 of the sphere, 8 of the box.
+  EXPECT_EQ(s.normals.size(), 3u + 3u + 12u + 8u);
+}
+
 TEST(JsonScene, CameraLightsBackground) {
   const std::string path = write_scratch("cam.json", R"({
     "objects": [ { "type": "boxes" } ],
@@ -223,6 +259,19 @@ TEST(JsonSceneErrors, UnknownKeysAreNamed) {
           "k6.json",
           R"({ "objects": [ { "type": "room", "transform": { "rotate": { "axis": [0,1,0], "angle": 5, "deg": 1 } } } ] })"),
       "\"deg\"");
+}
+
+TEST(JsonSceneErrors, BadNormalsMode) {
+  expect_contains(
+      error_of("n1.json", R"({ "objects": [ { "type": "sphere", "normals": "smooth" } ] })"),
+      "objects[0] (sphere).normals: must be \"file\", \"computed\" or \"flat\"");
+  expect_contains(error_of("n2.json", R"({ "objects": [ { "type": "box", "normals": true } ] })"),
+                  "objects[0] (box).normals");
+  // Spheres need no normals, so point objects do not take the key.
+  expect_contains(
+      error_of("n3.json",
+               R"({ "objects": [ { "type": "thesis_points", "count": 3, "normals": "flat" } ] })"),
+      "unknown key \"normals\"");
 }
 
 TEST(JsonSceneErrors, BadValues) {

@@ -98,8 +98,17 @@ Scene make_subdivided_sphere(int subdivisions) {
   const std::uint32_t material = scene.add_material(Material{});
   scene.vertices.reserve(v.size());
   for (const auto& p : v) scene.vertices.emplace_back(p);
+  // The exact surface normal of the unit sphere at a vertex is the vertex's direction, taken from
+  // the double-precision point so that it is unit length to float rounding; shading with it hides
+  // the facets.
+  scene.normals.reserve(v.size());
+  for (const auto& p : v) scene.normals.emplace_back(glm::normalize(p));
   scene.triangles.reserve(faces.size());
-  for (const auto& f : faces) scene.triangles.push_back(Triangle{{f[0], f[1], f[2]}, material});
+  for (const auto& f : faces) {
+    Triangle t{{f[0], f[1], f[2]}, material};
+    for (int k = 0; k < 3; ++k) t.n[k] = f[k];
+    scene.triangles.push_back(t);
+  }
   return scene;
 }
 

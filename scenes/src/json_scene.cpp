@@ -209,7 +209,7 @@ class JsonSceneReader {
     const std::string tw = where + " (" + type + ")";
     Scene part;
     if (type == "mesh") {
-      expect_keys(o, tw, {"type", "file", "material", "transform", "comment"});
+      expect_keys(o, tw, {"type", "file", "material", "transform", "normals", "comment"});
       if (!o.contains("file")) fail(tw, "needs \"file\"");
       const std::string file = resolve(o["file"], tw + ".file");
       part = load_nested(tw, [&] {
@@ -242,6 +242,7 @@ class JsonSceneReader {
         for (const auto& v : part.vertices) part.spheres.push_back(Sphere{v, radius, 0});
         part.triangles.clear();
         part.vertices.clear();
+        part.normals.clear();
       }
     } else if (type == "thesis_points") {
       expect_keys(o, tw, {"type", "count", "seed", "material", "transform", "comment"});
@@ -252,7 +253,7 @@ class JsonSceneReader {
       const std::uint64_t seed = o.contains("seed") ? unsigned_integer(o["seed"], tw + ".seed") : 1;
       part = make_thesis_points(static_cast<std::uint32_t>(count), seed);
     } else if (type == "sphere") {
-      expect_keys(o, tw, {"type", "subdivisions", "material", "transform", "comment"});
+      expect_keys(o, tw, {"type", "subdivisions", "material", "transform", "normals", "comment"});
       std::uint64_t sub = 3;
       if (o.contains("subdivisions"))
         sub = unsigned_integer(o["subdivisions"], tw + ".subdivisions");
@@ -260,20 +261,28 @@ class JsonSceneReader {
         fail(tw + ".subdivisions", "must be in 0.." + std::to_string(max_sphere_subdivisions));
       part = make_subdivided_sphere(static_cast<int>(sub));
     } else if (type == "box") {
-      expect_keys(o, tw, {"type", "min", "max", "material", "transform", "comment"});
+      expect_keys(o, tw, {"type", "min", "max", "material", "transform", "normals", "comment"});
       const glm::vec3 lo = o.contains("min") ? vec3(o["min"], tw + ".min") : glm::vec3(-0.5f);
       const glm::vec3 hi = o.contains("max") ? vec3(o["max"], tw + ".max") : glm::vec3(0.5f);
       if (!(lo.x < hi.x && lo.y < hi.y && lo.z < hi.z))
         fail(tw, "every component of \"min\" must be below \"max\"");
       part = make_box(lo, hi);
     } else if (type == "boxes" || type == "room") {
-      expect_keys(o, tw, {"type", "material", "transform", "comment"});
+      expect_keys(o, tw, {"type", "material", "transform", "normals", "comment"});
       part = type == "room" ? make_room() : make_boxes();
     } else {
       fail(where, "unknown object type \"" + type +
                       "\" (known: mesh, points, thesis_points, sphere, box, boxes, room)");
     }
 
+    // Point objects do not accept the key (expect_keys above), since spheres need no normals.
+    if (o.contains("normals")) {
+      const json& n = o["normals"];
+      const std::optional<NormalMode> mode =
+          n.is_string() ? parse_normal_mode(n.get<std::string>()) : std::nullopt;
+      if (!mode) fail(tw + ".normals", "must be \"file\", \"computed\" or \"flat\"");
+      apply_normal_mode(part, *mode);
+    }
     const glm::mat4 xf = o.contains("transform") ? read_transform(o["transform"], tw + ".transform")
                                                  : glm::mat4(1.0f);
     std::optional<std::uint32_t> override_material;
