@@ -10,6 +10,8 @@
 
 #include "octrace/error.h"
 #include "octrace/kernel_types.h"
+#include "octrace/prepared_scene.h"
+#include "octrace/reference.h"
 #include "octrace/scenes.h"
 #include "test_support.h"
 
@@ -234,6 +236,116 @@ TEST(DefaultScene, HasEveryIngredient) {
   EXPECT_LE(b.hi.y, 2.0f);
   for (const auto& sp : s.spheres) EXPECT_LT(glm::length(sp.centre - glm::vec3(0, 1, 0)), 1.8f);
   EXPECT_NO_THROW(s.validate());
+}
+
+namespace {
+
+OctRay ray_from(const glm::dvec3& o, const glm::dvec3& d) {
+  return OctRay{float4{float(o.x), float(o.y), float(o.z), 0.0f},
+                float4{float(d.x), float(d.y), float(d.z), INFINITY}};
+}
+
+glm::dvec3 vec_of(const float4& v) { return {v.x, v.y, v.z}; }
+
+// The geometric normal of primitive `id` at `p`, facing against `dir`.
+glm::dvec3 facing_normal(const Scene& s, std::int32_t id, const glm::dvec3& p,
+                         const glm::dvec3& dir) {
+  glm::dvec3 n;
+  if (static_cast<std::size_t>(id) < s.triangles.size()) {
+    const Triangle& t = s.triangles[id];
+    const glm::dvec3 a(s.vertices[t.v[0]]), b(s.vertices[t.v[1]]), c(s.vertices[t.v[2]]);
+    n = glm::normalize(glm::cross(b - a, c - a));
+  } else {
+    n = glm::normalize(p - glm::dvec3(s.spheres[id - s.triangles.size()].centre));
+  }
+  return glm::dot(n, dir) > 0.0 ? -n : n;
+}
+
+const Material& material_of_prim(const Scene& s, std::int32_t id) {
+  const std::size_t nt = s.triangles.size();
+  return s.materials[static_cast<std::size_t>(id) < nt ? s.triangles[id].material
+                                                       : s.spheres[id - nt].material];
+}
+
+// Whether point p (on a surface with normal n) sees the light: it faces it and nothing lies on
+// the segment between them.
+bool sees_light(const ReferenceTracer& ref, const glm::dvec3& p, const glm::dvec3& n,
+                const glm::dvec3& light) {
+  const glm::dvec3 to = light - p;
+  if (glm::dot(to, n) <= 0.0) return false;
+  const double dist = glm::length(to);
+  const RefHit h = ref.closest(ray_from(p + 1e-4 * n, to / dist));
+  return !(h.prim >= 0 && h.t < dist - 2e-4);
+}
+
+}  // namespace
+
+TEST(DefaultScene, MirrorReflectsLitPartsOfTheRoom) {
+  const Scene s = make_default_scene();
+  const ReferenceTracer ref(s);
+  const FrameParams frame = make_frame(*s.camera, s.lights, s.background, 96, 96);
+  std::size_t on_mirror = 0, reflects_geometry = 0, reflects_lit = 0;
+  for (const OctRay& r : camera_rays(frame)) {
+    const RefHit h = ref.closest(r);
+    if (h.prim < 0 || material_of_prim(s, h.prim).name != "mirror") continue;
+    ++on_mirror;
+    // t counts in units of the ray's direction, which need not be unit length.
+    const glm::dvec3 p = vec_of(r.org_tmin) + h.t * vec_of(r.dir_tmax);
+    const glm::dvec3 d = glm::normalize(vec_of(r.dir_tmax));
+    const glm::dvec3 n = facing_normal(s, h.prim, p, d);
+    const glm::dvec3 refl = d - 2.0 * glm::dot(d, n) * n;
+    const RefHit seen = ref.closest(ray_from(p + 1e-4 * n, refl));
+    if (seen.prim < 0) continue;
+    ++reflects_geometry;
+    const glm::dvec3 q = p + 1e-4 * n + seen.t * refl;
+    const glm::dvec3 qn = facing_normal(s, seen.prim, q, refl);
+    if (sees_light(ref, q, qn, glm::dvec3(s.lights[0].position))) ++reflects_lit;
+  }
+  // The mirror is a prominent part of the picture, and what it shows is the room, mostly lit,
+  // rather than the open front of the room and the black beyond it.
+  EXPECT_GT(on_mirror, 96u * 96u / 25u);
+  EXPECT_GE(reflects_geometry, on_mirror * 98 / 100) << on_mirror;
+  EXPECT_GE(reflects_lit, on_mirror / 2) << reflects_geometry;
+}
+
+TEST(DefaultScene, FloorReceivesShadowsFromTheCeilingLight) {
+  const Scene s = make_default_scene();
+  const ReferenceTracer ref(s);
+  const glm::dvec3 light(s.lights[0].position);
+  int lit = 0, shadowed = 0;
+  for (int i = 0; i < 40; ++i)
+    for (int k = 0; k < 40; ++k) {
+      const glm::dvec3 p(-0.975 + 0.05 * i, 0.0, -0.975 + 0.05 * k);
+      (sees_light(ref, p, {0, 1, 0}, light) ? lit : shadowed) += 1;
+    }
+  EXPECT_GT(shadowed, 40) << "the blocks and the ball cast shadows on the floor";
+  EXPECT_GT(lit, 800);
+  EXPECT_NE(s.features() & OCT_FEATURE_SHADOWS, 0u);
+}
+
+TEST(DefaultScene, GlassBallIsSmoothAndRefracts) {
+  const Scene s = make_default_scene();
+  const Material* glass = material_named(s, "glass");
+  ASSERT_TRUE(glass);
+  EXPECT_GT(glass->transparency, 0.0f);
+  EXPECT_FLOAT_EQ(glass->ior, 1.5f);
+  std::size_t glass_triangles = 0;
+  Bounds ball;
+  for (const auto& t : s.triangles)
+    if (s.materials[t.material].name == "glass")
+      for (auto v : t.v) ball.grow(s.vertices[v]);
+  const glm::vec3 centre = 0.5f * (ball.lo + ball.hi);
+  for (const auto& t : s.triangles) {
+    if (s.materials[t.material].name != "glass") {
+      EXPECT_FALSE(t.has_normals()) << "only the ball is smooth";
+      continue;
+    }
+    ++glass_triangles;
+    ASSERT_TRUE(t.has_normals());
+    for (int k = 0; k < 3; ++k)
+      EXPECT_GT(glm::dot(s.normals[t.n[k]], glm::normalize(s.vertices[t.v[k]] - centre)), 0.99999f);
+  }
+  EXPECT_EQ(glass_triangles, 1280u);
 }
 
 TEST(LoadScene, BuiltinSpecs) {

@@ -1,6 +1,7 @@
 // The built-in default scene. It is what `octrace` renders without a scene argument, so it shows
-// every primitive kind and every material effect the renderer knows while still reading well as
-// plain Phong with point lights and no shadows.
+// every primitive kind and calls for every effect the renderer knows: shadows on the floor, a
+// mirror that reflects the room, a smooth glass ball that refracts it, highlights. It still reads
+// well as plain Phong where an effect is not simulated (--features).
 #include <cmath>
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -32,13 +33,14 @@ Scene make_default_scene() {
   Scene scene = make_room();
   scene.source = "builtin:default";
 
-  // A mirror hung on the back wall, right of centre where the tall block does not hide it; dark
-  // and glossy so that without reflection rays it still reads as a pane of glass rather than a
-  // grey poster.
+  // A mirror standing in the back right corner, turned 35 degrees towards the left wall. Facing
+  // the camera square on it would show the open front of the room and the black beyond; turned,
+  // it shows the lit red wall, the tall block and the floor. It is dark and glossy so that it
+  // still reads as a pane of glass where reflection rays are not traced.
   Material mirror = shiny("mirror", {0.12f, 0.13f, 0.15f}, 0.9f, 200.0f);
   mirror.reflectivity = 0.9f;
-  Scene pane = make_box({0.12f, 0.45f, -0.995f}, {0.85f, 1.55f, -0.975f});
-  scene.append(pane, glm::mat4(1.0f), scene.add_material(mirror));
+  const Scene pane = make_box({-0.36f, -0.5f, -0.01f}, {0.36f, 0.5f, 0.01f});
+  scene.append(pane, placed({0.52f, 1.3f, -0.77f}, -35.0f), scene.add_material(mirror));
 
   // The two Cornell blocks, turned towards each other.
   const std::uint32_t tall =
