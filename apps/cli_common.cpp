@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "octrace/error.h"
+#include "octrace/feature_mask.h"
 #include "octrace/scenes.h"
 #include "progress.h"
 
@@ -22,6 +23,14 @@ void add_scene_options(CLI::App& app, SceneOptions& o, bool with_backend) {
   app.add_option("--max-prims-per-leaf", o.max_prims_per_leaf, "split nodes with more primitives")
       ->capture_default_str();
   app.add_option("--max-layout-mb", o.max_layout_mb, "refuse layouts larger than this")
+      ->capture_default_str();
+  app.add_option("--normals", o.normals,
+                 "shading normals: file (the scene's own, else flat) | computed (area-weighted "
+                 "vertex normals) | flat (geometric normals only)")
+      ->capture_default_str();
+  app.add_option("--features", o.features,
+                 "effects to simulate: auto (what the scene calls for) | all | a comma-separated "
+                 "list of triangles, spheres, shadows, reflection, refraction, specular")
       ->capture_default_str();
   if (with_backend) {
     app.add_option("--backend", o.backend, "tbb | opencl | cuda | auto")->capture_default_str();
@@ -41,13 +50,19 @@ void add_view_options(CLI::App& app, ViewOptions& o) {
   app.add_option("--fov", o.fov, "vertical field of view in degrees");
 }
 
-Scene load_scene_with_progress(const std::string& spec) {
-  Progress p("loading " + spec);
-  return load_scene(spec);
+Scene load_scene_with_progress(const SceneOptions& o) {
+  const std::optional<NormalMode> normals = parse_normal_mode(o.normals);
+  if (!normals)
+    throw OptionError("--normals", fmt::format("'{}' is not file, computed or flat", o.normals));
+  Progress p("loading " + o.scene);
+  Scene scene = load_scene(o.scene);
+  apply_normal_mode(scene, *normals);
+  return scene;
 }
 
-PipelineOptions pipeline_options(const SceneOptions& o) {
+PipelineOptions pipeline_options(const SceneOptions& o, const Scene& scene) {
   PipelineOptions p;
+  p.features = parse_features(o.features, scene.features());
   p.layout = parse_layout(o.layout);
   p.traversal = parse_traversal(o.traversal);
   p.octree.max_depth = o.max_depth;

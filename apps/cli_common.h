@@ -22,6 +22,8 @@ struct SceneOptions {
   std::string backend = "tbb";
   std::string device;
   std::vector<unsigned> block{8, 8};
+  std::string normals = "file";   // file | computed | flat (NormalMode)
+  std::string features = "auto";  // auto | all | LIST (parse_features)
 };
 
 struct ViewOptions {
@@ -33,8 +35,10 @@ struct ViewOptions {
 void add_scene_options(CLI::App& app, SceneOptions& o, bool with_backend);
 void add_view_options(CLI::App& app, ViewOptions& o);
 
-Scene load_scene_with_progress(const std::string& spec);
-PipelineOptions pipeline_options(const SceneOptions& o);
+// Loads o.scene and applies --normals (OptionError for a bad value, before anything is read).
+Scene load_scene_with_progress(const SceneOptions& o);
+// The pipeline options, with the feature mask that --features asks for on this scene.
+PipelineOptions pipeline_options(const SceneOptions& o, const Scene& scene);
 BackendOptions backend_options(const SceneOptions& o);
 // The scene's camera (or the default framing) with the command-line overrides applied.
 Camera resolve_camera(const Scene& scene, const ViewOptions& v);

@@ -38,7 +38,7 @@ struct Row {
 
 int run_check(CheckArgs a) {
   if (a.frames < 1) throw OptionError("--frames", "must be at least 1");
-  const Scene scene = load_scene_with_progress(a.scene.scene);
+  const Scene scene = load_scene_with_progress(a.scene);
   const Camera cam = resolve_camera(scene, a.view);
   const FrameParams frame =
       make_frame(cam, scene.lights, scene.background, a.view.width, a.view.height);
@@ -57,7 +57,7 @@ int run_check(CheckArgs a) {
   for (Layout layout : all_layouts()) {
     SceneOptions so = a.scene;
     so.layout = layout_name(layout);
-    runs[layout] = prepare_run(scene, pipeline_options(so));
+    runs[layout] = prepare_run(scene, pipeline_options(so, scene));
   }
 
   std::vector<Row> rows;

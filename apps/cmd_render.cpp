@@ -9,6 +9,7 @@
 #include "cli_common.h"
 #include "octrace/backend.h"
 #include "octrace/error.h"
+#include "octrace/feature_mask.h"
 #include "octrace/frame_timing.h"
 #include "octrace/image_io.h"
 #include "progress.h"
@@ -33,8 +34,8 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
 int run_render(const RenderArgs& a) {
   if (a.frames && *a.frames < 1)
     throw OptionError("--frames", fmt::format("{} is not a positive count", *a.frames));
-  const Scene scene = load_scene_with_progress(a.scene.scene);
-  const PipelineOptions popts = pipeline_options(a.scene);
+  const Scene scene = load_scene_with_progress(a.scene);
+  const PipelineOptions popts = pipeline_options(a.scene, scene);
   const Camera cam = resolve_camera(scene, a.view);
   const FrameParams frame =
       make_frame(cam, scene.lights, scene.background, a.view.width, a.view.height);
@@ -110,7 +111,9 @@ int run_render(const RenderArgs& a) {
                    {"internal", st.internal},   {"depth", st.depth},
                    {"leaf_refs", st.leaf_refs}, {"bytes", st.bytes}};
     j["primitives"] = scene.prim_count();
-    j["features"] = run.prepared.info.features;
+    // The names are for people and scripts; the mask is the kernel's own view of the same bits.
+    j["features"] = feature_names(run.prepared.info.features);
+    j["features_mask"] = run.prepared.info.features;
     j["kernel_variant"] = device_scene->variant;
     j["queue_overflows"] = overflows;
     j["nodes_visited_per_ray"] =

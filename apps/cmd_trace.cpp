@@ -15,9 +15,9 @@ struct TraceArgs {
 
 int run_trace(const TraceArgs& a) {
   const std::vector<OctRay> rays = read_rays(a.rays);
-  const Scene scene = load_scene_with_progress(a.scene.scene);
+  const Scene scene = load_scene_with_progress(a.scene);
   auto backend = create_backend(a.scene.backend, backend_options(a.scene));
-  const PreparedRun run = prepare_run(scene, pipeline_options(a.scene));
+  const PreparedRun run = prepare_run(scene, pipeline_options(a.scene, scene));
   auto ds = backend->upload(run.prepared);
   std::vector<OctHit> hits;
   backend->trace(*ds, rays, hits);

@@ -58,6 +58,10 @@ TEST(Cli, RendersDefaultSceneWithStatsAndHits) {
   EXPECT_EQ(j["rays"]["primary"], 64 * 48);
   EXPECT_LE(j["frame_ms"]["min"].get<double>(), j["frame_ms"]["median"].get<double>());
   EXPECT_LE(j["frame_ms"]["median"].get<double>(), j["frame_ms"]["max"].get<double>());
+  // The default scene calls for every effect: the names, and the mask they stand for.
+  EXPECT_EQ(j["features"], nlohmann::json({"triangles", "spheres", "shadows", "reflection",
+                                           "refraction", "specular"}));
+  EXPECT_EQ(j["features_mask"], 63);
   std::uint32_t w = 0, h = 0;
   const auto hv = read_hits(hits.string(), &w, &h);
   EXPECT_EQ(w, 64u);
@@ -84,6 +88,34 @@ TEST(Cli, TraceWritesOneHitPerRay) {
   EXPECT_GE(hv[0].prim, 0);
   EXPECT_NEAR(hv[0].t, 4.0f, 0.05f);  // unit icosphere: the surface is within 1.5% of radius 1
   EXPECT_EQ(hv[1].prim, -1);
+}
+
+TEST(Cli, FeaturesAndNormalsOptions) {
+  const auto dir = test::scratch_dir();
+  const auto png = dir / "out.png", stats = dir / "stats.json";
+  const std::string out =
+      " --width 16 --height 16 -o " + png.string() + " --stats-json " + stats.string();
+  Result r = run("render builtin:room --features shadows,triangles" + out);
+  ASSERT_EQ(r.code, 0) << r.out;
+  auto j = nlohmann::json::parse(std::ifstream(stats));
+  EXPECT_EQ(j["features"], nlohmann::json({"triangles", "shadows"}));
+  EXPECT_EQ(j["features_mask"], 5);
+  r = run("render builtin:room --features auto" + out);
+  ASSERT_EQ(r.code, 0) << r.out;
+  j = nlohmann::json::parse(std::ifstream(stats));
+  EXPECT_EQ(j["features"], nlohmann::json({"triangles", "shadows", "specular"}));
+  r = run("render builtin:room --features all" + out);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(nlohmann::json::parse(std::ifstream(stats))["features_mask"], 63);
+  for (const char* mode : {"file", "computed", "flat"}) {
+    r = run(std::string("render builtin:sphere:1 --normals ") + mode + out);
+    EXPECT_EQ(r.code, 0) << mode << ": " << r.out;
+  }
+  const auto rays = dir / "rays.bin", hits = dir / "hits.bin";
+  write_rays(rays.string(), {OctRay{float4{0, 0, 5, 0}, float4{0, 0, -1, INFINITY}}});
+  r = run("trace builtin:sphere:1 --features triangles --normals flat --rays " + rays.string() +
+          " --hits " + hits.string());
+  EXPECT_EQ(r.code, 0) << r.out;
 }
 
 struct BadCase {
@@ -121,7 +153,11 @@ INSTANTIATE_TEST_SUITE_P(
             "MiB"},
         BadCase{"render --eye 1,2 builtin:room", "--eye"},
         BadCase{"render --up 0,nan,0 builtin:room", "--up"},
-        BadCase{"render builtin:points:0", "points"}));
+        BadCase{"render builtin:points:0", "points"},
+        BadCase{"render --features bogus builtin:room", "--features: unknown feature 'bogus'"},
+        BadCase{"render --features triangles builtin:default", "'spheres'"},
+        BadCase{"render --features , builtin:room", "--features"},
+        BadCase{"render --normals smooth builtin:room", "--normals: 'smooth'"}));
 
 TEST(Cli, MissingBackendIsReportedNotCrashed) {
   // CUDA without a GPU (CI) or not compiled in: either way a clear message and a non-zero exit.
