@@ -38,7 +38,7 @@ struct Row {
 
 int run_check(CheckArgs a) {
   if (a.frames < 1) throw OptionError("--frames", "must be at least 1");
-  const Scene scene = load_scene_with_progress(a.scene.scene);
+  const Scene scene = load_scene_with_progress(a.scene);
   const FrameParams frame = make_view_frame(scene, a.view);
   const std::vector<OctRay> rays = camera_rays(frame);
 
@@ -55,7 +55,7 @@ int run_check(CheckArgs a) {
   for (Layout layout : all_layouts()) {
     SceneOptions so = a.scene;
     so.layout = layout_name(layout);
-    runs[layout] = prepare_run(scene, pipeline_options(so));
+    runs[layout] = prepare_run(scene, pipeline_options(so, scene));
   }
 
   std::vector<Row> rows;

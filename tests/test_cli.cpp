@@ -1,14 +1,14 @@
 // The command line as a user meets it: renders write what they promise, bad input gets a clear
 // message and a non-zero exit, and a failed command leaves no output file behind.
+#include <gtest/gtest.h>
+
 #include <array>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <string>
-
-#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "octrace/image_io.h"
 #include "test_support.h"
@@ -42,8 +42,8 @@ Result run(const std::string& args) {
 TEST(Cli, RendersDefaultSceneWithStatsAndHits) {
   const auto dir = test::scratch_dir();
   const auto png = dir / "out.png", stats = dir / "stats.json", hits = dir / "hits.bin";
-  const Result r = run("render --width 64 --height 48 --frames 2 -o " + png.string() + " --stats-json " +
-                       stats.string() + " --hits " + hits.string());
+  const Result r = run("render --width 64 --height 48 --frames 2 -o " + png.string() +
+                       " --stats-json " + stats.string() + " --hits " + hits.string());
   ASSERT_EQ(r.code, 0) << r.out;
   ASSERT_TRUE(std::filesystem::exists(png));
   std::ifstream f(png, std::ios::binary);
@@ -51,13 +51,17 @@ TEST(Cli, RendersDefaultSceneWithStatsAndHits) {
   f.read(sig, 8);
   EXPECT_EQ(std::string(sig + 1, 3), "PNG");
   const auto j = nlohmann::json::parse(std::ifstream(stats));
-  for (const char* k : {"backend", "layout", "traversal", "width", "height", "build_ms", "upload_ms",
-                        "frame_ms", "mrays", "hit_pixels", "rays", "octree"})
+  for (const char* k : {"backend", "layout", "traversal", "width", "height", "build_ms",
+                        "upload_ms", "frame_ms", "mrays", "hit_pixels", "rays", "octree"})
     EXPECT_TRUE(j.contains(k)) << k;
   EXPECT_EQ(j["width"], 64);
   EXPECT_EQ(j["rays"]["primary"], 64 * 48);
   EXPECT_LE(j["frame_ms"]["min"].get<double>(), j["frame_ms"]["median"].get<double>());
   EXPECT_LE(j["frame_ms"]["median"].get<double>(), j["frame_ms"]["max"].get<double>());
+  // The default scene calls for every effect: the names, and the mask they stand for.
+  EXPECT_EQ(j["features"], nlohmann::json({"triangles", "spheres", "shadows", "reflection",
+                                           "refraction", "specular"}));
+  EXPECT_EQ(j["features_mask"], 63);
   std::uint32_t w = 0, h = 0;
   const auto hv = read_hits(hits.string(), &w, &h);
   EXPECT_EQ(w, 64u);
@@ -73,7 +77,8 @@ TEST(Cli, TraceWritesOneHitPerRay) {
   std::vector<OctRay> rs = {OctRay{float4{0, 0, 5, 0}, float4{0, 0, -1, INFINITY}},
                             OctRay{float4{0, 0, 5, 0}, float4{0, 1, 0, INFINITY}}};
   write_rays(rays.string(), rs);
-  const Result r = run("trace builtin:sphere:2 --rays " + rays.string() + " --hits " + hits.string());
+  const Result r =
+      run("trace builtin:sphere:2 --rays " + rays.string() + " --hits " + hits.string());
   ASSERT_EQ(r.code, 0) << r.out;
   std::uint32_t w = 0, h = 0;
   const auto hv = read_hits(hits.string(), &w, &h);
@@ -83,6 +88,34 @@ TEST(Cli, TraceWritesOneHitPerRay) {
   EXPECT_GE(hv[0].prim, 0);
   EXPECT_NEAR(hv[0].t, 4.0f, 0.05f);  // unit icosphere: the surface is within 1.5% of radius 1
   EXPECT_EQ(hv[1].prim, -1);
+}
+
+TEST(Cli, FeaturesAndNormalsOptions) {
+  const auto dir = test::scratch_dir();
+  const auto png = dir / "out.png", stats = dir / "stats.json";
+  const std::string out =
+      " --width 16 --height 16 -o " + png.string() + " --stats-json " + stats.string();
+  Result r = run("render builtin:room --features shadows,triangles" + out);
+  ASSERT_EQ(r.code, 0) << r.out;
+  auto j = nlohmann::json::parse(std::ifstream(stats));
+  EXPECT_EQ(j["features"], nlohmann::json({"triangles", "shadows"}));
+  EXPECT_EQ(j["features_mask"], 5);
+  r = run("render builtin:room --features auto" + out);
+  ASSERT_EQ(r.code, 0) << r.out;
+  j = nlohmann::json::parse(std::ifstream(stats));
+  EXPECT_EQ(j["features"], nlohmann::json({"triangles", "shadows", "specular"}));
+  r = run("render builtin:room --features all" + out);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(nlohmann::json::parse(std::ifstream(stats))["features_mask"], 63);
+  for (const char* mode : {"file", "computed", "flat"}) {
+    r = run(std::string("render builtin:sphere:1 --normals ") + mode + out);
+    EXPECT_EQ(r.code, 0) << mode << ": " << r.out;
+  }
+  const auto rays = dir / "rays.bin", hits = dir / "hits.bin";
+  write_rays(rays.string(), {OctRay{float4{0, 0, 5, 0}, float4{0, 0, -1, INFINITY}}});
+  r = run("trace builtin:sphere:1 --features triangles --normals flat --rays " + rays.string() +
+          " --hits " + hits.string());
+  EXPECT_EQ(r.code, 0) << r.out;
 }
 
 struct BadCase {
@@ -103,27 +136,35 @@ TEST_P(CliBadInput, FailsClearlyAndWritesNothing) {
 
 INSTANTIATE_TEST_SUITE_P(
     Cases, CliBadInput,
-    testing::Values(BadCase{"render /nonexistent/scene.obj", "/nonexistent/scene.obj"},
-                    BadCase{"render scene.xyz", "scene.xyz"},
-                    BadCase{"render --layout octagon builtin:room", "--layout"},
-                    BadCase{"render --traversal dfs builtin:room", "--traversal"},
-                    BadCase{"render --backend quantum builtin:room", "--backend"},
-                    BadCase{"render --width 0 builtin:room", "--width"},
-                    BadCase{"render --fov 200 builtin:room", "--fov"},
-                    BadCase{"render --max-depth 40 builtin:room", "--max-depth"},
-                    BadCase{"render --max-prims-per-leaf 0 builtin:room", "--max-prims-per-leaf"},
-                    BadCase{"render --eye 0,0,0 --target 0,0,0 builtin:room", "--eye"},
-                    BadCase{"render --frames 0 builtin:room", "--frames"},
-                    BadCase{"render --layout linear --max-prims-per-leaf 1 --max-layout-mb 1 builtin:points:4000", "MiB"},
-                    BadCase{"render --eye 1,2 builtin:room", "--eye"},
-                    BadCase{"render --up 0,nan,0 builtin:room", "--up"},
-                    BadCase{"render builtin:points:0", "points"}));
+    testing::Values(
+        BadCase{"render /nonexistent/scene.obj", "/nonexistent/scene.obj"},
+        BadCase{"render scene.xyz", "scene.xyz"},
+        BadCase{"render --layout octagon builtin:room", "--layout"},
+        BadCase{"render --traversal dfs builtin:room", "--traversal"},
+        BadCase{"render --backend quantum builtin:room", "--backend"},
+        BadCase{"render --width 0 builtin:room", "--width"},
+        BadCase{"render --fov 200 builtin:room", "--fov"},
+        BadCase{"render --max-depth 40 builtin:room", "--max-depth"},
+        BadCase{"render --max-prims-per-leaf 0 builtin:room", "--max-prims-per-leaf"},
+        BadCase{"render --eye 0,0,0 --target 0,0,0 builtin:room", "--eye"},
+        BadCase{"render --frames 0 builtin:room", "--frames"},
+        BadCase{
+            "render --layout linear --max-prims-per-leaf 1 --max-layout-mb 1 builtin:points:4000",
+            "MiB"},
+        BadCase{"render --eye 1,2 builtin:room", "--eye"},
+        BadCase{"render --up 0,nan,0 builtin:room", "--up"},
+        BadCase{"render builtin:points:0", "points"},
+        BadCase{"render --features bogus builtin:room", "--features: unknown feature 'bogus'"},
+        BadCase{"render --features triangles builtin:default", "'spheres'"},
+        BadCase{"render --features , builtin:room", "--features"},
+        BadCase{"render --normals smooth builtin:room", "--normals: 'smooth'"}));
 
 TEST(Cli, MissingBackendIsReportedNotCrashed) {
   // CUDA without a GPU (CI) or not compiled in: either way a clear message and a non-zero exit.
   const Result info = run("info");
   ASSERT_EQ(info.code, 0) << info.out;
-  if (info.out.find("cuda    usable") != std::string::npos) GTEST_SKIP() << "a CUDA device is present";
+  if (info.out.find("cuda    usable") != std::string::npos)
+    GTEST_SKIP() << "a CUDA device is present";
   const auto dir = test::scratch_dir();
   const Result r = run("render --backend cuda builtin:room -o " + (dir / "x.png").string());
   EXPECT_NE(r.code, 0);
@@ -142,7 +183,8 @@ TEST(Cli, SceneWithoutPrimitivesIsAnError) {
 }
 
 TEST(Cli, MalformedRaysFileNamesTheFileAndOffset) {
-  const auto bad = test::write_scratch("bad.rays", std::string("OCTRAYS1\x05\0\0\0\0\0\0\0", 16) + "short");
+  const auto bad =
+      test::write_scratch("bad.rays", std::string("OCTRAYS1\x05\0\0\0\0\0\0\0", 16) + "short");
   const auto hits = test::scratch_dir() / "hits.bin";
   const Result r = run("trace builtin:room --rays " + bad.string() + " --hits " + hits.string());
   EXPECT_NE(r.code, 0);

@@ -35,9 +35,18 @@ PreparedScene prepare_scene(const Scene& scene, const PackedLayout& layout, std:
   for (std::size_t i = 0; i < scene.spheres.size(); ++i)
     p.prims.push_back(OctPrim{static_cast<std::int32_t>(i), -1, -1,
                               (OCT_PRIM_SPHERE << OCT_PRIM_KIND_SHIFT) | scene.spheres[i].material});
-  // Shading normals per triangle corner (docs/shading.md); none yet from the loaders, so every
-  // primitive shades with its geometric normal.
+  // Shading normals per triangle corner (docs/shading.md); a triangle without them, and every
+  // sphere, shades with its geometric normal.
+  p.normals.reserve(scene.normals.size());
+  for (const auto& n : scene.normals) p.normals.push_back(f4(n));
   p.prim_normals.assign(scene.prim_count(), OctPrimNormals{-1, -1, -1, -1});
+  for (std::size_t i = 0; i < scene.triangles.size(); ++i) {
+    const Triangle& t = scene.triangles[i];
+    if (t.has_normals())
+      p.prim_normals[i] = OctPrimNormals{static_cast<std::int32_t>(t.n[0]),
+                                         static_cast<std::int32_t>(t.n[1]),
+                                         static_cast<std::int32_t>(t.n[2]), -1};
+  }
   for (const auto& m : scene.materials)
     p.materials.push_back(OctMaterial{f4(m.ambient), f4(m.diffuse, m.reflectivity),
                                       f4(m.specular, m.shininess),

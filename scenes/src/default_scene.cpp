@@ -1,8 +1,8 @@
 // The built-in default scene. It is what `octrace` renders without a scene argument, so it shows
-// every primitive kind and every material effect the renderer knows while still reading well as
-// plain Phong with point lights and no shadows.
+// every primitive kind and calls for every effect the renderer knows: shadows on the floor, a
+// mirror that reflects the room, a smooth glass ball that refracts it, highlights. It still reads
+// well as plain Phong where an effect is not simulated (--features).
 #include <cmath>
-
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "octrace/scenes.h"
@@ -33,20 +33,24 @@ Scene make_default_scene() {
   Scene scene = make_room();
   scene.source = "builtin:default";
 
-  // A mirror hung on the back wall, right of centre where the tall block does not hide it; dark
-  // and glossy so that without reflection rays it still reads as a pane of glass rather than a
-  // grey poster.
+  // A mirror standing in the back right corner, turned 35 degrees towards the left wall. Facing
+  // the camera square on it would show the open front of the room and the black beyond; turned,
+  // it shows the lit red wall, the tall block and the floor. It is dark and glossy so that it
+  // still reads as a pane of glass where reflection rays are not traced.
   Material mirror = shiny("mirror", {0.12f, 0.13f, 0.15f}, 0.9f, 200.0f);
   mirror.reflectivity = 0.9f;
-  Scene pane = make_box({0.12f, 0.45f, -0.995f}, {0.85f, 1.55f, -0.975f});
-  scene.append(pane, glm::mat4(1.0f), scene.add_material(mirror));
+  const Scene pane = make_box({-0.36f, -0.5f, -0.01f}, {0.36f, 0.5f, 0.01f});
+  scene.append(pane, placed({0.52f, 1.3f, -0.77f}, -35.0f), scene.add_material(mirror));
 
   // The two Cornell blocks, turned towards each other.
-  const std::uint32_t tall = scene.add_material(shiny("tall_box", {0.55f, 0.6f, 0.75f}, 0.3f, 48.0f));
-  const std::uint32_t short_box = scene.add_material(shiny("short_box", {0.78f, 0.74f, 0.66f}, 0.2f, 24.0f));
-  scene.append(make_box({-0.3f, 0.0f, -0.3f}, {0.3f, 1.2f, 0.3f}), placed({-0.4f, 0.0f, -0.4f}, 20.0f), tall);
-  scene.append(make_box({-0.3f, 0.0f, -0.3f}, {0.3f, 0.6f, 0.3f}), placed({0.42f, 0.0f, 0.25f}, -18.0f),
-               short_box);
+  const std::uint32_t tall =
+      scene.add_material(shiny("tall_box", {0.55f, 0.6f, 0.75f}, 0.3f, 48.0f));
+  const std::uint32_t short_box =
+      scene.add_material(shiny("short_box", {0.78f, 0.74f, 0.66f}, 0.2f, 24.0f));
+  scene.append(make_box({-0.3f, 0.0f, -0.3f}, {0.3f, 1.2f, 0.3f}),
+               placed({-0.4f, 0.0f, -0.4f}, 20.0f), tall);
+  scene.append(make_box({-0.3f, 0.0f, -0.3f}, {0.3f, 0.6f, 0.3f}),
+               placed({0.42f, 0.0f, 0.25f}, -18.0f), short_box);
 
   // A glass ball on the floor at the front left.
   Material glass = shiny("glass", {0.55f, 0.66f, 0.75f}, 0.9f, 128.0f);
@@ -56,7 +60,8 @@ Scene make_default_scene() {
                scene.add_material(glass));
 
   // The point-cloud sculpture: a double helix of small balls standing on the short block.
-  const std::uint32_t gold = scene.add_material(shiny("sculpture_gold", {0.85f, 0.62f, 0.2f}, 0.7f, 64.0f));
+  const std::uint32_t gold =
+      scene.add_material(shiny("sculpture_gold", {0.85f, 0.62f, 0.2f}, 0.7f, 64.0f));
   const glm::vec3 base(0.42f, 0.62f, 0.25f);
   constexpr int per_strand = 48;
   for (int strand = 0; strand < 2; ++strand) {

@@ -1,10 +1,11 @@
 // PLY reader (ascii, binary_little_endian, binary_big_endian), written here rather than taken
 // from a library so that every malformed file is reported with its line or byte offset.
 //
-// Elements: `vertex` (x, y, z; other properties skipped), `face` (the list `vertex_indices` or
-// `vertex_index`, fan-triangulated in order), `tristrips` (a list of indices with -1 restarts,
-// alternating winding) and anything else, which is read and discarded so that the elements after
-// it stay aligned. A file whose faces and strips give no triangle is a point cloud.
+// Elements: `vertex` (x, y, z and the optional normal nx, ny, nz; other properties skipped), `face`
+// (the list `vertex_indices` or `vertex_index`, fan-triangulated in order), `tristrips` (a list of
+// indices with -1 restarts, alternating winding) and anything else, which is read and discarded so
+// that the elements after it stay aligned. A file whose faces and strips give no triangle is a
+// point cloud.
 #include <algorithm>
 #include <bit>
 #include <charconv>
@@ -51,13 +52,17 @@ bool parse_type(std::string_view name, PlyType& type) {
 std::size_t type_size(PlyType t) {
   switch (t) {
     case PlyType::int8:
-    case PlyType::uint8: return 1;
+    case PlyType::uint8:
+      return 1;
     case PlyType::int16:
-    case PlyType::uint16: return 2;
+    case PlyType::uint16:
+      return 2;
     case PlyType::int32:
     case PlyType::uint32:
-    case PlyType::float32: return 4;
-    case PlyType::float64: return 8;
+    case PlyType::float32:
+      return 4;
+    case PlyType::float64:
+      return 8;
   }
   return 0;
 }
@@ -79,8 +84,9 @@ struct Element {
   std::int64_t header_line = 0;
   std::vector<Property> props;
   Role role = Role::other;
-  int xyz[3] = {-1, -1, -1};  // property indices of x, y, z for the vertex element
-  int indices = -1;           // property index of the index list for faces and strips
+  int xyz[3] = {-1, -1, -1};   // property indices of x, y, z for the vertex element
+  int nxyz[3] = {-1, -1, -1};  // property indices of nx, ny, nz, or -1 without normals
+  int indices = -1;            // property index of the index list for faces and strips
 };
 
 enum class Format { ascii, binary_le, binary_be };
@@ -125,7 +131,8 @@ Header parse_header(const std::string& path, const std::string& bytes) {
     const auto words = split_words(line);
     auto fail = [&](const std::string& msg) { throw InputError(path, line_no, msg); };
     if (line_no == 1) {
-      if (words.size() != 1 || words[0] != "ply") fail("not a PLY file: the first line must be 'ply'");
+      if (words.size() != 1 || words[0] != "ply")
+        fail("not a PLY file: the first line must be 'ply'");
       continue;
     }
     if (words.empty()) continue;
@@ -133,11 +140,16 @@ Header parse_header(const std::string& path, const std::string& bytes) {
     if (key == "comment" || key == "obj_info") continue;
     if (key == "format") {
       if (words.size() != 3) fail("malformed format line, expected 'format <type> 1.0'");
-      if (words[1] == "ascii") header.format = Format::ascii;
-      else if (words[1] == "binary_little_endian") header.format = Format::binary_le;
-      else if (words[1] == "binary_big_endian") header.format = Format::binary_be;
-      else fail("unknown PLY format '" + std::string(words[1]) + "'");
-      if (words[2] != "1.0" && words[2] != "1") fail("unsupported PLY version '" + std::string(words[2]) + "'");
+      if (words[1] == "ascii")
+        header.format = Format::ascii;
+      else if (words[1] == "binary_little_endian")
+        header.format = Format::binary_le;
+      else if (words[1] == "binary_big_endian")
+        header.format = Format::binary_be;
+      else
+        fail("unknown PLY format '" + std::string(words[1]) + "'");
+      if (words[2] != "1.0" && words[2] != "1")
+        fail("unsupported PLY version '" + std::string(words[2]) + "'");
       have_format = true;
     } else if (key == "element") {
       Element e;
@@ -152,14 +164,18 @@ Header parse_header(const std::string& path, const std::string& bytes) {
       if (header.elements.empty()) fail("property before any element");
       Property p;
       if (words.size() >= 2 && words[1] == "list") {
-        if (words.size() != 5) fail("malformed list property, expected 'property list <count type> <type> <name>'");
+        if (words.size() != 5)
+          fail("malformed list property, expected 'property list <count type> <type> <name>'");
         p.is_list = true;
-        if (!parse_type(words[2], p.count_type)) fail("unknown property type '" + std::string(words[2]) + "'");
-        if (!parse_type(words[3], p.type)) fail("unknown property type '" + std::string(words[3]) + "'");
+        if (!parse_type(words[2], p.count_type))
+          fail("unknown property type '" + std::string(words[2]) + "'");
+        if (!parse_type(words[3], p.type))
+          fail("unknown property type '" + std::string(words[3]) + "'");
         p.name = std::string(words[4]);
       } else {
         if (words.size() != 3) fail("malformed property, expected 'property <type> <name>'");
-        if (!parse_type(words[1], p.type)) fail("unknown property type '" + std::string(words[1]) + "'");
+        if (!parse_type(words[1], p.type))
+          fail("unknown property type '" + std::string(words[1]) + "'");
         p.name = std::string(words[2]);
       }
       header.elements.back().props.push_back(std::move(p));
@@ -176,24 +192,38 @@ Header parse_header(const std::string& path, const std::string& bytes) {
 
   for (auto& e : header.elements) {
     auto fail = [&](const std::string& msg) { throw InputError(path, e.header_line, msg); };
-    if (e.name == "vertex") e.role = Role::vertex;
-    else if (e.name == "face") e.role = Role::face;
-    else if (e.name == "tristrips") e.role = Role::strips;
+    if (e.name == "vertex")
+      e.role = Role::vertex;
+    else if (e.name == "face")
+      e.role = Role::face;
+    else if (e.name == "tristrips")
+      e.role = Role::strips;
     for (int i = 0; i < static_cast<int>(e.props.size()); ++i) {
       const Property& p = e.props[i];
       if (e.role == Role::vertex && !p.is_list) {
         if (p.name == "x") e.xyz[0] = i;
         if (p.name == "y") e.xyz[1] = i;
         if (p.name == "z") e.xyz[2] = i;
+        for (int a = 0; a < 3; ++a) {
+          if (p.name != std::string("n") + "xyz"[a]) continue;
+          if (!is_float(p.type))
+            fail("vertex property " + p.name + " (a normal component) must be float or double");
+          e.nxyz[a] = i;
+        }
       }
       if ((e.role == Role::face || e.role == Role::strips) && p.is_list &&
           (p.name == "vertex_indices" || p.name == "vertex_index") && e.indices < 0) {
-        if (is_float(p.type)) fail("element '" + e.name + "': vertex indices must have an integer type");
+        if (is_float(p.type))
+          fail("element '" + e.name + "': vertex indices must have an integer type");
         e.indices = i;
       }
     }
     if (e.role == Role::vertex && (e.xyz[0] < 0 || e.xyz[1] < 0 || e.xyz[2] < 0))
       fail("vertex element needs scalar properties x, y and z");
+    const int normal_parts = (e.nxyz[0] >= 0) + (e.nxyz[1] >= 0) + (e.nxyz[2] >= 0);
+    if (normal_parts != 0 && normal_parts != 3)
+      fail("vertex element has " + std::to_string(normal_parts) +
+           " of the normal properties nx, ny, nz; a normal needs all three");
     if ((e.role == Role::face || e.role == Role::strips) && e.indices < 0)
       fail("element '" + e.name + "' has no list property vertex_indices");
   }
@@ -204,7 +234,11 @@ Header parse_header(const std::string& path, const std::string& bytes) {
 class AsciiReader {
  public:
   AsciiReader(const std::string& path, const std::string& bytes, const Header& h)
-      : path_(path), data_(bytes.data()), pos_(h.body_offset), end_(bytes.size()), line_(h.body_line - 1) {}
+      : path_(path),
+        data_(bytes.data()),
+        pos_(h.body_offset),
+        end_(bytes.size()),
+        line_(h.body_line - 1) {}
 
   // Moves to the next non-blank line; false at the end of the file.
   bool begin_instance() {
@@ -224,8 +258,8 @@ class AsciiReader {
   void end_instance(const Element& e) {
     skip_blanks();
     if (cur_ < line_end_)
-      fail("element '" + e.name + "' has more values on this line than its " + std::to_string(e.props.size()) +
-           " properties");
+      fail("element '" + e.name + "' has more values on this line than its " +
+           std::to_string(e.props.size()) + " properties");
   }
 
   double real(PlyType t, const char* what) {
@@ -239,7 +273,8 @@ class AsciiReader {
     // Out of range leaves v untouched; strtod gives the overflowed infinity or underflowed zero.
     if (ec == std::errc::result_out_of_range) v = std::strtod(std::string(tok).c_str(), nullptr);
     if (!is_float(t) && v != std::floor(v))
-      fail(std::string(what) + " '" + std::string(tok) + "' is not an integer as its type requires");
+      fail(std::string(what) + " '" + std::string(tok) +
+           "' is not an integer as its type requires");
     return v;
   }
 
@@ -256,21 +291,26 @@ class AsciiReader {
   }
 
   [[noreturn]] void fail(const std::string& msg) const { throw InputError(path_, line_, msg); }
+  // A problem with the instance as a whole: its line.
+  [[noreturn]] void fail_instance(const std::string& msg) const { fail(msg); }
   [[noreturn]] void fail_eof(const Element& e, std::uint64_t done) const {
     throw InputError(path_, line_,
-                     "unexpected end of file: element '" + e.name + "' has " + std::to_string(done) + " of the " +
-                         std::to_string(e.count) + " instances declared on line " + std::to_string(e.header_line));
+                     "unexpected end of file: element '" + e.name + "' has " +
+                         std::to_string(done) + " of the " + std::to_string(e.count) +
+                         " instances declared on line " + std::to_string(e.header_line));
   }
 
  private:
   void skip_blanks() {
-    while (cur_ < line_end_ && (data_[cur_] == ' ' || data_[cur_] == '\t' || data_[cur_] == '\r')) ++cur_;
+    while (cur_ < line_end_ && (data_[cur_] == ' ' || data_[cur_] == '\t' || data_[cur_] == '\r'))
+      ++cur_;
   }
   std::string_view token(const char* what) {
     skip_blanks();
     if (cur_ >= line_end_) fail(std::string("line ends before ") + what);
     const std::size_t start = cur_;
-    while (cur_ < line_end_ && data_[cur_] != ' ' && data_[cur_] != '\t' && data_[cur_] != '\r') ++cur_;
+    while (cur_ < line_end_ && data_[cur_] != ' ' && data_[cur_] != '\t' && data_[cur_] != '\r')
+      ++cur_;
     return {data_ + start, cur_ - start};
   }
 
@@ -285,30 +325,46 @@ class AsciiReader {
 class BinaryReader {
  public:
   BinaryReader(const std::string& path, const std::string& bytes, const Header& h)
-      : path_(path), data_(bytes.data()), pos_(h.body_offset), end_(bytes.size()),
-        swap_(h.format == (std::endian::native == std::endian::little ? Format::binary_be : Format::binary_le)) {}
+      : path_(path),
+        data_(bytes.data()),
+        pos_(h.body_offset),
+        end_(bytes.size()),
+        swap_(h.format == (std::endian::native == std::endian::little ? Format::binary_be
+                                                                      : Format::binary_le)) {}
 
-  bool begin_instance() { return true; }
+  bool begin_instance() {
+    instance_at_ = pos_;
+    return true;
+  }
   void end_instance(const Element&) {}
 
   double real(PlyType t, const char*) {
     value_at_ = pos_;
     switch (t) {
-      case PlyType::int8: return static_cast<std::int8_t>(raw<std::uint8_t>());
-      case PlyType::uint8: return raw<std::uint8_t>();
-      case PlyType::int16: return static_cast<std::int16_t>(raw<std::uint16_t>());
-      case PlyType::uint16: return raw<std::uint16_t>();
-      case PlyType::int32: return static_cast<std::int32_t>(raw<std::uint32_t>());
-      case PlyType::uint32: return raw<std::uint32_t>();
-      case PlyType::float32: return std::bit_cast<float>(raw<std::uint32_t>());
-      case PlyType::float64: return std::bit_cast<double>(raw<std::uint64_t>());
+      case PlyType::int8:
+        return static_cast<std::int8_t>(raw<std::uint8_t>());
+      case PlyType::uint8:
+        return raw<std::uint8_t>();
+      case PlyType::int16:
+        return static_cast<std::int16_t>(raw<std::uint16_t>());
+      case PlyType::uint16:
+        return raw<std::uint16_t>();
+      case PlyType::int32:
+        return static_cast<std::int32_t>(raw<std::uint32_t>());
+      case PlyType::uint32:
+        return raw<std::uint32_t>();
+      case PlyType::float32:
+        return std::bit_cast<float>(raw<std::uint32_t>());
+      case PlyType::float64:
+        return std::bit_cast<double>(raw<std::uint64_t>());
     }
     return 0.0;
   }
 
   std::int64_t integer(PlyType t, const char* what) {
     const double d = real(t, what);
-    if (!(d == std::floor(d)) || std::abs(d) > 9.0e15) fail(std::string(what) + " is not an integer");
+    if (!(d == std::floor(d)) || std::abs(d) > 9.0e15)
+      fail(std::string(what) + " is not an integer");
     return static_cast<std::int64_t>(d);
   }
 
@@ -322,8 +378,14 @@ class BinaryReader {
   void set_element(const Element* e) { element_ = e; }
 
   // Reports the offset where the offending value starts.
-  [[noreturn]] void fail(const std::string& msg) const { throw InputError::at_byte(path_, value_at_, msg); }
+  [[noreturn]] void fail(const std::string& msg) const {
+    throw InputError::at_byte(path_, value_at_, msg);
+  }
   [[noreturn]] void fail_eof(const Element& e, std::uint64_t) const { fail_truncated(e, 1); }
+  // A problem with the instance as a whole: the offset where it starts.
+  [[noreturn]] void fail_instance(const std::string& msg) const {
+    throw InputError::at_byte(path_, instance_at_, msg);
+  }
 
  private:
   template <class U>
@@ -342,8 +404,9 @@ class BinaryReader {
 
   [[noreturn]] void fail_truncated(const Element& e, std::size_t need) const {
     throw InputError::at_byte(path_, pos_,
-                              "truncated binary body: element '" + e.name + "' needs " + std::to_string(need) +
-                                  " more bytes but the file ends at byte " + std::to_string(end_));
+                              "truncated binary body: element '" + e.name + "' needs " +
+                                  std::to_string(need) + " more bytes but the file ends at byte " +
+                                  std::to_string(end_));
   }
 
   const std::string& path_;
@@ -351,6 +414,7 @@ class BinaryReader {
   std::size_t pos_, end_;
   bool swap_;
   std::size_t value_at_ = 0;
+  std::size_t instance_at_ = 0;
   const Element* element_ = nullptr;
 };
 
@@ -361,18 +425,21 @@ void check_binary_size(const std::string& path, const Header& h, std::size_t fil
   double need = 0.0;  // double: counts times sizes may overflow 64 bits in a hostile header
   for (const auto& e : h.elements) {
     double per = 0.0;
-    for (const auto& p : e.props) per += static_cast<double>(type_size(p.is_list ? p.count_type : p.type));
+    for (const auto& p : e.props)
+      per += static_cast<double>(type_size(p.is_list ? p.count_type : p.type));
     need += per * static_cast<double>(e.count);
   }
   if (need > static_cast<double>(available))
     throw InputError::at_byte(path, static_cast<std::int64_t>(h.body_offset),
-                              "header declares at least " + std::to_string(static_cast<std::uint64_t>(need)) +
-                                  " bytes of element data but the file holds only " + std::to_string(available) +
-                                  " after the header");
+                              "header declares at least " +
+                                  std::to_string(static_cast<std::uint64_t>(need)) +
+                                  " bytes of element data but the file holds only " +
+                                  std::to_string(available) + " after the header");
 }
 
 struct MeshData {
   std::vector<glm::vec3> vertices;
+  std::vector<glm::vec3> normals;  // one per vertex when the vertex element has nx, ny, nz
   std::vector<Triangle> triangles;
 };
 
@@ -390,11 +457,14 @@ void read_body(Reader& r, const Header& h, std::size_t body_bytes, MeshData& out
     // Reserve no more than the body could hold, so a lying header cannot force a huge allocation.
     const std::uint64_t plausible = std::min<std::uint64_t>(e.count, body_bytes / 2 + 1);
     if (e.role == Role::vertex) out.vertices.reserve(plausible);
+    const bool with_normals = e.role == Role::vertex && e.nxyz[0] >= 0;
+    if (with_normals) out.normals.reserve(plausible);
     if (e.role == Role::face) out.triangles.reserve(out.triangles.size() + plausible);
 
     if constexpr (std::is_same_v<Reader, BinaryReader>) {
       // Elements of scalars only that we do not use are skipped as one block.
-      if (e.role == Role::other && std::none_of(e.props.begin(), e.props.end(), [](auto& p) { return p.is_list; })) {
+      if (e.role == Role::other &&
+          std::none_of(e.props.begin(), e.props.end(), [](auto& p) { return p.is_list; })) {
         std::size_t stride = 0;
         for (const auto& p : e.props) stride += type_size(p.type);
         r.skip(stride * e.count, e);
@@ -405,16 +475,26 @@ void read_body(Reader& r, const Header& h, std::size_t body_bytes, MeshData& out
     for (std::uint64_t n = 0; n < e.count; ++n) {
       if (!r.begin_instance()) r.fail_eof(e, n);
       glm::vec3 xyz(0.0f);
+      glm::dvec3 normal(0.0);
       for (int pi = 0; pi < static_cast<int>(e.props.size()); ++pi) {
         const Property& p = e.props[pi];
         if (!p.is_list) {
           const double v = r.real(p.type, "a value");
           for (int a = 0; a < 3; ++a) {
-            if (pi != e.xyz[a]) continue;
-            const auto f = static_cast<float>(v);
-            if (!std::isfinite(f))
-              r.fail("vertex " + std::to_string(n) + " has a non-finite " + "xyz"[a] + " coordinate");
-            xyz[a] = f;
+            if (pi == e.xyz[a]) {
+              const auto f = static_cast<float>(v);
+              if (!std::isfinite(f))
+                r.fail("vertex " + std::to_string(n) + " has a non-finite " + "xyz"[a] +
+                       " coordinate");
+              xyz[a] = f;
+            }
+            if (pi == e.nxyz[a]) {
+              const auto f = static_cast<float>(v);
+              if (!std::isfinite(f))
+                r.fail("vertex " + std::to_string(n) + " has a non-finite normal component n" +
+                       "xyz"[a]);
+              normal[a] = f;
+            }
           }
           continue;
         }
@@ -434,11 +514,14 @@ void read_body(Reader& r, const Header& h, std::size_t body_bytes, MeshData& out
           list.push_back(idx);
         }
         if (e.role == Role::face) {
-          if (count < 3) r.fail("face " + std::to_string(n) + " has " + std::to_string(count) + " vertices, fewer than 3");
+          if (count < 3)
+            r.fail("face " + std::to_string(n) + " has " + std::to_string(count) +
+                   " vertices, fewer than 3");
           for (std::int64_t k = 1; k + 1 < count; ++k)
-            out.triangles.push_back(Triangle{{static_cast<std::uint32_t>(list[0]), static_cast<std::uint32_t>(list[k]),
-                                              static_cast<std::uint32_t>(list[k + 1])},
-                                             0});
+            out.triangles.push_back(
+                Triangle{{static_cast<std::uint32_t>(list[0]), static_cast<std::uint32_t>(list[k]),
+                          static_cast<std::uint32_t>(list[k + 1])},
+                         0});
         } else {
           // Each run between restarts is a strip; every second triangle is flipped so all keep
           // the first one's winding. Triangles repeating a vertex are the stitches strippers
@@ -450,7 +533,8 @@ void read_body(Reader& r, const Header& h, std::size_t body_bytes, MeshData& out
               continue;
             }
             if (++run < 3) continue;
-            auto a = static_cast<std::uint32_t>(list[k - 2]), b = static_cast<std::uint32_t>(list[k - 1]),
+            auto a = static_cast<std::uint32_t>(list[k - 2]),
+                 b = static_cast<std::uint32_t>(list[k - 1]),
                  c = static_cast<std::uint32_t>(list[k]);
             if ((run - 3) % 2 == 1) std::swap(a, b);
             if (a == b || b == c || a == c) continue;
@@ -459,6 +543,12 @@ void read_body(Reader& r, const Header& h, std::size_t body_bytes, MeshData& out
         }
       }
       if (e.role == Role::vertex) out.vertices.push_back(xyz);
+      if (with_normals) {
+        // Stored unit length; double keeps a tiny but valid normal from underflowing.
+        if (!(glm::length(normal) > 0.0))
+          r.fail_instance("vertex " + std::to_string(n) + " has a zero-length normal");
+        out.normals.emplace_back(glm::normalize(normal));
+      }
       r.end_instance(e);
     }
   }
@@ -468,7 +558,8 @@ void read_body(Reader& r, const Header& h, std::size_t body_bytes, MeshData& out
 
 Scene load_ply(const std::string& path, const PlyOptions& opts) {
   if (!(opts.point_radius >= 0.0f) || !std::isfinite(opts.point_radius))
-    throw Error("PLY point radius must be a finite value >= 0, got " + std::to_string(opts.point_radius));
+    throw Error("PLY point radius must be a finite value >= 0, got " +
+                std::to_string(opts.point_radius));
   const std::string bytes = scenes_detail::read_file(path);
   const Header header = parse_header(path, bytes);
   MeshData mesh;
@@ -490,8 +581,16 @@ Scene load_ply(const std::string& path, const PlyOptions& opts) {
   if (!mesh.triangles.empty()) {
     scene.vertices = std::move(mesh.vertices);
     scene.triangles = std::move(mesh.triangles);
-    for (auto& t : scene.triangles) t.material = material;
+    // PLY normals belong to vertices, so each corner uses its vertex's normal.
+    const bool smooth = !mesh.normals.empty();
+    scene.normals = std::move(mesh.normals);
+    for (auto& t : scene.triangles) {
+      t.material = material;
+      if (smooth)
+        for (int k = 0; k < 3; ++k) t.n[k] = t.v[k];
+    }
   } else {
+    // A point cloud's spheres have their own exact normals; vertex normals are not needed.
     float radius = opts.point_radius;
     if (radius == 0.0f) {
       Bounds b;
