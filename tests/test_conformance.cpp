@@ -254,8 +254,9 @@ TEST_P(Conformance, RenderAgreesWithTraceOfCameraRays) {
 
 // The whole Whitted image (docs/shading.md) against the double-precision reference's own
 // implementation of the same model. Tolerance (docs/cross-checks.md): at most 0.5% of pixels off
-// by more than 0.05 in a channel, and PSNR at least 40 dB. Observed at 48x48: 126 to 157 dB and no
-// such pixel on every scene, backend and layout. The margin is for single pixels: a primary ray on
+// by more than 0.05 in a channel, and PSNR at least 40 dB. Observed at 48x48: 67 to 157 dB and no
+// such pixel on every scene, backend and layout (67 dB on builtin:default, whose interpolated
+// shading normals differ in float). The margin is for single pixels: a primary ray on
 // a shared edge that the reference's Moller-Trumbore misses (a Tie, as in HitsMatchReference), or a
 // secondary ray that grazes an edge from float origins the reference places differently; one such
 // pixel in 2,304 costs the PSNR about 38 dB alone, which is why the fraction is the main test. A

@@ -129,14 +129,19 @@ dvec3 offset_origin(const Surface& s, const dvec3& ng, double side) {
   return s.p + (side * kOffsetRel * s.scale) * ng;
 }
 
-// The shading normal Ns of docs/shading.md. Per-corner normals plug in here: once Scene has
-// `normals` and Triangle has `n[3]` (0xffffffff for none), a triangle whose three corners all
-// have one shades with normalize((1 - b1 - b2) n0 + b1 n1 + b2 n2), the barycentrics being those
-// in `s`; every other primitive keeps the geometric normal. Until then every primitive shades
-// with Ng. The flip to Ng's side stays whichever normal is used.
-dvec3 shading_normal([[maybe_unused]] const Scene& scene, [[maybe_unused]] std::int32_t prim,
-                     [[maybe_unused]] const Surface& s, const dvec3& ng) {
-  const dvec3 ns = ng;
+// The shading normal Ns of docs/shading.md: a triangle whose corners all have normals shades with
+// normalize((1 - b1 - b2) n0 + b1 n1 + b2 n2), the barycentrics being those in `s`; every other
+// primitive keeps the geometric normal. Either is flipped to Ng's side.
+dvec3 shading_normal(const Scene& scene, std::int32_t prim, const Surface& s, const dvec3& ng) {
+  dvec3 ns = ng;
+  if (prim >= 0 && static_cast<std::size_t>(prim) < scene.triangles.size()) {
+    const Triangle& t = scene.triangles[static_cast<std::size_t>(prim)];
+    if (t.has_normals()) {
+      const dvec3 m = (1.0 - s.b1 - s.b2) * dv(scene.normals[t.n[0]]) +
+                      s.b1 * dv(scene.normals[t.n[1]]) + s.b2 * dv(scene.normals[t.n[2]]);
+      if (glm::dot(m, m) > 0.0) ns = glm::normalize(m);
+    }
+  }
   return glm::dot(ns, ng) < 0.0 ? -ns : ns;
 }
 
