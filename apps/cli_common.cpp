@@ -120,8 +120,8 @@ FrameParams make_view_frame(const Scene& scene, const ViewOptions& v) {
   if (v.max_bounces > OCT_MAX_BOUNCES_LIMIT)
     throw OptionError("--max-bounces", fmt::format("{} is above the kernel's limit of {}",
                                                    v.max_bounces, OCT_MAX_BOUNCES_LIMIT));
-  FrameParams f = make_frame(resolve_camera(scene, v), scene.lights, scene.background, v.width,
-                             v.height);
+  FrameParams f =
+      make_frame(resolve_camera(scene, v), scene.lights, scene.background, v.width, v.height);
   f.frame.max_bounces = v.max_bounces;
   return f;
 }

@@ -25,7 +25,8 @@ std::vector<BackendStatus> backend_statuses(const BackendOptions& opts) {
 #if OCTRACE_HAVE_OPENCL
   out.push_back(opencl_backend_status(opts));
 #else
-  out.push_back({"opencl", false, false, "not compiled in (OpenCL headers and ICD loader were not found)"});
+  out.push_back(
+      {"opencl", false, false, "not compiled in (OpenCL headers and ICD loader were not found)"});
 #endif
   out.push_back(tbb_backend_status(opts));
   return out;
@@ -42,7 +43,9 @@ std::unique_ptr<Backend> create_backend(const std::string& name, const BackendOp
 #if OCTRACE_HAVE_OPENCL
     return make_opencl_backend(opts);
 #else
-    throw BackendUnavailable("opencl: not compiled in (OpenCL headers and ICD loader were not found when this was built)");
+    throw BackendUnavailable(
+        "opencl: not compiled in (OpenCL headers and ICD loader were not found when this was "
+        "built)");
 #endif
   }
   if (name == "cuda") {
@@ -52,7 +55,8 @@ std::unique_ptr<Backend> create_backend(const std::string& name, const BackendOp
     throw BackendUnavailable("cuda: not compiled in (nvcc was not found when this was built)");
 #endif
   }
-  throw OptionError("--backend", fmt::format("unknown backend '{}': expected tbb, opencl, cuda or auto", name));
+  throw OptionError("--backend",
+                    fmt::format("unknown backend '{}': expected tbb, opencl, cuda or auto", name));
 }
 
 std::vector<std::string> backend_info_lines() {

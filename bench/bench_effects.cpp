@@ -6,8 +6,8 @@
 //     closest / any-hit), same run;
 //   - rays of each type per frame.
 // Before anything is timed, every configuration's image is checked against the double-precision
-// reference's Whitted image (the conformance tolerance) and the variants are checked to agree bit for
-// bit; a failure aborts the run.
+// reference's Whitted image (the conformance tolerance) and the variants are checked to agree bit
+// for bit; a failure aborts the run.
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
@@ -108,9 +108,10 @@ int run(int argc, char** argv) {
       const double psnr = image_psnr_rgb(ref.color, s.pixels);
       const double off = image_diff_fraction(ref.color, s.pixels, 0.05);
       if (!(off <= 0.005) || !(psnr >= 40.0))
-        throw Error(fmt::format("validation failed: {} {}: {:.1f} dB, {:.3f}% of pixels off "
-                                "against the reference",
-                                spec, bname, psnr, 100.0 * off));
+        throw Error(
+            fmt::format("validation failed: {} {}: {:.1f} dB, {:.3f}% of pixels off "
+                        "against the reference",
+                        spec, bname, psnr, 100.0 * off));
       if (!same_pixels(s.pixels, g.pixels))
         throw Error(fmt::format("validation failed: {} {}: variant {} differs from {}", spec, bname,
                                 s.variant, g.variant));
@@ -125,17 +126,20 @@ int run(int argc, char** argv) {
         rays[3] += p.rays_refraction;
       }
       const std::string features = fmt::format("0x{:x}", own.prepared.info.features);
-      csv += fmt::format("{},{},{},{},{},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},"
-                         "{:.3f},{},{},{},{},{:.1f}\n",
-                         spec, bname, layout, features, s.variant, s.t.median, s.t.min, s.t.max,
-                         g.t.median, g.t.min, g.t.max, g.t.median / s.t.median, c.t.median,
-                         c.t.median / s.t.median, rays[0], rays[1], rays[2], rays[3], psnr);
-      md += fmt::format("| {} | {} | {} | {} | {:.2f} ({:.2f}..{:.2f}) | {:.2f} ({:.2f}..{:.2f}) | "
-                        "{:.3f} | {:.2f} | {:.3f} | {}, {}, {}, {} | {:.0f} dB |\n",
-                        spec, bname, features, s.variant, s.t.median, s.t.min, s.t.max, g.t.median,
-                        g.t.min, g.t.max, g.t.median / s.t.median, c.t.median,
-                        c.t.median / s.t.median, rays[0], rays[1], rays[2], rays[3], psnr);
-      std::fprintf(stderr, "%s %s: specialised %.2f ms, generic %.2f ms, closest-hit shadows %.2f ms\n",
+      csv += fmt::format(
+          "{},{},{},{},{},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},"
+          "{:.3f},{},{},{},{},{:.1f}\n",
+          spec, bname, layout, features, s.variant, s.t.median, s.t.min, s.t.max, g.t.median,
+          g.t.min, g.t.max, g.t.median / s.t.median, c.t.median, c.t.median / s.t.median, rays[0],
+          rays[1], rays[2], rays[3], psnr);
+      md += fmt::format(
+          "| {} | {} | {} | {} | {:.2f} ({:.2f}..{:.2f}) | {:.2f} ({:.2f}..{:.2f}) | "
+          "{:.3f} | {:.2f} | {:.3f} | {}, {}, {}, {} | {:.0f} dB |\n",
+          spec, bname, features, s.variant, s.t.median, s.t.min, s.t.max, g.t.median, g.t.min,
+          g.t.max, g.t.median / s.t.median, c.t.median, c.t.median / s.t.median, rays[0], rays[1],
+          rays[2], rays[3], psnr);
+      std::fprintf(stderr,
+                   "%s %s: specialised %.2f ms, generic %.2f ms, closest-hit shadows %.2f ms\n",
                    spec.c_str(), bname.c_str(), s.t.median, g.t.median, c.t.median);
     }
   }

@@ -31,7 +31,8 @@ std::size_t pixel_of(const FrameParams& fp, glm::vec3 p) {
   const float sx = glm::dot(d, right) / glm::dot(d, fwd), sy = glm::dot(d, up) / glm::dot(d, fwd);
   const float x = (sx / f.scale_x + 1.0f) * 0.5f * static_cast<float>(f.width) - 0.5f;
   const float y = (1.0f - sy / f.scale_y) * 0.5f * static_cast<float>(f.height) - 0.5f;
-  const auto xi = static_cast<std::size_t>(std::lround(x)), yi = static_cast<std::size_t>(std::lround(y));
+  const auto xi = static_cast<std::size_t>(std::lround(x)),
+             yi = static_cast<std::size_t>(std::lround(y));
   EXPECT_LT(xi, f.width);
   EXPECT_LT(yi, f.height);
   return yi * f.width + xi;
@@ -70,7 +71,7 @@ TEST_P(Effects, PointUnderAnOccluderIsDarkAndOneBesideItIsLit) {
   floor.diffuse = glm::vec3(0.8f);
   floor.specular = glm::vec3(0.0f);
   const std::uint32_t m = s.add_material(floor);
-  add_quad(s, {-4, 0, 4}, {4, 0, 4}, {4, 0, -4}, {-4, 0, -4}, m);                  // floor, up
+  add_quad(s, {-4, 0, 4}, {4, 0, 4}, {4, 0, -4}, {-4, 0, -4}, m);  // floor, up
   add_quad(s, {-0.6f, 1, -0.6f}, {-0.6f, 1, 0.6f}, {0.6f, 1, 0.6f}, {0.6f, 1, -0.6f}, m);  // roof
   s.lights.push_back(PointLight{{0.0f, 3.0f, 0.0f}, glm::vec3(1.0f)});
   s.validate();

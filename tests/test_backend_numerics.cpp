@@ -1,12 +1,12 @@
 // Hard cases from the numerics survey (../shared/reference/numerics.md section 7), run through
 // the octree on every backend and layout: closed-mesh cracks at large offsets (case 1), invalid
 // rays (case 16) and exact-zero direction components (case 11).
+#include <gtest/gtest.h>
+
 #include <cmath>
+#include <glm/gtc/matrix_transform.hpp>
 #include <memory>
 #include <random>
-
-#include <glm/gtc/matrix_transform.hpp>
-#include <gtest/gtest.h>
 
 #include "octrace/error.h"
 #include "octrace/pipeline.h"
@@ -85,13 +85,13 @@ TEST_P(Numerics, InvalidRaysMissWithoutTraversal) {
   auto ds = upload(load_scene("builtin:sphere:2"));
   const float nan = std::nanf("");
   const std::vector<OctRay> rays = {
-      {float4{nan, 0, 5, 0}, float4{0, 0, -1, INFINITY}},        // NaN origin
-      {float4{0, 0, 5, 0}, float4{0, nan, -1, INFINITY}},        // NaN direction
-      {float4{0, 0, 5, 0}, float4{0, 0, 0, INFINITY}},           // zero direction
-      {float4{0, 0, 5, 2}, float4{0, 0, -1, 1}},                 // tmin > tmax
-      {float4{0, 0, 5, 0}, float4{0, 0, -1, nan}},               // NaN tmax
-      {float4{INFINITY, 0, 5, 0}, float4{0, 0, -1, INFINITY}},   // infinite origin
-      {float4{0, 0, 5, 0}, float4{0, 0, -1, INFINITY}},          // a valid ray, for contrast
+      {float4{nan, 0, 5, 0}, float4{0, 0, -1, INFINITY}},       // NaN origin
+      {float4{0, 0, 5, 0}, float4{0, nan, -1, INFINITY}},       // NaN direction
+      {float4{0, 0, 5, 0}, float4{0, 0, 0, INFINITY}},          // zero direction
+      {float4{0, 0, 5, 2}, float4{0, 0, -1, 1}},                // tmin > tmax
+      {float4{0, 0, 5, 0}, float4{0, 0, -1, nan}},              // NaN tmax
+      {float4{INFINITY, 0, 5, 0}, float4{0, 0, -1, INFINITY}},  // infinite origin
+      {float4{0, 0, 5, 0}, float4{0, 0, -1, INFINITY}},         // a valid ray, for contrast
   };
   std::vector<OctHit> hits;
   backend_->trace(*ds, rays, hits);
@@ -132,7 +132,8 @@ TEST_P(Numerics, ZeroDirectionComponentsFromSplitPlanes) {
 
 INSTANTIATE_TEST_SUITE_P(AllBackends, Numerics,
                          testing::Combine(testing::Values("tbb", "opencl", "cuda"),
-                                          testing::Values(Layout::Exhaustive, Layout::Linear, Layout::Hash)),
+                                          testing::Values(Layout::Exhaustive, Layout::Linear,
+                                                          Layout::Hash)),
                          param_name);
 
 }  // namespace

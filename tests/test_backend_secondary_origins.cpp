@@ -31,9 +31,9 @@ std::vector<Shape> shapes() {
   for (float s : {1e-3f, 1.0f, 1e4f})
     for (bool sph : {false, true})
       for (bool far : {false, true})
-        v.push_back(Shape{std::string(sph ? "sphere" : "mesh") + "_" + std::to_string(s) +
-                              (far ? "_far" : ""),
-                          sph, s, far ? glm::vec3(3e2f, -1.2e2f, 5e2f) * s : glm::vec3(0.0f)});
+        v.push_back(Shape{
+            std::string(sph ? "sphere" : "mesh") + "_" + std::to_string(s) + (far ? "_far" : ""),
+            sph, s, far ? glm::vec3(3e2f, -1.2e2f, 5e2f) * s : glm::vec3(0.0f)});
   return v;
 }
 
@@ -52,8 +52,8 @@ Scene shape_scene(const Shape& sh) {
 
 struct Probe {
   std::vector<OctRay> rays;
-  std::vector<int> source;   // primitive each ray leaves
-  std::vector<int> outward;  // 1: leaves the convex shape outwards, 0: goes through its inside
+  std::vector<int> source;    // primitive each ray leaves
+  std::vector<int> outward;   // 1: leaves the convex shape outwards, 0: goes through its inside
   std::vector<double> chord;  // inward rays: the chord length to the far side of a true sphere
 };
 
@@ -116,7 +116,8 @@ TEST_P(SecondaryOrigins, NeverHitTheSurfaceTheyLeave) {
   o.octree.max_depth = 5;
   o.octree.max_prims_per_leaf = 8;
   const PreparedRun run = prepare_run(s, o);
-  const Probe probe = make_probe(s, run.prepared, 2000, 17u + static_cast<std::uint32_t>(shape_index));
+  const Probe probe =
+      make_probe(s, run.prepared, 2000, 17u + static_cast<std::uint32_t>(shape_index));
   auto ds = backend->upload(run.prepared);
   std::vector<OctHit> hits;
   backend->trace(*ds, probe.rays, hits);
@@ -132,9 +133,9 @@ TEST_P(SecondaryOrigins, NeverHitTheSurfaceTheyLeave) {
       // cannot be met twice); for the sphere primitive the far side is the same primitive, so its
       // hit must lie near the far end of the chord, not at t ~ 0 (grazing rays have short chords).
       ++inward;
-      acne = hits[i].prim < 0 || (sh.sphere_primitive
-                                      ? static_cast<double>(hits[i].t) < 0.5 * probe.chord[i]
-                                      : hits[i].prim == probe.source[i]);
+      acne = hits[i].prim < 0 ||
+             (sh.sphere_primitive ? static_cast<double>(hits[i].t) < 0.5 * probe.chord[i]
+                                  : hits[i].prim == probe.source[i]);
     }
     if (acne && ++self_hits <= 3)
       ADD_FAILURE() << sh.name << " ray " << i << (probe.outward[i] ? " outwards" : " inwards")

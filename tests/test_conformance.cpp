@@ -260,8 +260,8 @@ TEST_P(Conformance, RenderAgreesWithTraceOfCameraRays) {
 // a shared edge that the reference's Moller-Trumbore misses (a Tie, as in HitsMatchReference), or a
 // secondary ray that grazes an edge from float origins the reference places differently; one such
 // pixel in 2,304 costs the PSNR about 38 dB alone, which is why the fraction is the main test. A
-// real shading defect is far outside it: shadow rays that hit their own floor plane gave 32.9 dB and
-// 2.9% of pixels on builtin:default.
+// real shading defect is far outside it: shadow rays that hit their own floor plane gave 32.9 dB
+// and 2.9% of pixels on builtin:default.
 TEST_P(Conformance, ImageMatchesReference) {
   std::vector<OctPixel> pixels;
   backend_->render(*ds_, fx_->frame, pixels);
@@ -288,7 +288,8 @@ TEST_P(Conformance, ImageMatchesReference) {
   // The reference's counts agree up to the grazing rays above.
   const RefRayCounts ref = fx_->image.total();
   auto near = [](std::uint64_t a, std::uint64_t b) {
-    return static_cast<double>(a > b ? a - b : b - a) <= 0.03 * static_cast<double>(std::max(a, b)) + 2;
+    return static_cast<double>(a > b ? a - b : b - a) <=
+           0.03 * static_cast<double>(std::max(a, b)) + 2;
   };
   EXPECT_TRUE(near(shadow, ref.shadow)) << shadow << " shadow rays, reference " << ref.shadow;
   EXPECT_TRUE(near(reflection, ref.reflection)) << reflection << " vs " << ref.reflection;

@@ -76,7 +76,8 @@ TEST(KernelOptics, FresnelAtNormalIncidenceAndBrewster) {
   // At Brewster's angle tan(theta) = n2 / n1 the p-polarised part vanishes: F = r_s^2 / 2.
   const double theta = std::atan(1.5);
   const float f = fresnel_dielectric(static_cast<float>(std::cos(theta)), 1.0f / 1.5f, &cos_t);
-  const reference_detail::Fresnel ref = reference_detail::fresnel_dielectric(std::cos(theta), 1.0 / 1.5);
+  const reference_detail::Fresnel ref =
+      reference_detail::fresnel_dielectric(std::cos(theta), 1.0 / 1.5);
   EXPECT_NEAR(ref.r_p, 0.0, 1e-12);
   EXPECT_NEAR(f, 0.5 * ref.r_s * ref.r_s, 1e-6);
 }

@@ -1,10 +1,10 @@
 // The one variant list and its chooser (core/include/octrace/kernel_variants.h): every layout and
 // traversal has a generic entry, the chooser takes the covering fixed mask with the fewest bits,
 // and falls back to the generic entry for masks no fixed one covers.
+#include <gtest/gtest.h>
+
 #include <set>
 #include <string>
-
-#include <gtest/gtest.h>
 
 #include "octrace/error.h"
 #include "octrace/kernel_variants.h"
@@ -26,7 +26,8 @@ std::string pick(std::uint32_t layout, std::uint32_t features) {
   const KernelVariant& v = kernel_variants()[k];
   EXPECT_EQ(v.layout, layout);
   EXPECT_EQ(v.traversal, static_cast<std::uint32_t>(OCT_TRAVERSAL_BFS));
-  EXPECT_TRUE(v.generic || (features & ~v.features) == 0u) << v.name << " does not cover " << features;
+  EXPECT_TRUE(v.generic || (features & ~v.features) == 0u)
+      << v.name << " does not cover " << features;
   return v.name;
 }
 
@@ -40,8 +41,8 @@ TEST(KernelVariants, ListCoversEveryLayoutAndTraversalWithAGenericEntry) {
     EXPECT_EQ(std::string(v.name).rfind(prefix, 0), 0u) << v.name << " should start " << prefix;
   }
   for (Layout l : all_layouts()) {
-    const std::size_t k =
-        choose_kernel_variant(info_for(static_cast<std::uint32_t>(l), OCT_TRAVERSAL_BFS, OCT_FEATURE_ALL));
+    const std::size_t k = choose_kernel_variant(
+        info_for(static_cast<std::uint32_t>(l), OCT_TRAVERSAL_BFS, OCT_FEATURE_ALL));
     EXPECT_TRUE(kernel_variants()[k].generic) << layout_name(l);
   }
 }
@@ -69,7 +70,8 @@ TEST(KernelVariants, UnknownLayoutOrTraversalIsAnError) {
 }
 
 TEST(KernelVariants, ExactNameNamesTheKey) {
-  EXPECT_EQ(exact_variant_name(info_for(OCT_LAYOUT_HASH, OCT_TRAVERSAL_BFS, 0x25u)), "hash_bfs_0x25");
+  EXPECT_EQ(exact_variant_name(info_for(OCT_LAYOUT_HASH, OCT_TRAVERSAL_BFS, 0x25u)),
+            "hash_bfs_0x25");
 }
 
 }  // namespace

@@ -5,12 +5,11 @@
 
 #include <vector>
 
+#include "octrace/host_kernel.h"
 #include "octrace/kernel_types.h"
 #include "octrace/octree_layout.h"
 #include "octrace/prepared_scene.h"
 #include "octrace/scene.h"
-
-#include "octrace/host_kernel.h"
 
 namespace octrace::octree_test {
 

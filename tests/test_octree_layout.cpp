@@ -3,10 +3,10 @@
 // leaf's list, sizes follow the thesis's accounting (Table 1, the 64-face example), and a linear
 // layout that would not fit is refused before it is allocated.
 
+#include <gtest/gtest.h>
+
 #include <cstdio>
 #include <set>
-
-#include <gtest/gtest.h>
 
 #include "octrace/error.h"
 #include "octrace/octree.h"

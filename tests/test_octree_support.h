@@ -4,13 +4,13 @@
 // double and without any enlargement, so a disagreement points at a real bug.
 #pragma once
 
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <random>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "octrace/octree.h"
 #include "octrace/scene.h"

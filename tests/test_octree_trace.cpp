@@ -4,9 +4,9 @@
 // that straddle cells). The same float primitive tests run in both, so any difference means a
 // leaf failed to list a primitive the ray reaches inside it.
 
-#include <random>
-
 #include <gtest/gtest.h>
+
+#include <random>
 
 #include "octrace/octree.h"
 #include "octrace/octree_layout.h"
@@ -114,7 +114,8 @@ void expect_bfs_matches_exhaustive(const Scene& s, const CanonicalOctree& t, std
   std::vector<OctHitState> wants;
   std::uint32_t traced = 0;
   for (const TestRay& r : rays)
-    wants.push_back(trace_closest(reference.kg(), v3(r.org), v3(r.dir), 0.0f, OCT_INFINITY, &traced));
+    wants.push_back(
+        trace_closest(reference.kg(), v3(r.org), v3(r.dir), 0.0f, OCT_INFINITY, &traced));
   for (Layout layout : {Layout::Linear, Layout::Hash}) {
     SCOPED_TRACE(layout_name(layout));
     const PackedLayout p = pack_layout(t, layout, LayoutLimits{});
@@ -123,7 +124,8 @@ void expect_bfs_matches_exhaustive(const Scene& s, const CanonicalOctree& t, std
     for (std::size_t i = 0; i < rays.size(); ++i) {
       const TestRay& r = rays[i];
       const OctHitState& want = wants[i];
-      const OctHitState got = trace_closest(scene.kg(), v3(r.org), v3(r.dir), 0.0f, OCT_INFINITY, &traced);
+      const OctHitState got =
+          trace_closest(scene.kg(), v3(r.org), v3(r.dir), 0.0f, OCT_INFINITY, &traced);
       hits += want.prim >= 0 ? 1 : 0;
       overflows += (got.flags & OCT_PIXEL_QUEUE_OVERFLOW) ? 1 : 0;
       if (got.prim != want.prim || got.t != want.t) {
@@ -134,7 +136,8 @@ void expect_bfs_matches_exhaustive(const Scene& s, const CanonicalOctree& t, std
     }
     EXPECT_EQ(mismatches, 0u);
     EXPECT_EQ(overflows, 0u);
-    EXPECT_EQ(traced, static_cast<std::uint32_t>(rays.size()) * (layout == Layout::Linear ? 2u : 3u))
+    EXPECT_EQ(traced,
+              static_cast<std::uint32_t>(rays.size()) * (layout == Layout::Linear ? 2u : 3u))
         << "trace_closest counts every ray it traces";
     EXPECT_GT(hits, rays.size() / 10)
         << "the rays hardly hit anything; the test would prove little";

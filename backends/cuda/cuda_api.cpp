@@ -1,10 +1,9 @@
 #include "cuda_api.h"
 
 #include <cuda_runtime_api.h>
+#include <fmt/format.h>
 
 #include <utility>
-
-#include <fmt/format.h>
 
 #include "octrace/error.h"
 
@@ -16,7 +15,8 @@ std::string error_string(int code) {
 }
 
 void check(int code, const char* call) {
-  if (code != cudaSuccess) throw Error(fmt::format("cuda: {} failed: {}", call, error_string(code)));
+  if (code != cudaSuccess)
+    throw Error(fmt::format("cuda: {} failed: {}", call, error_string(code)));
 }
 
 DeviceCount device_count() {
@@ -54,8 +54,8 @@ DeviceProps device_props(int index) {
 }
 
 std::string describe(const DeviceProps& p) {
-  return fmt::format("{} (device {}, compute capability {}.{}, {} SMs, {:.1f} GiB)", p.name, p.index,
-                     p.major, p.minor, p.sm_count,
+  return fmt::format("{} (device {}, compute capability {}.{}, {} SMs, {:.1f} GiB)", p.name,
+                     p.index, p.major, p.minor, p.sm_count,
                      static_cast<double>(p.total_memory) / (1024.0 * 1024.0 * 1024.0));
 }
 
@@ -64,7 +64,8 @@ void set_device(int index) { check(cudaSetDevice(index), "cudaSetDevice"); }
 void synchronize(const char* what) {
   const cudaError_t e = cudaDeviceSynchronize();
   if (e != cudaSuccess)
-    throw Error(fmt::format("cuda: cudaDeviceSynchronize after {} failed: {}", what, error_string(e)));
+    throw Error(
+        fmt::format("cuda: cudaDeviceSynchronize after {} failed: {}", what, error_string(e)));
 }
 
 DeviceBuffer::DeviceBuffer(DeviceBuffer&& o) noexcept
@@ -96,7 +97,8 @@ void DeviceBuffer::reserve(std::size_t bytes, const char* what) {
   void* p = nullptr;
   const cudaError_t e = cudaMalloc(&p, bytes);
   if (e != cudaSuccess)
-    throw Error(fmt::format("cuda: cudaMalloc of {} bytes for {} failed: {}", bytes, what, error_string(e)));
+    throw Error(fmt::format("cuda: cudaMalloc of {} bytes for {} failed: {}", bytes, what,
+                            error_string(e)));
   ptr_ = p;
   bytes_ = bytes;
 }
@@ -104,19 +106,23 @@ void DeviceBuffer::reserve(std::size_t bytes, const char* what) {
 void DeviceBuffer::upload(const void* src, std::size_t bytes, const char* what) {
   if (bytes == 0) return;
   if (bytes > bytes_)
-    throw Error(fmt::format("cuda: internal error: {} bytes into the {}-byte {} buffer", bytes, bytes_, what));
+    throw Error(fmt::format("cuda: internal error: {} bytes into the {}-byte {} buffer", bytes,
+                            bytes_, what));
   const cudaError_t e = cudaMemcpy(ptr_, src, bytes, cudaMemcpyHostToDevice);
   if (e != cudaSuccess)
-    throw Error(fmt::format("cuda: cudaMemcpy of {} bytes to {} failed: {}", bytes, what, error_string(e)));
+    throw Error(
+        fmt::format("cuda: cudaMemcpy of {} bytes to {} failed: {}", bytes, what, error_string(e)));
 }
 
 void DeviceBuffer::download(void* dst, std::size_t bytes, const char* what) const {
   if (bytes == 0) return;
   if (bytes > bytes_)
-    throw Error(fmt::format("cuda: internal error: {} bytes from the {}-byte {} buffer", bytes, bytes_, what));
+    throw Error(fmt::format("cuda: internal error: {} bytes from the {}-byte {} buffer", bytes,
+                            bytes_, what));
   const cudaError_t e = cudaMemcpy(dst, ptr_, bytes, cudaMemcpyDeviceToHost);
   if (e != cudaSuccess)
-    throw Error(fmt::format("cuda: cudaMemcpy of {} bytes from {} failed: {}", bytes, what, error_string(e)));
+    throw Error(fmt::format("cuda: cudaMemcpy of {} bytes from {} failed: {}", bytes, what,
+                            error_string(e)));
 }
 
 EventTimer::EventTimer() {
@@ -136,17 +142,22 @@ EventTimer::~EventTimer() {
   if (stop_ != nullptr) (void)cudaEventDestroy(static_cast<cudaEvent_t>(stop_));
 }
 
-void EventTimer::start() { check(cudaEventRecord(static_cast<cudaEvent_t>(start_), 0), "cudaEventRecord"); }
+void EventTimer::start() {
+  check(cudaEventRecord(static_cast<cudaEvent_t>(start_), 0), "cudaEventRecord");
+}
 
-void EventTimer::stop() { check(cudaEventRecord(static_cast<cudaEvent_t>(stop_), 0), "cudaEventRecord"); }
+void EventTimer::stop() {
+  check(cudaEventRecord(static_cast<cudaEvent_t>(stop_), 0), "cudaEventRecord");
+}
 
 double EventTimer::elapsed_ms(const char* what) {
   const cudaError_t e = cudaEventSynchronize(static_cast<cudaEvent_t>(stop_));
   if (e != cudaSuccess)
     throw Error(fmt::format("cuda: {} failed while running: {}", what, error_string(e)));
   float ms = 0.0f;
-  check(cudaEventElapsedTime(&ms, static_cast<cudaEvent_t>(start_), static_cast<cudaEvent_t>(stop_)),
-        "cudaEventElapsedTime");
+  check(
+      cudaEventElapsedTime(&ms, static_cast<cudaEvent_t>(start_), static_cast<cudaEvent_t>(stop_)),
+      "cudaEventElapsedTime");
   return static_cast<double>(ms);
 }
 

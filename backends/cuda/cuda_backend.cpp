@@ -1,7 +1,8 @@
 // The CUDA backend: glue between the Backend interface and the nvcc-compiled kernel variants.
 //
 // - upload(): one cudaMalloc + cudaMemcpy per OCT_SCENE_BUFFERS entry, once; the scene stays
-//   resident until its DeviceScene is destroyed (the thesis's build once, upload once, section 4.1).
+//   resident until its DeviceScene is destroyed (the thesis's build once, upload once,
+//   section 4.1).
 // - render(): only the OctFrame (a kernel argument, by value) and the lights (copied into a buffer
 //   kept with the scene) cross per frame; the kernel parameters are the OctKernelGlobals struct of
 //   device pointers plus the scene info, by value.
@@ -11,12 +12,12 @@
 //   BackendUnavailable and cuda_backend_status reports compiled but not usable.
 #include "cuda_backend.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cstddef>
 #include <limits>
 #include <map>
-
-#include <fmt/format.h>
 
 #include "common/device_choice.h"
 #include "cuda_api.h"
@@ -50,9 +51,10 @@ void validate_block(const BackendOptions& opts) {
   const unsigned long long threads =
       static_cast<unsigned long long>(opts.block_x) * static_cast<unsigned long long>(opts.block_y);
   if (opts.block_x == 0 || opts.block_y == 0 || threads > kMaxThreadsPerBlock)
-    throw OptionError("--block", fmt::format("{}x{} is not a CUDA block shape: block_x * block_y must "
-                                             "be between 1 and {}",
-                                             opts.block_x, opts.block_y, kMaxThreadsPerBlock));
+    throw OptionError("--block",
+                      fmt::format("{}x{} is not a CUDA block shape: block_x * block_y must "
+                                  "be between 1 and {}",
+                                  opts.block_x, opts.block_y, kMaxThreadsPerBlock));
 }
 
 // --device: empty for device 0, a decimal index, or a case-insensitive substring of the name.
@@ -71,11 +73,12 @@ void check_kernel_image(const cuda_detail::DeviceProps& p) {
   KernelAttributes attrs;
   const int rc = n > 0 ? v[0].attributes(&attrs) : 0;
   if (rc != 0)
-    throw BackendUnavailable(fmt::format(
-        "cuda: {} cannot run the kernels ({}); they were built for architectures {}: reconfigure with "
-        "-DOCTRACE_CUDA_ARCHITECTURES={}{}",
-        cuda_detail::describe(p), cuda_detail::error_string(rc), OCTRACE_CUDA_ARCHITECTURES_STRING,
-        p.major, p.minor));
+    throw BackendUnavailable(
+        fmt::format("cuda: {} cannot run the kernels ({}); they were built for architectures {}: "
+                    "reconfigure with "
+                    "-DOCTRACE_CUDA_ARCHITECTURES={}{}",
+                    cuda_detail::describe(p), cuda_detail::error_string(rc),
+                    OCTRACE_CUDA_ARCHITECTURES_STRING, p.major, p.minor));
 }
 
 class CudaScene : public DeviceScene {
@@ -102,7 +105,8 @@ void upload_vector(DeviceBuffer& buf, const std::vector<T>& v, const char* what)
 // shorter before any kernel can read past them.
 class CudaBackend : public Backend {
  public:
-  explicit CudaBackend(const BackendOptions& opts) : block_x_(opts.block_x), block_y_(opts.block_y) {
+  explicit CudaBackend(const BackendOptions& opts)
+      : block_x_(opts.block_x), block_y_(opts.block_y) {
     validate_block(opts);
     const cuda_detail::DeviceCount dc = cuda_detail::device_count();
     if (dc.count == 0) throw BackendUnavailable("cuda: " + no_device_message(dc.reason));
@@ -111,14 +115,15 @@ class CudaBackend : public Backend {
     try {
       cuda_detail::set_device(device_);
     } catch (const Error& e) {
-      throw BackendUnavailable(fmt::format("cuda: {} is not usable: {}", cuda_detail::describe(props_), e.what()));
+      throw BackendUnavailable(
+          fmt::format("cuda: {} is not usable: {}", cuda_detail::describe(props_), e.what()));
     }
     check_kernel_image(props_);
     if (block_x_ > static_cast<unsigned>(props_.max_block_dim_x) ||
         block_y_ > static_cast<unsigned>(props_.max_block_dim_y))
-      throw OptionError("--block", fmt::format("{}x{} exceeds the block dimensions of {} ({}x{})", block_x_,
-                                               block_y_, props_.name, props_.max_block_dim_x,
-                                               props_.max_block_dim_y));
+      throw OptionError("--block", fmt::format("{}x{} exceeds the block dimensions of {} ({}x{})",
+                                               block_x_, block_y_, props_.name,
+                                               props_.max_block_dim_x, props_.max_block_dim_y));
     timer_ = std::make_unique<cuda_detail::EventTimer>();
   }
 
@@ -144,8 +149,8 @@ class CudaBackend : public Backend {
     s->kernel = v;
     s->variant = kernel_variants()[chosen].name;
     s->owner = this;
-#define OCT_X_UPLOAD(type, name)                          \
-  upload_vector(s->name, scene.name, #name);              \
+#define OCT_X_UPLOAD(type, name)             \
+  upload_vector(s->name, scene.name, #name); \
   s->kg.name = static_cast<const type*>(s->name.get());
     OCT_SCENE_BUFFERS(OCT_X_UPLOAD)
 #undef OCT_X_UPLOAD
@@ -156,14 +161,15 @@ class CudaBackend : public Backend {
     return s;
   }
 
-  RenderTimings render(DeviceScene& ds, const FrameParams& frame, std::vector<OctPixel>& pixels) override {
+  RenderTimings render(DeviceScene& ds, const FrameParams& frame,
+                       std::vector<OctPixel>& pixels) override {
     CudaScene& s = own(ds, "render");
     const OctFrame& f = frame.frame;
     if (f.width == 0 || f.height == 0)
       throw Error(fmt::format("cuda: render: empty image {}x{}", f.width, f.height));
     if (f.light_count > frame.lights.size())
-      throw Error(fmt::format("cuda: render: the frame names {} lights but {} were given", f.light_count,
-                              frame.lights.size()));
+      throw Error(fmt::format("cuda: render: the frame names {} lights but {} were given",
+                              f.light_count, frame.lights.size()));
     cuda_detail::set_device(device_);
     RenderTimings t;
 
@@ -177,8 +183,8 @@ class CudaBackend : public Backend {
     s.pixels.reserve(n_pixels * sizeof(OctPixel), "pixels");
     t.transfer_ms = ms_since(t_up);
 
-    const std::string what = fmt::format("render kernel (variant {}, {}x{} blocks)", s.variant,
-                                         block_x_, block_y_);
+    const std::string what =
+        fmt::format("render kernel (variant {}, {}x{} blocks)", s.variant, block_x_, block_y_);
     timer_->start();
     cuda_detail::check(s.kernel->render(kg, f, static_cast<OctPixel*>(s.pixels.get()),
                                         cuda_detail::LaunchShape{block_x_, block_y_}),
@@ -193,7 +199,8 @@ class CudaBackend : public Backend {
     return t;
   }
 
-  RenderTimings trace(DeviceScene& ds, const std::vector<OctRay>& rays, std::vector<OctHit>& hits) override {
+  RenderTimings trace(DeviceScene& ds, const std::vector<OctRay>& rays,
+                      std::vector<OctHit>& hits) override {
     CudaScene& s = own(ds, "trace");
     RenderTimings t;
     hits.resize(rays.size());
@@ -209,8 +216,8 @@ class CudaBackend : public Backend {
     t.transfer_ms = ms_since(t_up);
 
     // One-dimensional blocks with as many threads as a render block.
-    const std::string what = fmt::format("trace kernel (variant {}, {} threads per block)", s.variant,
-                                         block_x_ * block_y_);
+    const std::string what = fmt::format("trace kernel (variant {}, {} threads per block)",
+                                         s.variant, block_x_ * block_y_);
     timer_->start();
     cuda_detail::check(s.kernel->trace(s.kg, static_cast<const OctRay*>(s.rays.get()), count,
                                        static_cast<OctHit*>(s.hits.get()),
@@ -259,9 +266,10 @@ class CudaBackend : public Backend {
     const unsigned threads = block_x_ * block_y_;
     const int cap = std::min(it->second.max_threads_render, it->second.max_threads_trace);
     if (threads > static_cast<unsigned>(cap))
-      throw OptionError("--block", fmt::format("{}x{} = {} threads exceeds the {} threads per block the {} "
-                                               "kernels allow on {}",
-                                               block_x_, block_y_, threads, cap, name, props_.name));
+      throw OptionError("--block",
+                        fmt::format("{}x{} = {} threads exceeds the {} threads per block the {} "
+                                    "kernels allow on {}",
+                                    block_x_, block_y_, threads, cap, name, props_.name));
   }
 
   unsigned block_x_, block_y_;
@@ -301,23 +309,24 @@ std::vector<std::string> cuda_info_lines() {
   std::vector<std::string> lines;
   const cuda_detail::DeviceCount dc = cuda_detail::device_count();
   if (dc.count == 0) {
-    lines.push_back("CUDA: " + no_device_message(dc.reason) + fmt::format(
-        " (kernels built for architectures {})", OCTRACE_CUDA_ARCHITECTURES_STRING));
+    lines.push_back(
+        "CUDA: " + no_device_message(dc.reason) +
+        fmt::format(" (kernels built for architectures {})", OCTRACE_CUDA_ARCHITECTURES_STRING));
     return lines;
   }
   try {
     for (int i = 0; i < dc.count; ++i) {
       const cuda_detail::DeviceProps p = cuda_detail::device_props(i);
       if (i == 0)
-        lines.push_back(fmt::format("CUDA: driver {}.{}, runtime {}.{}, {} device{}, kernels built for "
-                                    "architectures {}",
-                                    p.driver_version / 1000, p.driver_version % 1000 / 10,
-                                    p.runtime_version / 1000, p.runtime_version % 1000 / 10, dc.count,
-                                    dc.count == 1 ? "" : "s", OCTRACE_CUDA_ARCHITECTURES_STRING));
-      lines.push_back(fmt::format("CUDA device {}: {}, {} SMs, {:.1f} GiB, compute capability {}.{}", i,
-                                  p.name, p.sm_count,
-                                  static_cast<double>(p.total_memory) / (1024.0 * 1024.0 * 1024.0), p.major,
-                                  p.minor));
+        lines.push_back(
+            fmt::format("CUDA: driver {}.{}, runtime {}.{}, {} device{}, kernels built for "
+                        "architectures {}",
+                        p.driver_version / 1000, p.driver_version % 1000 / 10,
+                        p.runtime_version / 1000, p.runtime_version % 1000 / 10, dc.count,
+                        dc.count == 1 ? "" : "s", OCTRACE_CUDA_ARCHITECTURES_STRING));
+      lines.push_back(fmt::format(
+          "CUDA device {}: {}, {} SMs, {:.1f} GiB, compute capability {}.{}", i, p.name, p.sm_count,
+          static_cast<double>(p.total_memory) / (1024.0 * 1024.0 * 1024.0), p.major, p.minor));
     }
   } catch (const Error& e) {
     lines.push_back(std::string("CUDA: ") + e.what());

@@ -7,8 +7,8 @@
 
 namespace octrace::cuda_detail {
 
-#define OCT_KERNEL_VARIANT(name, layout, traversal, features, generic)                        \
-  int render_##name(const OctKernelGlobals&, const OctFrame&, OctPixel*, LaunchShape);       \
+#define OCT_KERNEL_VARIANT(name, layout, traversal, features, generic)                           \
+  int render_##name(const OctKernelGlobals&, const OctFrame&, OctPixel*, LaunchShape);           \
   int trace_##name(const OctKernelGlobals&, const OctRay*, std::uint32_t, OctHit*, LaunchShape); \
   int attributes_##name(KernelAttributes*);
 #include "octrace/kernel_variant_list.inc"

@@ -1,10 +1,10 @@
 // The seam between the host backend (g++) and the nvcc-compiled entry files. Both sides name the
 // same shared structs, octrace::OctKernelGlobals and friends: the host defines them with
-// octrace::float4 (octrace/kernel_types.h), an entry file with CUDA's float4 (the kernel is included
-// inside namespace octrace there), and the two float4s have the same bytes, which the probe test
-// checks field by field on the device. So the launchers take the structs by reference, typed, and
-// pass them to the kernels by value; nothing crosses as void* or is copied by a magic size.
-// Results come back as cudaError_t values in an int, which cuda_api.h turns into exceptions.
+// octrace::float4 (octrace/kernel_types.h), an entry file with CUDA's float4 (the kernel is
+// included inside namespace octrace there), and the two float4s have the same bytes, which the
+// probe test checks field by field on the device. So the launchers take the structs by reference,
+// typed, and pass them to the kernels by value; nothing crosses as void* or is copied by a magic
+// size. Results come back as cudaError_t values in an int, which cuda_api.h turns into exceptions.
 #pragma once
 
 #include <cstddef>
@@ -46,8 +46,8 @@ struct KernelVariantFns {
 // The table, generated from the variant list (cuda_variants.cpp).
 const KernelVariantFns* kernel_variant_fns(std::size_t* count);
 
-// Runs core/kernel/entry/probe.h's entry_probe in one thread into device memory `out` of `capacity` words;
-// returns cudaErrorInvalidValue when capacity is smaller than probe_word_count().
+// Runs core/kernel/entry/probe.h's entry_probe in one thread into device memory `out` of `capacity`
+// words; returns cudaErrorInvalidValue when capacity is smaller than probe_word_count().
 int probe_launch(std::uint32_t* out, std::uint32_t capacity);
 std::uint32_t probe_word_count();
 

@@ -1,10 +1,10 @@
 #include "tbb_backend.h"
 
-#include <thread>
-
 #include <fmt/format.h>
 #include <tbb/info.h>
 #include <tbb/version.h>
+
+#include <thread>
 
 #include "octrace/error.h"
 #include "octrace/kernel_variants.h"
@@ -44,11 +44,13 @@ class TbbBackend : public Backend {
  public:
   explicit TbbBackend(const BackendOptions& opts) : tile_w_(opts.block_x), tile_h_(opts.block_y) {
     if (tile_w_ == 0 || tile_h_ == 0 || tile_w_ * tile_h_ > 1u << 16)
-      throw OptionError("--block", fmt::format("{}x{} is not a usable tile size", tile_w_, tile_h_));
+      throw OptionError("--block",
+                        fmt::format("{}x{} is not a usable tile size", tile_w_, tile_h_));
   }
   std::string name() const override { return "tbb"; }
   std::string device_description() const override {
-    return fmt::format("TBB {} on {} threads", TBB_VERSION_STRING, tbb::info::default_concurrency());
+    return fmt::format("TBB {} on {} threads", TBB_VERSION_STRING,
+                       tbb::info::default_concurrency());
   }
   std::uint32_t supported_layouts() const override { return kAllLayoutBits; }
   std::uint32_t supported_traversals() const override { return kAllTraversalBits; }
@@ -59,7 +61,8 @@ class TbbBackend : public Backend {
     return std::make_unique<TbbScene>(scene);
   }
 
-  RenderTimings render(DeviceScene& ds, const FrameParams& frame, std::vector<OctPixel>& pixels) override {
+  RenderTimings render(DeviceScene& ds, const FrameParams& frame,
+                       std::vector<OctPixel>& pixels) override {
     auto& s = static_cast<TbbScene&>(ds);
     s.lights = frame.lights;
     pixels.resize(static_cast<std::size_t>(frame.frame.width) * frame.frame.height);
@@ -71,7 +74,8 @@ class TbbBackend : public Backend {
     return t;
   }
 
-  RenderTimings trace(DeviceScene& ds, const std::vector<OctRay>& rays, std::vector<OctHit>& hits) override {
+  RenderTimings trace(DeviceScene& ds, const std::vector<OctRay>& rays,
+                      std::vector<OctHit>& hits) override {
     auto& s = static_cast<TbbScene&>(ds);
     if (s.lights.empty()) s.lights.push_back(OctLight{});
     hits.resize(rays.size());
@@ -101,8 +105,9 @@ std::unique_ptr<Backend> make_tbb_backend(const BackendOptions& opts) {
 }
 
 BackendStatus tbb_backend_status(const BackendOptions&) {
-  return {"tbb", true, true,
-          fmt::format("TBB {} on {} threads", TBB_VERSION_STRING, tbb::info::default_concurrency())};
+  return {
+      "tbb", true, true,
+      fmt::format("TBB {} on {} threads", TBB_VERSION_STRING, tbb::info::default_concurrency())};
 }
 
 }  // namespace octrace

@@ -11,8 +11,8 @@
 namespace octrace::tbb_kernel {
 
 struct Variant {
-  void (*render)(const OctKernelGlobals& kg, const OctFrame& frame, OctPixel* out,
-                 unsigned tile_w, unsigned tile_h);
+  void (*render)(const OctKernelGlobals& kg, const OctFrame& frame, OctPixel* out, unsigned tile_w,
+                 unsigned tile_h);
   void (*trace)(const OctKernelGlobals& kg, const OctRay* rays, std::uint32_t count, OctHit* out);
   void (*probe)(std::uint32_t* out);
 };

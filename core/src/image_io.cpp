@@ -1,5 +1,6 @@
 #include "octrace/image_io.h"
 
+#include <fmt/format.h>
 #include <png.h>
 #include <unistd.h>
 
@@ -12,8 +13,6 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-
-#include <fmt/format.h>
 
 #include "octrace/error.h"
 
@@ -37,7 +36,8 @@ void write_file_atomic(const std::string& path, const std::string& bytes) {
   std::filesystem::rename(tmp, path, ec);
   if (ec) {
     std::remove(tmp.c_str());
-    throw Error(fmt::format("{}: cannot rename the temporary file into place: {}", path, ec.message()));
+    throw Error(
+        fmt::format("{}: cannot rename the temporary file into place: {}", path, ec.message()));
   }
 }
 
@@ -88,7 +88,8 @@ std::string read_all(const std::string& path) {
 void write_png(const std::string& path, const std::vector<OctPixel>& pixels, std::uint32_t width,
                std::uint32_t height) {
   if (pixels.size() != static_cast<std::size_t>(width) * height)
-    throw Error(fmt::format("{}: image has {} pixels, expected {}x{}", path, pixels.size(), width, height));
+    throw Error(
+        fmt::format("{}: image has {} pixels, expected {}x{}", path, pixels.size(), width, height));
   std::string out;
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
   png_infop info = png ? png_create_info_struct(png) : nullptr;
@@ -131,7 +132,8 @@ void write_hits(const std::string& path, const std::vector<OctHit>& hits, std::u
   write_file_atomic(path, s);
 }
 
-std::vector<OctHit> read_hits(const std::string& path, std::uint32_t* width, std::uint32_t* height) {
+std::vector<OctHit> read_hits(const std::string& path, std::uint32_t* width,
+                              std::uint32_t* height) {
   const std::string s = read_all(path);
   const auto* p = reinterpret_cast<const unsigned char*>(s.data());
   if (s.size() < 16 || s.compare(0, 8, "OCTHITS1") != 0)
@@ -139,8 +141,9 @@ std::vector<OctHit> read_hits(const std::string& path, std::uint32_t* width, std
   const std::uint32_t w = get_u32(p + 8), h = get_u32(p + 12);
   const std::uint64_t n = static_cast<std::uint64_t>(w) * h;
   if (s.size() - 16 != n * 8)
-    throw InputError::at_byte(path, 16, fmt::format("header claims {}x{} hits ({} bytes) but {} bytes follow",
-                                                    w, h, n * 8, s.size() - 16));
+    throw InputError::at_byte(path, 16,
+                              fmt::format("header claims {}x{} hits ({} bytes) but {} bytes follow",
+                                          w, h, n * 8, s.size() - 16));
   std::vector<OctHit> hits(n);
   for (std::uint64_t i = 0; i < n; ++i) {
     hits[i].prim = static_cast<std::int32_t>(get_u32(p + 16 + 8 * i));
@@ -159,8 +162,9 @@ std::vector<OctRay> read_rays(const std::string& path) {
   const std::uint32_t n = get_u32(p + 8);
   if (get_u32(p + 12) != 0) throw InputError::at_byte(path, 12, "reserved word must be 0");
   if (s.size() - 16 != static_cast<std::uint64_t>(n) * 32)
-    throw InputError::at_byte(path, 16, fmt::format("header claims {} rays ({} bytes) but {} bytes follow", n,
-                                                    static_cast<std::uint64_t>(n) * 32, s.size() - 16));
+    throw InputError::at_byte(path, 16,
+                              fmt::format("header claims {} rays ({} bytes) but {} bytes follow", n,
+                                          static_cast<std::uint64_t>(n) * 32, s.size() - 16));
   std::vector<OctRay> rays(n);
   for (std::uint32_t i = 0; i < n; ++i) {
     const unsigned char* r = p + 16 + 32 * static_cast<std::size_t>(i);

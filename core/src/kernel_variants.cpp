@@ -1,9 +1,9 @@
 #include "octrace/kernel_variants.h"
 
+#include <fmt/format.h>
+
 #include <bit>
 #include <iterator>
-
-#include <fmt/format.h>
 
 #include "octrace/error.h"
 #include "octrace/octree_layout.h"
@@ -39,9 +39,10 @@ std::size_t choose_kernel_variant(const OctSceneInfo& info) {
   }
   if (best != std::size(kVariants)) return best;
   if (generic != std::size(kVariants)) return generic;
-  throw Error(fmt::format("no compiled kernel variant for layout {} and traversal {} "
-                          "(cmake/octrace_kernel_variants.cmake lists none)",
-                          info.layout, info.traversal));
+  throw Error(
+      fmt::format("no compiled kernel variant for layout {} and traversal {} "
+                  "(cmake/octrace_kernel_variants.cmake lists none)",
+                  info.layout, info.traversal));
 }
 
 std::string exact_variant_name(const OctSceneInfo& info) {

@@ -10,7 +10,7 @@
 // margin, which puts any remaining rounding (in the kernel's primitive tests, in the tests here)
 // on the side of listing a primitive once too often, never once too few.
 
-#include "octrace/octree.h"
+#include <fmt/format.h>
 
 #include <algorithm>
 #include <array>
@@ -21,9 +21,8 @@
 #include <thread>
 #include <utility>
 
-#include <fmt/format.h>
-
 #include "octrace/error.h"
+#include "octrace/octree.h"
 
 // The kernel's own Morton rule (and its depth limit), so that host and device keys cannot drift
 // apart.
@@ -312,7 +311,8 @@ bool anchored_root_cube(const DBox& all, int max_depth, glm::vec3& centre, float
     const double k = all.lo[a] / unit;
     if (k != std::nearbyint(k) || (std::fabs(all.lo[a]) + side) / unit >= limit) return false;
   }
-  centre = glm::vec3(static_cast<float>(all.lo.x + 0.5 * side), static_cast<float>(all.lo.y + 0.5 * side),
+  centre = glm::vec3(static_cast<float>(all.lo.x + 0.5 * side),
+                     static_cast<float>(all.lo.y + 0.5 * side),
                      static_cast<float>(all.lo.z + 0.5 * side));
   half = static_cast<float>(0.5 * side);
   return true;

@@ -1,8 +1,8 @@
 #include "octrace/pipeline.h"
 
-#include <chrono>
-
 #include <fmt/format.h>
+
+#include <chrono>
 
 #include "octrace/error.h"
 
@@ -20,15 +20,17 @@ PreparedRun prepare_run(const Scene& scene, const PipelineOptions& opts) {
   } else {
     tree = build_octree(scene, opts.octree);
     if (opts.traversal == Traversal::Bfs && !bfs_queue_fits(tree.depth))
-      throw OptionError("--max-depth",
-                        fmt::format("a tree of depth {} can overflow the bfs queue; use a smaller depth",
-                                    tree.depth));
+      throw OptionError(
+          "--max-depth",
+          fmt::format("a tree of depth {} can overflow the bfs queue; use a smaller depth",
+                      tree.depth));
   }
   const PackedLayout packed = pack_layout(tree, opts.layout, opts.limits);
   PreparedRun run;
   run.prepared = prepare_scene(scene, packed, opts.features.value_or(scene.features()));
   run.prepared.info.traversal = static_cast<std::uint32_t>(opts.traversal);
-  run.build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  run.build_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return run;
 }
 

@@ -1,9 +1,9 @@
 #include "octrace/prepared_scene.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
-
-#include <fmt/format.h>
 
 #include "octrace/error.h"
 
@@ -21,7 +21,8 @@ void never_empty(std::vector<T>& v) {
 
 }  // namespace
 
-PreparedScene prepare_scene(const Scene& scene, const PackedLayout& layout, std::uint32_t features) {
+PreparedScene prepare_scene(const Scene& scene, const PackedLayout& layout,
+                            std::uint32_t features) {
   PreparedScene p;
   p.vertices.reserve(scene.vertices.size());
   for (const auto& v : scene.vertices) p.vertices.push_back(f4(v));
@@ -33,8 +34,9 @@ PreparedScene prepare_scene(const Scene& scene, const PackedLayout& layout, std:
                               static_cast<std::int32_t>(t.v[2]),
                               (OCT_PRIM_TRIANGLE << OCT_PRIM_KIND_SHIFT) | t.material});
   for (std::size_t i = 0; i < scene.spheres.size(); ++i)
-    p.prims.push_back(OctPrim{static_cast<std::int32_t>(i), -1, -1,
-                              (OCT_PRIM_SPHERE << OCT_PRIM_KIND_SHIFT) | scene.spheres[i].material});
+    p.prims.push_back(
+        OctPrim{static_cast<std::int32_t>(i), -1, -1,
+                (OCT_PRIM_SPHERE << OCT_PRIM_KIND_SHIFT) | scene.spheres[i].material});
   // Shading normals per triangle corner (docs/shading.md); a triangle without them, and every
   // sphere, shades with its geometric normal.
   p.normals.reserve(scene.normals.size());
@@ -43,9 +45,9 @@ PreparedScene prepare_scene(const Scene& scene, const PackedLayout& layout, std:
   for (std::size_t i = 0; i < scene.triangles.size(); ++i) {
     const Triangle& t = scene.triangles[i];
     if (t.has_normals())
-      p.prim_normals[i] = OctPrimNormals{static_cast<std::int32_t>(t.n[0]),
-                                         static_cast<std::int32_t>(t.n[1]),
-                                         static_cast<std::int32_t>(t.n[2]), -1};
+      p.prim_normals[i] =
+          OctPrimNormals{static_cast<std::int32_t>(t.n[0]), static_cast<std::int32_t>(t.n[1]),
+                         static_cast<std::int32_t>(t.n[2]), -1};
   }
   for (const auto& m : scene.materials)
     p.materials.push_back(OctMaterial{f4(m.ambient), f4(m.diffuse, m.reflectivity),
@@ -77,18 +79,19 @@ PreparedScene prepare_scene(const Scene& scene, const PackedLayout& layout, std:
 }
 
 void check_prepared_scene(const PreparedScene& scene, const std::string& backend) {
-#define OCT_X_NONEMPTY(type, bname)                                                           \
-  if (scene.bname.empty())                                                                    \
-    throw Error(fmt::format("{} upload: the prepared scene's " #bname " buffer is empty; "      \
-                            "prepare_scene gives every buffer at least one element",          \
+#define OCT_X_NONEMPTY(type, bname)                                                        \
+  if (scene.bname.empty())                                                                 \
+    throw Error(fmt::format("{} upload: the prepared scene's " #bname " buffer is empty; " \
+                            "prepare_scene gives every buffer at least one element",       \
                             backend));
   OCT_SCENE_BUFFERS(OCT_X_NONEMPTY)
 #undef OCT_X_NONEMPTY
   const OctSceneInfo& i = scene.info;
   auto within = [&](const char* what, std::uint64_t need, std::size_t have) {
     if (need > have)
-      throw Error(fmt::format("{} upload: the scene info asks for {} {} entries but the buffer holds {}",
-                              backend, need, what, have));
+      throw Error(
+          fmt::format("{} upload: the scene info asks for {} {} entries but the buffer holds {}",
+                      backend, need, what, have));
   };
   within("prims", i.prim_count, scene.prims.size());
   within("prim_normals", i.prim_count, scene.prim_normals.size());

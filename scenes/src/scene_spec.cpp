@@ -44,7 +44,8 @@ Scene load_builtin(const std::string& spec) {
     arity(3, 4, "builtin:points:N[:seed]");
     std::uint64_t n = 0, seed = 1;
     if (!parse_decimal(parts[2], n) || n < 1 || n > max_thesis_points)
-      fail("N must be an integer in 1.." + std::to_string(max_thesis_points) + ", got '" + std::string(parts[2]) + "'");
+      fail("N must be an integer in 1.." + std::to_string(max_thesis_points) + ", got '" +
+           std::string(parts[2]) + "'");
     if (parts.size() == 4 && !parse_decimal(parts[3], seed))
       fail("seed must be a non-negative 64-bit integer, got '" + std::string(parts[3]) + "'");
     return make_thesis_points(static_cast<std::uint32_t>(n), seed);
@@ -52,9 +53,10 @@ Scene load_builtin(const std::string& spec) {
   if (name == "sphere") {
     arity(2, 3, "builtin:sphere[:subdivisions]");
     int sub = 3;
-    if (parts.size() == 3 && (!parse_decimal(parts[2], sub) || sub < 0 || sub > max_sphere_subdivisions))
-      fail("subdivisions must be an integer in 0.." + std::to_string(max_sphere_subdivisions) + ", got '" +
-           std::string(parts[2]) + "'");
+    if (parts.size() == 3 &&
+        (!parse_decimal(parts[2], sub) || sub < 0 || sub > max_sphere_subdivisions))
+      fail("subdivisions must be an integer in 0.." + std::to_string(max_sphere_subdivisions) +
+           ", got '" + std::string(parts[2]) + "'");
     return make_subdivided_sphere(sub);
   }
   if (name == "boxes") {
@@ -66,7 +68,8 @@ Scene load_builtin(const std::string& spec) {
     return make_room();
   }
   fail("unknown builtin scene '" + std::string(name) +
-       "' (known: builtin:default, builtin:points:N[:seed], builtin:sphere[:subdivisions], builtin:boxes, "
+       "' (known: builtin:default, builtin:points:N[:seed], builtin:sphere[:subdivisions], "
+       "builtin:boxes, "
        "builtin:room)");
   return {};
 }
@@ -79,17 +82,26 @@ Scene load_scene(const std::string& spec) {
     scene = load_builtin(spec);
   } else {
     switch (scenes_detail::file_kind(spec)) {
-      case scenes_detail::FileKind::obj: scene = load_obj(spec); break;
-      case scenes_detail::FileKind::ply: scene = load_ply(spec); break;
-      case scenes_detail::FileKind::json: scene = load_json_scene(spec); break;
+      case scenes_detail::FileKind::obj:
+        scene = load_obj(spec);
+        break;
+      case scenes_detail::FileKind::ply:
+        scene = load_ply(spec);
+        break;
+      case scenes_detail::FileKind::json:
+        scene = load_json_scene(spec);
+        break;
       case scenes_detail::FileKind::unknown:
-        throw InputError(spec, 0, "unknown scene format: expected a file ending in .json, .obj or .ply, or builtin:NAME");
+        throw InputError(
+            spec, 0,
+            "unknown scene format: expected a file ending in .json, .obj or .ply, or builtin:NAME");
     }
   }
   scene.source = spec;
   // An image of nothing is almost always a mistake (a wrong file, a mesh whose faces failed to
   // export), so it is reported rather than rendered black.
-  if (scene.prim_count() == 0) throw InputError(spec, 0, "the scene has no triangles or points to render");
+  if (scene.prim_count() == 0)
+    throw InputError(spec, 0, "the scene has no triangles or points to render");
   // Framing and lighting are derived from the content only where the scene brings none, so a
   // scene file's own camera and lights are always respected.
   if (!scene.camera) scene.camera = default_camera_for(scene.bounds());

@@ -1,10 +1,10 @@
 // Helpers shared by the tests: where the real models are, scratch files, small scenes.
 #pragma once
 
+#include <gtest/gtest.h>
+
 #include <filesystem>
 #include <string>
-
-#include <gtest/gtest.h>
 
 namespace octrace::test {
 
@@ -23,6 +23,6 @@ std::filesystem::path write_scratch(const std::string& name, const std::string& 
 }  // namespace octrace::test
 
 // Skips the current test with a reason when the model is absent; otherwise defines `var`.
-#define OCT_MODEL_OR_SKIP(var, file)                                                     \
-  const std::filesystem::path var = ::octrace::test::model_path(file);                   \
+#define OCT_MODEL_OR_SKIP(var, file)                                   \
+  const std::filesystem::path var = ::octrace::test::model_path(file); \
   if (var.empty()) GTEST_SKIP() << "model " << (file) << " not found: ../shared/models is absent"

@@ -34,14 +34,14 @@ using octrace::OctRay;
 /* The globals struct arrives by value in the kernel's parameter space; __grid_constant__ lets the
  * shared code take its address without a per-thread copy. */
 __global__ void oct_cuda_render(const __grid_constant__ OctKernelGlobals kg, const OctFrame frame,
-                                OctPixel *out) {
+                                OctPixel* out) {
   const uint32_t x = blockIdx.x * blockDim.x + threadIdx.x;
   const uint32_t y = blockIdx.y * blockDim.y + threadIdx.y;
   octrace::entry_render_pixel(&kg, frame, x, y, out);
 }
 
-__global__ void oct_cuda_trace(const __grid_constant__ OctKernelGlobals kg, const OctRay *rays,
-                               uint32_t count, OctHit *out) {
+__global__ void oct_cuda_trace(const __grid_constant__ OctKernelGlobals kg, const OctRay* rays,
+                               uint32_t count, OctHit* out) {
   const uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
   if (i < count) octrace::entry_trace_ray(&kg, rays, i, out);
 }
@@ -50,8 +50,8 @@ __global__ void oct_cuda_trace(const __grid_constant__ OctKernelGlobals kg, cons
 
 namespace octrace::cuda_detail {
 
-int OCT_CUDA_CAT(render_, OCT_CUDA_VARIANT)(const OctKernelGlobals &kg, const OctFrame &frame,
-                                            OctPixel *pixels, LaunchShape shape) {
+int OCT_CUDA_CAT(render_, OCT_CUDA_VARIANT)(const OctKernelGlobals& kg, const OctFrame& frame,
+                                            OctPixel* pixels, LaunchShape shape) {
   const dim3 block(shape.block_x, shape.block_y);
   const dim3 grid((frame.width + shape.block_x - 1u) / shape.block_x,
                   (frame.height + shape.block_y - 1u) / shape.block_y);
@@ -59,8 +59,8 @@ int OCT_CUDA_CAT(render_, OCT_CUDA_VARIANT)(const OctKernelGlobals &kg, const Oc
   return static_cast<int>(cudaGetLastError());
 }
 
-int OCT_CUDA_CAT(trace_, OCT_CUDA_VARIANT)(const OctKernelGlobals &kg, const OctRay *rays,
-                                           uint32_t count, OctHit *hits, LaunchShape shape) {
+int OCT_CUDA_CAT(trace_, OCT_CUDA_VARIANT)(const OctKernelGlobals& kg, const OctRay* rays,
+                                           uint32_t count, OctHit* hits, LaunchShape shape) {
   const uint32_t threads = shape.block_x * shape.block_y;
   const dim3 block(threads);
   const dim3 grid((count + threads - 1u) / threads);
@@ -68,7 +68,7 @@ int OCT_CUDA_CAT(trace_, OCT_CUDA_VARIANT)(const OctKernelGlobals &kg, const Oct
   return static_cast<int>(cudaGetLastError());
 }
 
-int OCT_CUDA_CAT(attributes_, OCT_CUDA_VARIANT)(KernelAttributes *out) {
+int OCT_CUDA_CAT(attributes_, OCT_CUDA_VARIANT)(KernelAttributes* out) {
   cudaFuncAttributes render{}, trace{};
   cudaError_t e = cudaFuncGetAttributes(&render, oct_cuda_render);
   if (e == cudaSuccess) e = cudaFuncGetAttributes(&trace, oct_cuda_trace);

@@ -22,7 +22,7 @@ constexpr uint32_t kProbeWords =
 #undef OCT_CUDA_COUNT_STRUCT
 #undef OCT_CUDA_COUNT_FIELD
 
-__global__ void oct_cuda_probe(uint32_t *out) {
+__global__ void oct_cuda_probe(uint32_t* out) {
   if (blockIdx.x == 0 && threadIdx.x == 0) octrace::entry_probe(out);
 }
 
@@ -32,7 +32,7 @@ namespace octrace::cuda_detail {
 
 std::uint32_t probe_word_count() { return kProbeWords; }
 
-int probe_launch(std::uint32_t *out, std::uint32_t capacity) {
+int probe_launch(std::uint32_t* out, std::uint32_t capacity) {
   if (capacity < kProbeWords) return static_cast<int>(cudaErrorInvalidValue);
   oct_cuda_probe<<<1, 1>>>(out);
   return static_cast<int>(cudaGetLastError());

@@ -16,7 +16,7 @@
 /* One work item per pixel, in work groups of --block (8x8 by default) over a range padded to whole
  * groups; entry_render_pixel returns at once outside the frame. */
 __kernel void oct_render(OCT_ALL_BUFFERS(OCT_X_CL_BUFFER_PARAM) OctSceneInfo info, OctFrame frame,
-                         __global OctPixel *out) {
+                         __global OctPixel* out) {
   OctKernelGlobals kg;
   OCT_ALL_BUFFERS(OCT_X_CL_BUFFER_BIND)
   kg.info = info;
@@ -26,7 +26,7 @@ __kernel void oct_render(OCT_ALL_BUFFERS(OCT_X_CL_BUFFER_PARAM) OctSceneInfo inf
 /* One work item per ray. The host pads the NDRange to whole work-groups (an explicit local size,
  * opencl_launch.h), so the work items past the last ray return before reading one. */
 __kernel void oct_trace(OCT_ALL_BUFFERS(OCT_X_CL_BUFFER_PARAM) OctSceneInfo info,
-                        __global const OctRay *rays, __global OctHit *out, uint count) {
+                        __global const OctRay* rays, __global OctHit* out, uint count) {
   if (get_global_id(0) >= count) return;
   OctKernelGlobals kg;
   OCT_ALL_BUFFERS(OCT_X_CL_BUFFER_BIND)
@@ -35,7 +35,7 @@ __kernel void oct_trace(OCT_ALL_BUFFERS(OCT_X_CL_BUFFER_PARAM) OctSceneInfo info
 }
 
 /* A single work item writes the struct sizes and offsets (core/kernel/probe.h). */
-__kernel void oct_probe(__global uint32_t *out) { entry_probe(out); }
+__kernel void oct_probe(__global uint32_t* out) { entry_probe(out); }
 
 #undef OCT_X_CL_BUFFER_PARAM
 #undef OCT_X_CL_BUFFER_BIND

@@ -33,7 +33,7 @@ inline constexpr std::uint32_t kAllTraversalBits = (1u << OCT_TRAVERSAL_COUNT) -
 class Backend {
  public:
   virtual ~Backend() = default;
-  virtual std::string name() const = 0;                 // "tbb", "opencl", "cuda"
+  virtual std::string name() const = 0;                // "tbb", "opencl", "cuda"
   virtual std::string device_description() const = 0;  // one line, for info and stats
   // Bit (1u << OCT_LAYOUT_x) per supported layout; bit (1u << OCT_TRAVERSAL_x) per traversal.
   virtual std::uint32_t supported_layouts() const = 0;
@@ -45,7 +45,8 @@ class Backend {
                                std::vector<OctPixel>& pixels) = 0;
   virtual RenderTimings trace(DeviceScene& scene, const std::vector<OctRay>& rays,
                               std::vector<OctHit>& hits) = 0;
-  // sizeof / offsetof values as the device compiler lays the shared structs out (core/kernel/entry/probe.h).
+  // sizeof / offsetof values as the device compiler lays the shared structs out
+  // (core/kernel/entry/probe.h).
   virtual std::vector<std::uint32_t> probe_struct_layout() = 0;
 };
 

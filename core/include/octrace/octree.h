@@ -3,9 +3,8 @@
 #pragma once
 
 #include <cstdint>
-#include <vector>
-
 #include <glm/glm.hpp>
+#include <vector>
 
 #include "octrace/kernel_types.h"
 #include "octrace/scene.h"
@@ -22,9 +21,9 @@ struct OctreeNode {
   float half = 0.0f;
   std::int32_t kind = OCT_NODE_EMPTY_LEAF;  // OCT_NODE_LEAF, _EMPTY_LEAF or _INTERNAL
   std::int32_t level = 0;
-  std::uint32_t key = 1;                    // Morton key, root 1
+  std::uint32_t key = 1;                                        // Morton key, root 1
   std::int32_t children[8] = {-1, -1, -1, -1, -1, -1, -1, -1};  // indices into nodes, internal only
-  std::uint32_t first_prim = 0;             // range in CanonicalOctree::leaf_prims, leaves only
+  std::uint32_t first_prim = 0;  // range in CanonicalOctree::leaf_prims, leaves only
   std::uint32_t prim_count = 0;
 };
 
@@ -32,11 +31,11 @@ struct CanonicalOctree {
   OctreeParams params;
   glm::vec3 centre{0.0f};
   float half = 0.0f;
-  std::vector<OctreeNode> nodes;         // nodes[0] is the root; children after parents
-  std::vector<std::uint32_t> leaf_prims; // concatenated leaf lists, ascending ids per leaf
-  int depth = 0;                         // deepest level present
+  std::vector<OctreeNode> nodes;          // nodes[0] is the root; children after parents
+  std::vector<std::uint32_t> leaf_prims;  // concatenated leaf lists, ascending ids per leaf
+  int depth = 0;                          // deepest level present
   std::uint64_t leaves = 0, empty_leaves = 0, internal = 0;
-  std::uint32_t max_leaf_prims = 0;      // longest leaf list
+  std::uint32_t max_leaf_prims = 0;  // longest leaf list
 };
 
 // Throws OptionError("--max-depth" / "--max-prims-per-leaf") for values outside what the layouts

@@ -1,7 +1,7 @@
 // Device layouts converted from the canonical octree: exhaustive (no structure), linear and hash
 // (thesis sections 3.3.2 and 3.3.3), each packed into its own records (core/kernel/octree/<layout>/
-// format.h) plus the thesis's leaf primitive matrix. One conversion per layout, each in its own file
-// under core/src/layouts/.
+// format.h) plus the thesis's leaf primitive matrix. One conversion per layout, each in its own
+// file under core/src/layouts/.
 #pragma once
 
 #include <cstdint>
@@ -32,14 +32,14 @@ struct LayoutLimits {
 };
 
 struct LayoutStats {
-  std::uint64_t nodes = 0;         // records in the layout's node buffer (including INVALID slots)
-  std::uint64_t used_nodes = 0;    // records that hold a tree node
+  std::uint64_t nodes = 0;       // records in the layout's node buffer (including INVALID slots)
+  std::uint64_t used_nodes = 0;  // records that hold a tree node
   std::uint64_t leaves = 0;
   std::uint64_t empty_leaves = 0;
   std::uint64_t internal = 0;
-  std::uint64_t leaf_refs = 0;     // primitive references over all leaves
+  std::uint64_t leaf_refs = 0;       // primitive references over all leaves
   std::uint64_t matrix_entries = 0;  // leaf_rows * leaf_count, padding included
-  std::uint64_t bytes = 0;         // node buffer plus leaf primitive matrix
+  std::uint64_t bytes = 0;           // node buffer plus leaf primitive matrix
   int depth = 0;
 };
 
@@ -66,7 +66,8 @@ std::uint64_t linear_layout_bytes(int depth, std::uint64_t leaves, std::uint32_t
 // The thesis's own accounting (section 3.3.3, Table 1): a full tree of height h has 8^h leaves and
 // 8^(h-1) internal nodes in its formula; memory in indices = full tree + leaves * rows.
 std::uint64_t thesis_full_tree_nodes(int h);
-std::uint64_t thesis_index_memory(std::uint64_t full_tree, std::uint64_t leaves, std::uint32_t rows);
+std::uint64_t thesis_index_memory(std::uint64_t full_tree, std::uint64_t leaves,
+                                  std::uint32_t rows);
 
 // Throws Error naming the size (and suggesting a smaller depth or another layout) when the layout
 // would exceed limits.max_bytes.

@@ -1,5 +1,5 @@
-// A scene packed into the shared device buffers (core/kernel/base/buffer_list.h), ready for any backend's
-// upload: one std::vector per buffer of OCT_SCENE_BUFFERS, plus the scene info.
+// A scene packed into the shared device buffers (core/kernel/base/buffer_list.h), ready for any
+// backend's upload: one std::vector per buffer of OCT_SCENE_BUFFERS, plus the scene info.
 #pragma once
 
 #include <cstdint>

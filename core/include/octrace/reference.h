@@ -4,9 +4,8 @@
 #pragma once
 
 #include <cstdint>
-#include <vector>
-
 #include <glm/glm.hpp>
+#include <vector>
 
 #include "octrace/kernel_types.h"
 #include "octrace/scene.h"
@@ -54,8 +53,9 @@ class ReferenceTracer {
 enum class HitVerdict { Match, Tie, Mismatch };
 
 struct HitTolerance {
-  double t_rel = 1e-4;  // relative t tolerance, plus a floor of 8 float ulps of the origin (judge_hit)
-  double margin = 1e-5;    // edge margin for deciding that a ray is ambiguous
+  double t_rel =
+      1e-4;  // relative t tolerance, plus a floor of 8 float ulps of the origin (judge_hit)
+  double margin = 1e-5;  // edge margin for deciding that a ray is ambiguous
 };
 
 // Match: same id as the reference and t within t_rel (or both miss). Tie: another answer that the

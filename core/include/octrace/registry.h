@@ -11,7 +11,7 @@
 namespace octrace {
 
 struct BackendOptions {
-  std::string device;        // --device: index or name substring (OpenCL, CUDA)
+  std::string device;                 // --device: index or name substring (OpenCL, CUDA)
   unsigned block_x = 8, block_y = 8;  // CUDA block / TBB tile size (Annex C)
 };
 

@@ -7,7 +7,7 @@
 #include "kernel/base/shared_types.h"
 
 typedef struct OctKernelGlobals {
-#define OCT_X_GLOBAL_MEMBER(type, name) oct_global const type *name;
+#define OCT_X_GLOBAL_MEMBER(type, name) oct_global const type* name;
   OCT_ALL_BUFFERS(OCT_X_GLOBAL_MEMBER)
 #undef OCT_X_GLOBAL_MEMBER
   OctSceneInfo info;

@@ -10,8 +10,8 @@
 #include "kernel/integrator/trace.h"
 
 /* One pixel of a frame: the Whitted path of its primary ray (integrator/path.h). */
-oct_device_inline void entry_render_pixel(oct_private const OctKernelGlobals *kg, OctFrame frame,
-                                          uint32_t x, uint32_t y, oct_global OctPixel *out) {
+oct_device_inline void entry_render_pixel(oct_private const OctKernelGlobals* kg, OctFrame frame,
+                                          uint32_t x, uint32_t y, oct_global OctPixel* out) {
   if (x >= frame.width || y >= frame.height) return;
   OctVec3 org = vec3_from_float4(frame.eye);
   OctVec3 dir = camera_ray_dir(frame, x, y);
@@ -35,9 +35,9 @@ oct_device_inline void entry_render_pixel(oct_private const OctKernelGlobals *kg
 
 /* One ray of a user-supplied set (octrace trace, conformance tests); i must be below the set's
  * size, which the backend's wrapper checks. */
-oct_device_inline void entry_trace_ray(oct_private const OctKernelGlobals *kg,
-                                       oct_global const OctRay *rays, uint32_t i,
-                                       oct_global OctHit *out) {
+oct_device_inline void entry_trace_ray(oct_private const OctKernelGlobals* kg,
+                                       oct_global const OctRay* rays, uint32_t i,
+                                       oct_global OctHit* out) {
   OctRay r = rays[i];
   uint32_t traced = 0u;
   OctHitState hit = trace_closest(kg, vec3_make(r.org_tmin.x, r.org_tmin.y, r.org_tmin.z),

@@ -6,7 +6,8 @@
 
 #include "kernel/base/shared_types.h"
 
-/* clang-format off: clang-format 14 never settles on one layout for these two lists. */
+/* clang-format 14 never settles on one layout for these two lists. */
+/* clang-format off */
 #define OCT_PROBE_FIELDS(X)                                                                     \
   X(OctLinearNode, box) X(OctLinearNode, key) X(OctLinearNode, leaf) X(OctLinearNode, kind)    \
   X(OctLinearNode, level) X(OctLinearParams, node_count)                                        \
@@ -38,7 +39,7 @@
 /* clang-format on */
 
 /* out receives first every struct's size, then every field's offset. */
-oct_device_inline void entry_probe(oct_global uint32_t *out) {
+oct_device_inline void entry_probe(oct_global uint32_t* out) {
   uint32_t i = 0u;
 #define OCT_X_PROBE_SIZE(T) out[i++] = (uint32_t)sizeof(T);
   OCT_PROBE_STRUCTS(OCT_X_PROBE_SIZE)

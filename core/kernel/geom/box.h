@@ -9,8 +9,8 @@
 #include "kernel/base/vec3.h"
 #include "kernel/geom/ray.h"
 
-oct_device_inline int box_slab(float lo, float hi, float o, float inv_d,
-                               oct_private float *t0, oct_private float *t1) {
+oct_device_inline int box_slab(float lo, float hi, float o, float inv_d, oct_private float* t0,
+                               oct_private float* t1) {
   /* Near and far come from the sign of the reciprocal, not from comparing the two distances: with
    * a -0 direction component (inv_d = -inf) and the origin exactly on a face, one distance is
    * 0 * -inf = NaN, a comparison-based swap then leaves the NaN in the wrong slot, and a ray
@@ -27,8 +27,8 @@ oct_device_inline int box_slab(float lo, float hi, float o, float inv_d,
 
 /* Returns 1 when the ray's [tmin, tmax] range overlaps the cube, with the overlap in t_enter and
  * t_exit. */
-oct_device_inline int box_intersect(float4 box, oct_private const OctRayState *ray,
-                                    oct_private float *t_enter, oct_private float *t_exit) {
+oct_device_inline int box_intersect(float4 box, oct_private const OctRayState* ray,
+                                    oct_private float* t_enter, oct_private float* t_exit) {
   float t0 = ray->tmin, t1 = ray->tmax;
   if (!box_slab(box.x - box.w, box.x + box.w, ray->org.x, ray->inv_dir.x, &t0, &t1)) return 0;
   if (!box_slab(box.y - box.w, box.y + box.w, ray->org.y, ray->inv_dir.y, &t0, &t1)) return 0;

@@ -15,8 +15,8 @@ oct_device_inline uint32_t prim_kind(OctPrim p) { return p.meta >> OCT_PRIM_KIND
 oct_device_inline uint32_t prim_material(OctPrim p) { return p.meta & OCT_PRIM_MATERIAL_MASK; }
 
 /* Distance to primitive `id` or a negative value for a miss. */
-oct_device_inline float prim_intersect(oct_private const OctKernelGlobals *kg,
-                                       oct_private const OctRayState *ray, int id) {
+oct_device_inline float prim_intersect(oct_private const OctKernelGlobals* kg,
+                                       oct_private const OctRayState* ray, int id) {
   OctPrim p = oct_fetch(kg, prims, id);
   if (prim_kind(p) == OCT_PRIM_SPHERE) {
     if (!OCT_HAS_FEATURE(&kg->info, OCT_FEATURE_SPHERES)) return -1.0f;
@@ -28,15 +28,15 @@ oct_device_inline float prim_intersect(oct_private const OctKernelGlobals *kg,
                             vec3_from_float4(oct_fetch(kg, vertices, p.v2)));
 }
 
-oct_device_inline void prim_test(oct_private const OctKernelGlobals *kg,
-                                 oct_private const OctRayState *ray, int id,
-                                 oct_private OctHitState *hit) {
+oct_device_inline void prim_test(oct_private const OctKernelGlobals* kg,
+                                 oct_private const OctRayState* ray, int id,
+                                 oct_private OctHitState* hit) {
   float t = prim_intersect(kg, ray, id);
   if (t >= 0.0f) hit_offer(hit, id, t);
 }
 
 /* Geometric normal at a hit, facing against the ray. */
-oct_device_inline OctVec3 prim_normal(oct_private const OctKernelGlobals *kg, int id, OctVec3 pos,
+oct_device_inline OctVec3 prim_normal(oct_private const OctKernelGlobals* kg, int id, OctVec3 pos,
                                       OctVec3 dir) {
   OctPrim p = oct_fetch(kg, prims, id);
   OctVec3 n;

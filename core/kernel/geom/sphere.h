@@ -10,7 +10,7 @@
 #include "kernel/base/vec3.h"
 #include "kernel/geom/ray.h"
 
-oct_device_inline float sphere_intersect(oct_private const OctRayState *ray, float4 sphere) {
+oct_device_inline float sphere_intersect(oct_private const OctRayState* ray, float4 sphere) {
   OctVec3 centre = vec3_from_float4(sphere);
   float r = sphere.w;
   OctVec3 f = vec3_sub(ray->org, centre);

@@ -11,13 +11,12 @@
 #include "kernel/geom/ray.h"
 #include "kernel/geom/triangle.h"
 
-
 typedef struct OctSurface {
-  OctVec3 p;      /* the hit point, recomputed from the primitive */
-  OctVec3 p_err;  /* componentwise bound on |p - exact point| */
-  OctVec3 ng;     /* unit geometric normal, facing against the ray */
-  OctVec3 n_out;  /* unit outward normal: triangle winding, sphere centre to point */
-  OctVec3 ns;     /* unit shading normal, on ng's side */
+  OctVec3 p;     /* the hit point, recomputed from the primitive */
+  OctVec3 p_err; /* componentwise bound on |p - exact point| */
+  OctVec3 ng;    /* unit geometric normal, facing against the ray */
+  OctVec3 n_out; /* unit outward normal: triangle winding, sphere centre to point */
+  OctVec3 ns;    /* unit shading normal, on ng's side */
   uint32_t material;
 } OctSurface;
 
@@ -26,7 +25,7 @@ oct_device_inline OctVec3 vec3_abs(OctVec3 a) {
 }
 
 /* The surface of primitive `id` where the ray (org, dir) hits it at distance t. */
-oct_device_inline OctSurface surface_at(oct_private const OctKernelGlobals *kg, OctVec3 org,
+oct_device_inline OctSurface surface_at(oct_private const OctKernelGlobals* kg, OctVec3 org,
                                         OctVec3 dir, int id, float t) {
   OctSurface s;
   OctPrim prim = oct_fetch(kg, prims, id);
@@ -40,7 +39,8 @@ oct_device_inline OctSurface surface_at(oct_private const OctKernelGlobals *kg, 
      * offset from the centre; adding the centre back rounds once more. */
     if (len > 0.0f) rel = vec3_scale(rel, sp.w / len);
     s.p = vec3_add(c, rel);
-    s.p_err = vec3_add(vec3_scale(vec3_abs(rel), OCT_GAMMA5), vec3_scale(vec3_abs(s.p), OCT_GAMMA1));
+    s.p_err =
+        vec3_add(vec3_scale(vec3_abs(rel), OCT_GAMMA5), vec3_scale(vec3_abs(s.p), OCT_GAMMA1));
     s.n_out = len > 0.0f ? vec3_scale(rel, 1.0f / sp.w) : vec3_make(0.0f, 0.0f, 1.0f);
     s.n_out = vec3_normalize(s.n_out);
   } else {
@@ -90,7 +90,7 @@ oct_device_inline float next_float_down(float v) {
 /* A secondary-ray origin off the surface on the side of `dir` (pbrt-v4's OffsetRayOrigin): moved
  * along the geometric normal by the error bound's projection on it, then each coordinate rounded
  * one float further away, so the new ray cannot start behind the surface it leaves. */
-oct_device_inline OctVec3 offset_ray_origin(oct_private const OctSurface *s, OctVec3 dir) {
+oct_device_inline OctVec3 offset_ray_origin(oct_private const OctSurface* s, OctVec3 dir) {
   float d = vec3_dot(vec3_abs(s->ng), s->p_err);
   OctVec3 off = vec3_scale(s->ng, d);
   if (vec3_dot(dir, s->ng) < 0.0f) off = vec3_scale(off, -1.0f);

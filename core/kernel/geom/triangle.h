@@ -14,10 +14,10 @@
  * t * det, and a bound on the rounding error of t * det (pbrt-v4 section 6.8.7, scaled by det) so
  * that a hit too close to the origin to be told from t = 0 can be refused. Returns 0 when the ray
  * misses the triangle's interior and edges. */
-oct_device_inline int triangle_edges(oct_private const OctRayState *ray, OctVec3 p0, OctVec3 p1,
-                                     OctVec3 p2, oct_private float *u, oct_private float *v,
-                                     oct_private float *w, oct_private float *t_scaled,
-                                     oct_private float *t_scaled_err) {
+oct_device_inline int triangle_edges(oct_private const OctRayState* ray, OctVec3 p0, OctVec3 p1,
+                                     OctVec3 p2, oct_private float* u, oct_private float* v,
+                                     oct_private float* w, oct_private float* t_scaled,
+                                     oct_private float* t_scaled_err) {
   OctVec3 a = vec3_sub(p0, ray->org);
   OctVec3 b = vec3_sub(p1, ray->org);
   OctVec3 c = vec3_sub(p2, ray->org);
@@ -50,7 +50,7 @@ oct_device_inline int triangle_edges(oct_private const OctRayState *ray, OctVec3
 /* The distance t in (tmin, tmax), or a negative value for a miss. A t that does not exceed its
  * own error bound is a miss too: a secondary ray leaving this surface from an error-bounded origin
  * (geom/surface.h) must not find it again at t ~ 0. */
-oct_device_inline float triangle_intersect(oct_private const OctRayState *ray, OctVec3 p0,
+oct_device_inline float triangle_intersect(oct_private const OctRayState* ray, OctVec3 p0,
                                            OctVec3 p1, OctVec3 p2) {
   float u, v, w, t_scaled, t_scaled_err;
   if (!triangle_edges(ray, p0, p1, p2, &u, &v, &w, &t_scaled, &t_scaled_err)) return -1.0f;
@@ -64,7 +64,7 @@ oct_device_inline float triangle_intersect(oct_private const OctRayState *ray, O
 
 /* Barycentric coordinates (b0, b1, b2) of the ray's crossing of the triangle's plane, from the
  * same edge functions the hit was found with; (1/3, 1/3, 1/3) if the ray no longer meets it. */
-oct_device_inline OctVec3 triangle_barycentrics(oct_private const OctRayState *ray, OctVec3 p0,
+oct_device_inline OctVec3 triangle_barycentrics(oct_private const OctRayState* ray, OctVec3 p0,
                                                 OctVec3 p1, OctVec3 p2) {
   float u, v, w, t_scaled, t_scaled_err;
   if (!triangle_edges(ray, p0, p1, p2, &u, &v, &w, &t_scaled, &t_scaled_err) || u + v + w == 0.0f)

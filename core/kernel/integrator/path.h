@@ -40,7 +40,7 @@ oct_device_inline OctPathRay path_ray(OctVec3 org, OctVec3 dir, float weight, ui
 /* Exact dielectric Fresnel reflectance for unpolarised light, with cos_i > 0 on the incident side,
  * eta = n_incident / n_transmitted; sets *cos_t and returns 1 (total internal reflection, with
  * *cos_t = 0) when no ray is transmitted. */
-oct_device_inline float fresnel_dielectric(float cos_i, float eta, oct_private float *cos_t) {
+oct_device_inline float fresnel_dielectric(float cos_i, float eta, oct_private float* cos_t) {
   float sin2_t = eta * eta * (1.0f - cos_i * cos_i);
   if (sin2_t >= 1.0f) {
     *cos_t = 0.0f;
@@ -67,9 +67,9 @@ oct_device_inline OctVec3 refract_direction(OctVec3 d, OctVec3 n, float eta, flo
 
 /* The colour of the primary ray (org, dir); its closest hit goes to *primary, every traced ray is
  * counted in px's rays_* fields. */
-oct_device_inline OctVec3 path_radiance(oct_private const OctKernelGlobals *kg, OctFrame frame,
-                                        OctVec3 org, OctVec3 dir, oct_private OctHitState *primary,
-                                        oct_private OctPixel *px) {
+oct_device_inline OctVec3 path_radiance(oct_private const OctKernelGlobals* kg, OctFrame frame,
+                                        OctVec3 org, OctVec3 dir, oct_private OctHitState* primary,
+                                        oct_private OctPixel* px) {
   OctPathRay stack[OCT_PATH_STACK_SIZE];
   int top = 0;
   uint32_t max_bounces =
@@ -79,7 +79,7 @@ oct_device_inline OctVec3 path_radiance(oct_private const OctKernelGlobals *kg, 
   stack[top++] = path_ray(org, dir, 1.0f, 0u, OCT_RAY_PRIMARY);
   while (top > 0) {
     OctPathRay r = stack[--top];
-    oct_private uint32_t *counter = r.kind == OCT_RAY_PRIMARY      ? &px->rays_primary
+    oct_private uint32_t* counter = r.kind == OCT_RAY_PRIMARY      ? &px->rays_primary
                                     : r.kind == OCT_RAY_REFLECTION ? &px->rays_reflection
                                                                    : &px->rays_refraction;
     OctHitState hit = trace_closest(kg, r.org, r.dir, 0.0f, OCT_INFINITY, counter);
@@ -89,7 +89,8 @@ oct_device_inline OctVec3 path_radiance(oct_private const OctKernelGlobals *kg, 
       continue;
     }
     OctSurface s = surface_at(kg, r.org, r.dir, hit.prim, hit.t);
-    color = vec3_add(color, vec3_scale(shade_local(kg, frame, &s, r.dir, &px->rays_shadow), r.weight));
+    color =
+        vec3_add(color, vec3_scale(shade_local(kg, frame, &s, r.dir, &px->rays_shadow), r.weight));
     if (r.depth >= max_bounces) continue;
     OctMaterial m = oct_fetch(kg, materials, s.material);
     float kr = OCT_HAS_FEATURE(&kg->info, OCT_FEATURE_REFLECTION) ? m.diffuse.w : 0.0f;

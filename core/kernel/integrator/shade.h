@@ -11,9 +11,9 @@
 
 /* Ambient plus, per light on the front of the shading normal and not blocked, the diffuse and
  * specular terms. Each shadow ray is counted in *shadow_rays. */
-oct_device_inline OctVec3 shade_local(oct_private const OctKernelGlobals *kg, OctFrame frame,
-                                      oct_private const OctSurface *s, OctVec3 dir,
-                                      oct_private uint32_t *shadow_rays) {
+oct_device_inline OctVec3 shade_local(oct_private const OctKernelGlobals* kg, OctFrame frame,
+                                      oct_private const OctSurface* s, OctVec3 dir,
+                                      oct_private uint32_t* shadow_rays) {
   OctMaterial m = oct_fetch(kg, materials, s->material);
   OctVec3 view = vec3_scale(vec3_normalize(dir), -1.0f);
   OctVec3 color = vec3_from_float4(m.ambient);

@@ -11,9 +11,9 @@
 #include "kernel/geom/ray.h"
 #include "kernel/octree/traverse.h"
 
-oct_device_inline OctHitState trace_closest(oct_private const OctKernelGlobals *kg, OctVec3 org,
+oct_device_inline OctHitState trace_closest(oct_private const OctKernelGlobals* kg, OctVec3 org,
                                             OctVec3 dir, float tmin, float tmax,
-                                            oct_private uint32_t *ray_counter) {
+                                            oct_private uint32_t* ray_counter) {
   OctHitState hit = hit_init();
   *ray_counter += 1u;
   if (!ray_is_valid(org, dir, tmin, tmax)) return hit;
@@ -23,9 +23,9 @@ oct_device_inline OctHitState trace_closest(oct_private const OctKernelGlobals *
 }
 
 /* 1 when some primitive is hit in (tmin, tmax). */
-oct_device_inline int trace_occluded(oct_private const OctKernelGlobals *kg, OctVec3 org,
+oct_device_inline int trace_occluded(oct_private const OctKernelGlobals* kg, OctVec3 org,
                                      OctVec3 dir, float tmin, float tmax,
-                                     oct_private uint32_t *ray_counter) {
+                                     oct_private uint32_t* ray_counter) {
   OctHitState hit = hit_init();
   *ray_counter += 1u;
   if (!ray_is_valid(org, dir, tmin, tmax)) return 0;

@@ -16,28 +16,28 @@
 #include "kernel/octree/linear/access.h"
 #include "kernel/octree/node_ref.h"
 
-oct_device_inline int layout_is_flat(oct_private const OctKernelGlobals *kg) {
+oct_device_inline int layout_is_flat(oct_private const OctKernelGlobals* kg) {
   (void)kg; /* unused where the variant fixes the layout */
   return OCT_LAYOUT_IS(kg, OCT_LAYOUT_EXHAUSTIVE);
 }
 
 /* 1 and the root in *out, or 0 when the layout holds no node. */
-oct_device_inline int layout_root(oct_private const OctKernelGlobals *kg,
-                                  oct_private OctNodeRef *out) {
+oct_device_inline int layout_root(oct_private const OctKernelGlobals* kg,
+                                  oct_private OctNodeRef* out) {
   if (OCT_LAYOUT_IS(kg, OCT_LAYOUT_HASH)) return hash_root(kg, out);
   return linear_root(kg, out);
 }
 
 /* 1 and the child in *out, or 0 when the layout has no node there. */
-oct_device_inline int layout_child(oct_private const OctKernelGlobals *kg,
-                                   oct_private const OctNodeRef *node, uint32_t octant,
-                                   oct_private OctNodeRef *out) {
+oct_device_inline int layout_child(oct_private const OctKernelGlobals* kg,
+                                   oct_private const OctNodeRef* node, uint32_t octant,
+                                   oct_private OctNodeRef* out) {
   if (OCT_LAYOUT_IS(kg, OCT_LAYOUT_HASH)) return hash_child(kg, node, octant, out);
   return linear_child(kg, node, octant, out);
 }
 
-oct_device_inline void layout_node(oct_private const OctKernelGlobals *kg, int handle,
-                                   oct_private OctNodeRef *out) {
+oct_device_inline void layout_node(oct_private const OctKernelGlobals* kg, int handle,
+                                   oct_private OctNodeRef* out) {
   if (OCT_LAYOUT_IS(kg, OCT_LAYOUT_HASH)) {
     hash_node(kg, handle, out);
   } else {
@@ -45,8 +45,8 @@ oct_device_inline void layout_node(oct_private const OctKernelGlobals *kg, int h
   }
 }
 
-oct_device_inline int layout_leaf_prim(oct_private const OctKernelGlobals *kg,
-                                       oct_private const OctNodeRef *leaf, uint32_t i) {
+oct_device_inline int layout_leaf_prim(oct_private const OctKernelGlobals* kg,
+                                       oct_private const OctNodeRef* leaf, uint32_t i) {
   if (OCT_LAYOUT_IS(kg, OCT_LAYOUT_HASH)) return hash_leaf_prim(kg, leaf, i);
   return linear_leaf_prim(kg, leaf, i);
 }

@@ -10,9 +10,9 @@
 #include "kernel/octree/layout.h"
 #include "kernel/octree/node_ref.h"
 
-oct_device_inline void leaf_test(oct_private const OctKernelGlobals *kg,
-                                 oct_private const OctRayState *ray,
-                                 oct_private const OctNodeRef *leaf, oct_private OctHitState *hit,
+oct_device_inline void leaf_test(oct_private const OctKernelGlobals* kg,
+                                 oct_private const OctRayState* ray,
+                                 oct_private const OctNodeRef* leaf, oct_private OctHitState* hit,
                                  int any_hit) {
   for (uint32_t i = 0u;; ++i) {
     int id = layout_leaf_prim(kg, leaf, i);

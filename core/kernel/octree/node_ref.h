@@ -8,11 +8,11 @@
 #include "kernel/base/shared_types.h"
 
 typedef struct OctNodeRef {
-  float4 box;      /* the node's cube: centre xyz, half-size w */
-  int32_t handle;  /* the layout's name for the node (an index into its buffer); queues store it */
-  int32_t kind;    /* OCT_NODE_* */
-  int32_t leaf;    /* the layout's name for the leaf's primitive list (matrix column), or -1 */
-  uint32_t key;    /* layout-private word: the Morton key in the hash layout, else unused */
+  float4 box;     /* the node's cube: centre xyz, half-size w */
+  int32_t handle; /* the layout's name for the node (an index into its buffer); queues store it */
+  int32_t kind;   /* OCT_NODE_* */
+  int32_t leaf;   /* the layout's name for the leaf's primitive list (matrix column), or -1 */
+  uint32_t key;   /* layout-private word: the Morton key in the hash layout, else unused */
 } OctNodeRef;
 
 #endif

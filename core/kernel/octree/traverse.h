@@ -13,8 +13,8 @@
 
 /* The closest hit (any_hit = 0) or any hit (any_hit = 1, an occlusion query) in the ray's range.
  * Callers pass a constant, so each use compiles to one of the two walks. */
-oct_device_inline void traverse(oct_private const OctKernelGlobals *kg,
-                                oct_private const OctRayState *ray, oct_private OctHitState *hit,
+oct_device_inline void traverse(oct_private const OctKernelGlobals* kg,
+                                oct_private const OctRayState* ray, oct_private OctHitState* hit,
                                 int any_hit) {
   if (layout_is_flat(kg)) {
     traverse_exhaustive(kg, ray, hit, any_hit);

@@ -1,6 +1,6 @@
 /* The thesis's traversal (Annex A): breadth first with a fixed-size queue, testing the primitives
- * of every leaf the ray crosses, with no early exit. The queue is a ring so that its size bounds the
- * frontier, not the whole walk; a ray whose frontier would overflow it is flagged
+ * of every leaf the ray crosses, with no early exit. The queue is a ring so that its size bounds
+ * the frontier, not the whole walk; a ray whose frontier would overflow it is flagged
  * (OCT_PIXEL_QUEUE_OVERFLOW) rather than silently truncated, and the host refuses depths whose
  * worst-case frontier exceeds it (bfs_queue_fits in core/src/layouts/layout_common.cpp). The queue
  * holds node handles only (4 bytes each), so its private memory stays 4 KiB per ray.
@@ -20,9 +20,9 @@
 
 #define OCT_BFS_QUEUE_SIZE 1024
 
-oct_device_inline void traverse_bfs(oct_private const OctKernelGlobals *kg,
-                                    oct_private const OctRayState *ray,
-                                    oct_private OctHitState *hit, int any_hit) {
+oct_device_inline void traverse_bfs(oct_private const OctKernelGlobals* kg,
+                                    oct_private const OctRayState* ray,
+                                    oct_private OctHitState* hit, int any_hit) {
   int queue[OCT_BFS_QUEUE_SIZE];
   uint32_t head = 0u, count = 0u;
   OctNodeRef node;

@@ -8,9 +8,9 @@
 #include "kernel/geom/primitive.h"
 #include "kernel/geom/ray.h"
 
-oct_device_inline void traverse_exhaustive(oct_private const OctKernelGlobals *kg,
-                                           oct_private const OctRayState *ray,
-                                           oct_private OctHitState *hit, int any_hit) {
+oct_device_inline void traverse_exhaustive(oct_private const OctKernelGlobals* kg,
+                                           oct_private const OctRayState* ray,
+                                           oct_private OctHitState* hit, int any_hit) {
   for (uint32_t i = 0u; i < kg->info.prim_count; ++i) {
     prim_test(kg, ray, (int)i, hit);
     if (any_hit && hit->prim >= 0) return;

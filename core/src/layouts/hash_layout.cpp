@@ -1,10 +1,10 @@
 // The hash layout (thesis section 3.3.2.1) from the canonical octree: node records in buckets of a
 // table of m slots, each placed by the kernel's own key and slot rules (Morton keys, hash_slot),
 // and the thesis's leaf primitive matrix.
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <limits>
-
-#include <fmt/format.h>
 
 #include "layout_internal.h"
 #include "octrace/error.h"

@@ -2,17 +2,16 @@
 // thesis's size accounting, the BFS queue bound, and pack_layout, which hands the canonical octree
 // to the one conversion of the chosen layout (linear_layout.cpp, hash_layout.cpp).
 
-#include "octrace/octree_layout.h"
+#include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
-#include <fmt/format.h>
-
 #include "layout_internal.h"
 #include "octrace/error.h"
 #include "octrace/host_kernel.h"
+#include "octrace/octree_layout.h"
 
 namespace octrace {
 

@@ -1,9 +1,9 @@
 // The linear layout (thesis section 3.3.2.2) from the canonical octree: the full-tree array of
 // node records, each placed by the kernel's own index rule (linear_child_index), and the thesis's
 // leaf primitive matrix. Refused before allocation when it would not fit.
-#include <limits>
-
 #include <fmt/format.h>
+
+#include <limits>
 
 #include "layout_internal.h"
 #include "octrace/error.h"
