@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_main.h"
 #include "octrace/error.h"
 #include "octrace/frame_timing.h"
 #include "octrace/image_io.h"
@@ -153,10 +154,5 @@ int run(int argc, char** argv) {
 }  // namespace octrace
 
 int main(int argc, char** argv) {
-  try {
-    return octrace::run(argc, argv);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "bench_effects: %s\n", e.what());
-    return 1;
-  }
+  return octrace::bench::guarded_main("bench_effects", octrace::run, argc, argv);
 }

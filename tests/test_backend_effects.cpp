@@ -7,6 +7,7 @@
 #include <cmath>
 #include <tuple>
 
+#include "backend_or_skip.h"
 #include "octrace/error.h"
 #include "octrace/pipeline.h"
 #include "octrace/registry.h"
@@ -42,14 +43,9 @@ using Param = std::tuple<std::string, Layout>;
 
 class Effects : public testing::TestWithParam<Param> {
  protected:
-  void SetUp() override {
-    try {
-      backend_ = create_backend(std::get<0>(GetParam()));
-    } catch (const BackendUnavailable& e) {
-      GTEST_SKIP() << "backend " << std::get<0>(GetParam()) << " unavailable: " << e.what();
-    }
-  }
-  std::vector<OctPixel> render(const Scene& s, const FrameParams& f) {
+  void SetUp() override{OCT_BACKEND_OR_SKIP(
+      backend_, std::get<0>(GetParam()))} std::vector<OctPixel> render(const Scene& s,
+                                                                       const FrameParams& f) {
     PipelineOptions o;
     o.layout = std::get<1>(GetParam());
     o.octree.max_depth = 5;

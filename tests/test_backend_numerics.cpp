@@ -8,6 +8,7 @@
 #include <memory>
 #include <random>
 
+#include "backend_or_skip.h"
 #include "octrace/error.h"
 #include "octrace/pipeline.h"
 #include "octrace/reference.h"
@@ -25,14 +26,8 @@ std::string param_name(const testing::TestParamInfo<Param>& info) {
 
 class Numerics : public testing::TestWithParam<Param> {
  protected:
-  void SetUp() override {
-    try {
-      backend_ = create_backend(std::get<0>(GetParam()));
-    } catch (const BackendUnavailable& e) {
-      GTEST_SKIP() << "backend " << std::get<0>(GetParam()) << " unavailable: " << e.what();
-    }
-  }
-  std::unique_ptr<DeviceScene> upload(const Scene& s) {
+  void SetUp() override{OCT_BACKEND_OR_SKIP(
+      backend_, std::get<0>(GetParam()))} std::unique_ptr<DeviceScene> upload(const Scene& s) {
     PipelineOptions o;
     o.layout = std::get<1>(GetParam());
     o.octree.max_depth = 6;

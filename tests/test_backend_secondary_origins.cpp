@@ -10,6 +10,7 @@
 #include <string>
 #include <tuple>
 
+#include "backend_or_skip.h"
 #include "octrace/error.h"
 #include "octrace/host_kernel.h"
 #include "octrace/pipeline.h"
@@ -104,11 +105,7 @@ class SecondaryOrigins : public testing::TestWithParam<Param> {};
 TEST_P(SecondaryOrigins, NeverHitTheSurfaceTheyLeave) {
   const auto& [backend_name, layout, shape_index] = GetParam();
   std::unique_ptr<Backend> backend;
-  try {
-    backend = create_backend(backend_name);
-  } catch (const BackendUnavailable& e) {
-    GTEST_SKIP() << "backend " << backend_name << " unavailable: " << e.what();
-  }
+  OCT_BACKEND_OR_SKIP(backend, backend_name)
   const Shape sh = shapes()[shape_index];
   const Scene s = shape_scene(sh);
   PipelineOptions o;

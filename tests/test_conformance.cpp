@@ -15,6 +15,7 @@
 #include <numbers>
 #include <random>
 
+#include "backend_or_skip.h"
 #include "octrace/error.h"
 #include "octrace/image_io.h"
 #include "octrace/pipeline.h"
@@ -70,24 +71,6 @@ struct Fixture {
   RefImage image;  // the reference's whole image of `frame` with the scene's own mask
 };
 
-std::vector<OctRay> probe_rays(const Scene& s, std::size_t n, std::uint32_t seed) {
-  // Rays from inside and around the bounds in random directions, a quarter of them with exact
-  // zero components (axis-aligned cameras make those every frame).
-  const Bounds b = s.bounds();
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<float> u(0.0f, 1.0f), sd(-1.0f, 1.0f);
-  std::vector<OctRay> rays;
-  for (std::size_t i = 0; i < n; ++i) {
-    glm::vec3 o =
-        b.lo + (b.hi - b.lo) * glm::vec3(u(rng), u(rng), u(rng)) * 1.2f - (b.hi - b.lo) * 0.1f;
-    glm::vec3 d(sd(rng), sd(rng), sd(rng));
-    if (i % 4 == 0) d[i / 4 % 3] = (i & 8) ? -0.0f : 0.0f;
-    if (d == glm::vec3(0.0f)) d.x = 1.0f;
-    rays.push_back(OctRay{float4{o.x, o.y, o.z, 0.0f}, float4{d.x, d.y, d.z, INFINITY}});
-  }
-  return rays;
-}
-
 const Fixture* fixture_for(std::size_t scene_index) {
   static std::mutex m;
   static std::map<std::size_t, std::unique_ptr<Fixture>> cache;
@@ -100,7 +83,8 @@ const Fixture* fixture_for(std::size_t scene_index) {
     f->camera = f->scene.camera ? *f->scene.camera : default_camera_for(f->scene.bounds());
     f->frame = make_frame(f->camera, f->scene.lights, f->scene.background, 48, 48);
     f->rays = camera_rays(f->frame);
-    const auto extra = probe_rays(f->scene, 1024, static_cast<std::uint32_t>(scene_index) + 11);
+    const auto extra =
+        test::probe_rays(f->scene, 1024, static_cast<std::uint32_t>(scene_index) + 11);
     f->rays.insert(f->rays.end(), extra.begin(), extra.end());
     const ReferenceTracer ref(f->scene);
     f->exact.resize(f->rays.size());
@@ -118,11 +102,7 @@ class Conformance : public testing::TestWithParam<Param> {
  protected:
   void SetUp() override {
     const auto& [backend_name, layout, traversal, scene_index] = GetParam();
-    try {
-      backend_ = create_backend(backend_name);
-    } catch (const BackendUnavailable& e) {
-      GTEST_SKIP() << "backend " << backend_name << " unavailable: " << e.what();
-    }
+    OCT_BACKEND_OR_SKIP(backend_, backend_name)
     fx_ = fixture_for(scene_index);
     if (!fx_)
       GTEST_SKIP() << "scene " << scene_cases()[scene_index].name

@@ -2,6 +2,7 @@
 // (DESIGN.md section 3): the probe kernel reports sizeof and offsetof of each field.
 #include <gtest/gtest.h>
 
+#include "backend_or_skip.h"
 #include "octrace/error.h"
 #include "octrace/kernel_types.h"
 #include "octrace/registry.h"
@@ -14,11 +15,7 @@ class ProbeStructLayout : public testing::TestWithParam<std::string> {};
 
 TEST_P(ProbeStructLayout, MatchesHost) {
   std::unique_ptr<Backend> b;
-  try {
-    b = create_backend(GetParam());
-  } catch (const BackendUnavailable& e) {
-    GTEST_SKIP() << "backend " << GetParam() << " unavailable: " << e.what();
-  }
+  OCT_BACKEND_OR_SKIP(b, GetParam())
   const auto host = host_struct_layout();
   auto dev = b->probe_struct_layout();
   ASSERT_GE(dev.size(), host.size());

@@ -11,6 +11,7 @@
 #include <mutex>
 #include <random>
 
+#include "backend_or_skip.h"
 #include "octrace/error.h"
 #include "octrace/pipeline.h"
 #include "octrace/registry.h"
@@ -25,24 +26,6 @@ namespace {
 // call are reused.
 constexpr std::size_t kCounts[] = {1, 3, 7, 63, 65, 999, 3000, 4000, 4097, 10000, 65};
 constexpr std::size_t kMaxRays = 10000;
-
-// Rays from inside and around the bounds in random directions, a quarter of them with an exact
-// zero component, as in test_conformance.
-std::vector<OctRay> probe_rays(const Scene& s, std::size_t n) {
-  const Bounds b = s.bounds();
-  std::mt19937 rng(4097);
-  std::uniform_real_distribution<float> u(0.0f, 1.0f), sd(-1.0f, 1.0f);
-  std::vector<OctRay> rays;
-  for (std::size_t i = 0; i < n; ++i) {
-    const glm::vec3 o =
-        b.lo + (b.hi - b.lo) * glm::vec3(u(rng), u(rng), u(rng)) * 1.2f - (b.hi - b.lo) * 0.1f;
-    glm::vec3 d(sd(rng), sd(rng), sd(rng));
-    if (i % 4 == 0) d[i / 4 % 3] = (i & 8) ? -0.0f : 0.0f;
-    if (d == glm::vec3(0.0f)) d.x = 1.0f;
-    rays.push_back(OctRay{float4{o.x, o.y, o.z, 0.0f}, float4{d.x, d.y, d.z, INFINITY}});
-  }
-  return rays;
-}
 
 // The prepared scene, the rays and TBB's hits of one layout, shared by every backend.
 struct Fixture {
@@ -65,7 +48,7 @@ const Fixture& fixture_for(Layout layout) {
     PipelineOptions o;
     o.layout = layout;
     f->run = prepare_run(scene, o);
-    f->rays = probe_rays(scene, kMaxRays);
+    f->rays = test::probe_rays(scene, kMaxRays, 4097);
     auto tbb = create_backend("tbb");
     auto ds = tbb->upload(f->run.prepared);
     tbb->trace(*ds, f->rays, f->tbb_hits);
@@ -85,11 +68,7 @@ class TraceRayCounts : public testing::TestWithParam<Param> {};
 TEST_P(TraceRayCounts, EveryCountMatchesTbb) {
   const auto& [backend_name, layout] = GetParam();
   std::unique_ptr<Backend> backend;
-  try {
-    backend = create_backend(backend_name);
-  } catch (const BackendUnavailable& e) {
-    GTEST_SKIP() << "backend " << backend_name << " unavailable: " << e.what();
-  }
+  OCT_BACKEND_OR_SKIP(backend, backend_name)
   const Fixture& fx = fixture_for(layout);
   auto ds = backend->upload(fx.run.prepared);
   std::size_t hit_count = 0;

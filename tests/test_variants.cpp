@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "backend_or_skip.h"
 #include "octrace/error.h"
 #include "octrace/pipeline.h"
 #include "octrace/registry.h"
@@ -161,11 +162,7 @@ TEST_P(SpecialisedVariant, RendersAndTracesBitIdenticallyToGeneric) {
   const auto& [backend_name, layout, index] = GetParam();
   const VariantCase& c = cases()[index];
   std::unique_ptr<Backend> backend;
-  try {
-    backend = create_backend(backend_name);
-  } catch (const BackendUnavailable& e) {
-    GTEST_SKIP() << "backend " << backend_name << " unavailable: " << e.what();
-  }
+  OCT_BACKEND_OR_SKIP(backend, backend_name)
   const Scene scene = c.make();
   // (a) The scene asks for less than everything, so a specialised variant can exist at all.
   ASSERT_NE(scene.features(), OCT_FEATURE_ALL) << c.name;

@@ -1,6 +1,8 @@
 #include "test_support.h"
 
+#include <cmath>
 #include <fstream>
+#include <random>
 #include <set>
 
 namespace octrace::test {
@@ -37,6 +39,22 @@ std::filesystem::path write_scratch(const std::string& name, const std::string& 
   std::ofstream f(p, std::ios::binary);
   f << contents;
   return p;
+}
+
+std::vector<OctRay> probe_rays(const Scene& s, std::size_t n, std::uint32_t seed) {
+  const Bounds b = s.bounds();
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f), sd(-1.0f, 1.0f);
+  std::vector<OctRay> rays;
+  for (std::size_t i = 0; i < n; ++i) {
+    const glm::vec3 o =
+        b.lo + (b.hi - b.lo) * glm::vec3(u(rng), u(rng), u(rng)) * 1.2f - (b.hi - b.lo) * 0.1f;
+    glm::vec3 d(sd(rng), sd(rng), sd(rng));
+    if (i % 4 == 0) d[i / 4 % 3] = (i & 8) ? -0.0f : 0.0f;
+    if (d == glm::vec3(0.0f)) d.x = 1.0f;
+    rays.push_back(OctRay{float4{o.x, o.y, o.z, 0.0f}, float4{d.x, d.y, d.z, INFINITY}});
+  }
+  return rays;
 }
 
 }  // namespace octrace::test

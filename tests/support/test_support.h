@@ -3,8 +3,13 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
+#include <vector>
+
+#include "octrace/kernel_types.h"
+#include "octrace/scene.h"
 
 namespace octrace::test {
 
@@ -19,6 +24,11 @@ std::filesystem::path scratch_dir();
 
 // Writes text or bytes to a file in scratch_dir() and returns its path.
 std::filesystem::path write_scratch(const std::string& name, const std::string& contents);
+
+// n rays from inside and around the scene's bounds (grown by 10% each side) in random directions,
+// a quarter of them with an exact +0 or -0 component (axis-aligned cameras make those every
+// frame); tmin 0, tmax infinity. The same seed gives the same rays.
+std::vector<OctRay> probe_rays(const Scene& s, std::size_t n, std::uint32_t seed);
 
 }  // namespace octrace::test
 
