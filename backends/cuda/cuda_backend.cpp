@@ -101,8 +101,6 @@ void upload_vector(DeviceBuffer& buf, const std::vector<T>& v, const char* what)
   buf.upload(v.data(), bytes, what);
 }
 
-// The kernel trusts the info's counts to index the buffers; refuse a scene whose buffers are
-// shorter before any kernel can read past them.
 class CudaBackend : public Backend {
  public:
   explicit CudaBackend(const BackendOptions& opts)

@@ -255,8 +255,6 @@ class OpenclBackend final : public Backend {
           fmt::format("clEnqueueWriteBuffer({})", what));
   }
 
-  // Every count in the scene info must lie within its buffer: the kernel trusts them, and an
-  // out-of-range read on a CPU device is a crash, not an error code.
   DeviceEntry entry_;
   BackendOptions opts_;
   DeviceContext& dc_;
