@@ -43,6 +43,7 @@ oct_device_inline OctSurface surface_at(oct_private const OctKernelGlobals* kg, 
         vec3_add(vec3_scale(vec3_abs(rel), OCT_GAMMA5), vec3_scale(vec3_abs(s.p), OCT_GAMMA1));
     s.n_out = len > 0.0f ? vec3_scale(rel, 1.0f / sp.w) : vec3_make(0.0f, 0.0f, 1.0f);
     s.n_out = vec3_normalize(s.n_out);
+    s.ns = s.n_out;
   } else {
     OctVec3 p0 = vec3_from_float4(oct_fetch(kg, vertices, prim.v0));
     OctVec3 p1 = vec3_from_float4(oct_fetch(kg, vertices, prim.v1));
@@ -65,7 +66,6 @@ oct_device_inline OctSurface surface_at(oct_private const OctKernelGlobals* kg, 
       if (vec3_dot(m, m) > 0.0f) s.ns = vec3_normalize(m);
     }
   }
-  if (prim_kind(prim) == OCT_PRIM_SPHERE) s.ns = s.n_out;
   s.ng = vec3_dot(s.n_out, dir) > 0.0f ? vec3_scale(s.n_out, -1.0f) : s.n_out;
   if (vec3_dot(s.ns, s.ng) < 0.0f) s.ns = vec3_scale(s.ns, -1.0f);
   return s;
