@@ -58,14 +58,10 @@ int run_render(const RenderArgs& a) {
                         [&](int i) { p.update(static_cast<std::size_t>(i + 1)); });
   }
 
-  std::uint64_t hit_pixels = 0, primary = 0, shadow = 0, reflection = 0, refraction = 0,
-                overflows = 0, nodes_visited = 0;
+  const RayCounts rays = count_rays(pixels);
+  std::uint64_t hit_pixels = 0, overflows = 0, nodes_visited = 0;
   for (const auto& px : pixels) {
     hit_pixels += px.hit.prim >= 0;
-    primary += px.rays_primary;
-    shadow += px.rays_shadow;
-    reflection += px.rays_reflection;
-    refraction += px.rays_refraction;
     overflows += (px.hit.flags & OCT_PIXEL_QUEUE_OVERFLOW) != 0;
     nodes_visited += px.hit.nodes_visited;
   }
@@ -82,7 +78,7 @@ int run_render(const RenderArgs& a) {
   }
 
   const TimeSummary fs = summarize_times(times.frame_ms), ks = summarize_times(times.kernel_ms);
-  const std::uint64_t total_rays = primary + shadow + reflection + refraction;
+  const std::uint64_t total_rays = rays.total();
   const auto& st = run.prepared.layout_stats;
   if (!a.stats_json.empty()) {
     nlohmann::json j;
@@ -100,10 +96,10 @@ int run_render(const RenderArgs& a) {
     j["kernel_ms"] = {{"min", ks.min}, {"median", ks.median}, {"max", ks.max}};
     j["mrays"] = fs.median > 0 ? static_cast<double>(total_rays) / (fs.median * 1e3) : 0.0;
     j["hit_pixels"] = hit_pixels;
-    j["rays"] = {{"primary", primary},
-                 {"shadow", shadow},
-                 {"reflection", reflection},
-                 {"refraction", refraction}};
+    j["rays"] = {{"primary", rays.primary},
+                 {"shadow", rays.shadow},
+                 {"reflection", rays.reflection},
+                 {"refraction", rays.refraction}};
     j["octree"] = {{"nodes", st.nodes},         {"used_nodes", st.used_nodes},
                    {"leaves", st.leaves},       {"empty_leaves", st.empty_leaves},
                    {"internal", st.internal},   {"depth", st.depth},

@@ -95,13 +95,8 @@ int run(int argc, char** argv) {
     o.features = OCT_FEATURE_ALL;
     const PreparedRun generic = prepare_run(scene, o);
     for (const auto& bname : backends) {
-      std::unique_ptr<Backend> backend;
-      try {
-        backend = create_backend(bname);
-      } catch (const BackendUnavailable& e) {
-        std::fprintf(stderr, "skipping backend %s: %s\n", bname.c_str(), e.what());
-        continue;
-      }
+      const std::unique_ptr<Backend> backend = bench::backend_or_skip(bname);
+      if (!backend) continue;
       const Timed s = timed(*backend, own.prepared, frame, frames);
       const Timed g = timed(*backend, generic.prepared, frame, frames);
       const Timed c = timed(*backend, own.prepared, closest, frames);
@@ -119,13 +114,8 @@ int run(int argc, char** argv) {
       if (!same_pixels(s.pixels, c.pixels))
         throw Error(fmt::format("validation failed: {} {}: closest-hit shadows change the image",
                                 spec, bname));
-      std::uint64_t rays[4] = {0, 0, 0, 0};
-      for (const OctPixel& p : s.pixels) {
-        rays[0] += p.rays_primary;
-        rays[1] += p.rays_shadow;
-        rays[2] += p.rays_reflection;
-        rays[3] += p.rays_refraction;
-      }
+      const RayCounts n = count_rays(s.pixels);
+      const std::uint64_t rays[4] = {n.primary, n.shadow, n.reflection, n.refraction};
       const std::string features = fmt::format("0x{:x}", own.prepared.info.features);
       csv += fmt::format(
           "{},{},{},{},{},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},"

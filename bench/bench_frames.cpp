@@ -82,13 +82,8 @@ int run(int argc, char** argv) {
                       [&](std::size_t k) { exact[k] = ref.closest(all_rays[sample[k]]); });
 
     for (const auto& bname : backends) {
-      std::unique_ptr<Backend> backend;
-      try {
-        backend = create_backend(bname);
-      } catch (const BackendUnavailable& e) {
-        std::fprintf(stderr, "skipping backend %s: %s\n", bname.c_str(), e.what());
-        continue;
-      }
+      const std::unique_ptr<Backend> backend = bench::backend_or_skip(bname);
+      if (!backend) continue;
       for (const auto& lname : layouts) {
         if (lname == "exhaustive" && exhaustive_max_prims > 0 &&
             scene.prim_count() > exhaustive_max_prims) {

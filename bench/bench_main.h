@@ -1,9 +1,15 @@
-// The benchmarks' main: run, and turn an exception (a validation failure, a bad option, a missing
-// file) into a message naming the program and exit status 2.
+// What the benchmark programs share: their main, which turns an exception (a validation failure,
+// a bad option, a missing file) into a message naming the program and exit status 2, and the
+// skipping of a backend that cannot run here.
 #pragma once
 
 #include <cstdio>
 #include <exception>
+#include <memory>
+#include <string>
+
+#include "octrace/error.h"
+#include "octrace/registry.h"
 
 namespace octrace::bench {
 
@@ -13,6 +19,16 @@ inline int guarded_main(const char* program, int (*run)(int, char**), int argc, 
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%s: error: %s\n", program, e.what());
     return 2;
+  }
+}
+
+// The backend, or nullptr after saying on stderr why it is skipped (not compiled, no device).
+inline std::unique_ptr<Backend> backend_or_skip(const std::string& name) {
+  try {
+    return create_backend(name);
+  } catch (const BackendUnavailable& e) {
+    std::fprintf(stderr, "skipping backend %s: %s\n", name.c_str(), e.what());
+    return nullptr;
   }
 }
 

@@ -129,33 +129,23 @@ TEST_P(Effects, DefaultSceneTracesEveryRayTypeAndAPlainSceneNone) {
   const Camera cam = *full.camera;
   const std::vector<OctPixel> px =
       render(full, make_frame(cam, full.lights, full.background, 40, 40));
-  std::uint64_t shadow = 0, reflection = 0, refraction = 0;
-  for (const OctPixel& p : px) {
-    shadow += p.rays_shadow;
-    reflection += p.rays_reflection;
-    refraction += p.rays_refraction;
-  }
-  EXPECT_GT(shadow, 0u);
-  EXPECT_GT(reflection, 0u);
-  EXPECT_GT(refraction, 0u);
+  const RayCounts all = count_rays(px);
+  EXPECT_GT(all.shadow, 0u);
+  EXPECT_GT(all.reflection, 0u);
+  EXPECT_GT(all.refraction, 0u);
   // The room has lights but no mirror or glass; without its lights it has no shadow rays either.
   Scene room = load_scene("builtin:room");
   for (int with_lights = 1; with_lights >= 0; --with_lights) {
     if (!with_lights) room.lights.clear();
     const std::vector<OctPixel> rp =
         render(room, make_frame(*room.camera, room.lights, room.background, 40, 40));
-    std::uint64_t s = 0, r = 0, t = 0;
-    for (const OctPixel& p : rp) {
-      s += p.rays_shadow;
-      r += p.rays_reflection;
-      t += p.rays_refraction;
-    }
-    EXPECT_EQ(r, 0u);
-    EXPECT_EQ(t, 0u);
+    const RayCounts c = count_rays(rp);
+    EXPECT_EQ(c.reflection, 0u);
+    EXPECT_EQ(c.refraction, 0u);
     if (with_lights)
-      EXPECT_GT(s, 0u);
+      EXPECT_GT(c.shadow, 0u);
     else
-      EXPECT_EQ(s, 0u);
+      EXPECT_EQ(c.shadow, 0u);
   }
 }
 

@@ -253,13 +253,9 @@ TEST_P(Conformance, ImageMatchesReference) {
   EXPECT_LE(off, 0.005);
   EXPECT_GE(psnr, 40.0);
   // Ray counts are counted where the rays are traced; they follow the scene's effects.
-  std::uint64_t primary = 0, shadow = 0, reflection = 0, refraction = 0;
-  for (const OctPixel& p : pixels) {
-    primary += p.rays_primary;
-    shadow += p.rays_shadow;
-    reflection += p.rays_reflection;
-    refraction += p.rays_refraction;
-  }
+  const RayCounts counts = count_rays(pixels);
+  const std::uint64_t primary = counts.primary, shadow = counts.shadow,
+                      reflection = counts.reflection, refraction = counts.refraction;
   const std::uint32_t mask = run_.prepared.info.features;
   EXPECT_EQ(primary, pixels.size());
   if (!(mask & OCT_FEATURE_SHADOWS)) EXPECT_EQ(shadow, 0u);

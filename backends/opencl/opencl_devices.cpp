@@ -9,24 +9,28 @@
 
 namespace octrace::opencl_detail {
 
-std::string platform_string(cl_platform_id p, cl_platform_info what, const char* name) {
+namespace {
+
+// A string property through a clGet*Info call: ask the size, then the bytes; drop the trailing
+// NULs. `call` names the query in errors, e.g. "clGetDeviceInfo(CL_DEVICE_NAME)".
+template <class Object, class Info, class Query>
+std::string info_string(Query query, Object obj, Info what, const std::string& call) {
   std::size_t size = 0;
-  check(clGetPlatformInfo(p, what, 0, nullptr, &size), fmt::format("clGetPlatformInfo({})", name));
+  check(query(obj, what, 0, nullptr, &size), call);
   std::string s(size, '\0');
-  check(clGetPlatformInfo(p, what, size, s.data(), nullptr),
-        fmt::format("clGetPlatformInfo({})", name));
+  check(query(obj, what, size, s.data(), nullptr), call);
   while (!s.empty() && s.back() == '\0') s.pop_back();
   return s;
 }
 
+}  // namespace
+
+std::string platform_string(cl_platform_id p, cl_platform_info what, const char* name) {
+  return info_string(clGetPlatformInfo, p, what, fmt::format("clGetPlatformInfo({})", name));
+}
+
 std::string device_string(cl_device_id d, cl_device_info what, const char* name) {
-  std::size_t size = 0;
-  check(clGetDeviceInfo(d, what, 0, nullptr, &size), fmt::format("clGetDeviceInfo({})", name));
-  std::string s(size, '\0');
-  check(clGetDeviceInfo(d, what, size, s.data(), nullptr),
-        fmt::format("clGetDeviceInfo({})", name));
-  while (!s.empty() && s.back() == '\0') s.pop_back();
-  return s;
+  return info_string(clGetDeviceInfo, d, what, fmt::format("clGetDeviceInfo({})", name));
 }
 
 std::vector<cl_platform_id> platforms() {

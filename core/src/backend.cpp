@@ -20,4 +20,15 @@ void check_backend_supports(const Backend& b, const OctSceneInfo& info) {
                                 : "unknown"));
 }
 
+RayCounts count_rays(const std::vector<OctPixel>& pixels) {
+  RayCounts c;
+  for (const OctPixel& p : pixels) {
+    c.primary += p.rays_primary;
+    c.shadow += p.rays_shadow;
+    c.reflection += p.rays_reflection;
+    c.refraction += p.rays_refraction;
+  }
+  return c;
+}
+
 }  // namespace octrace

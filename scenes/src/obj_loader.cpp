@@ -28,6 +28,22 @@ namespace {
 
 bool is_blank(char c) { return c == ' ' || c == '\t' || c == '\r'; }
 
+// Hands out the lines of a text one at a time, numbered from 1 for error messages.
+struct LineReader {
+  const std::string& text;
+  std::size_t pos = 0;
+  std::int64_t line_no = 0;
+  bool next(std::string_view& line) {
+    if (pos >= text.size()) return false;
+    std::size_t eol = text.find('\n', pos);
+    if (eol == std::string::npos) eol = text.size();
+    line = std::string_view(text.data() + pos, eol - pos);
+    pos = eol + 1;
+    ++line_no;
+    return true;
+  }
+};
+
 std::string_view next_word(std::string_view& rest) {
   std::size_t i = 0;
   while (i < rest.size() && is_blank(rest[i])) ++i;
@@ -70,14 +86,10 @@ std::size_t validate_obj_text(const std::string& path, const std::string& text) 
   std::vector<ForwardRef> vertex_max, normal_max;
   long long vertex_count = 0, normal_count = 0;
   std::size_t faces = 0;
-  std::int64_t line_no = 0;
-  std::size_t pos = 0;
-  while (pos < text.size()) {
-    std::size_t eol = text.find('\n', pos);
-    if (eol == std::string::npos) eol = text.size();
-    std::string_view rest(text.data() + pos, eol - pos);
-    pos = eol + 1;
-    ++line_no;
+  LineReader lines{text};
+  std::string_view rest;
+  while (lines.next(rest)) {
+    const std::int64_t line_no = lines.line_no;
     auto fail = [&](const std::string& msg) { throw InputError(path, line_no, msg); };
     const std::string_view key = next_word(rest);
     if (key == "v" || key == "vn") {
@@ -212,14 +224,10 @@ Material material_from_mtl(const MtlValues& v) {
 // checked with its line; every other statement (maps, Ke, Tf, ...) is skipped.
 std::vector<MtlValues> parse_mtl(const std::string& path, const std::string& text) {
   std::vector<MtlValues> out;
-  std::int64_t line_no = 0;
-  std::size_t pos = 0;
-  while (pos < text.size()) {
-    std::size_t eol = text.find('\n', pos);
-    if (eol == std::string::npos) eol = text.size();
-    std::string_view rest(text.data() + pos, eol - pos);
-    pos = eol + 1;
-    ++line_no;
+  LineReader lines{text};
+  std::string_view rest;
+  while (lines.next(rest)) {
+    const std::int64_t line_no = lines.line_no;
     auto fail = [&](const std::string& msg) { throw InputError(path, line_no, msg); };
     const std::string_view key = next_word(rest);
     if (key.empty() || key[0] == '#') continue;

@@ -50,6 +50,14 @@ class Backend {
   virtual std::vector<std::uint32_t> probe_struct_layout() = 0;
 };
 
+// The rays a rendered image traced, by type: the sums of OctPixel.rays_* (each counted by the
+// kernel's trace call itself).
+struct RayCounts {
+  std::uint64_t primary = 0, shadow = 0, reflection = 0, refraction = 0;
+  std::uint64_t total() const { return primary + shadow + reflection + refraction; }
+};
+RayCounts count_rays(const std::vector<OctPixel>& pixels);
+
 // Throws Error when the backend does not support the scene's layout or traversal; every backend's
 // upload calls it before any kernel runs.
 void check_backend_supports(const Backend& b, const OctSceneInfo& info);
