@@ -17,8 +17,10 @@ void add_scene_options(CLI::App& app, SceneOptions& o, bool with_backend) {
                  "JSON scene, .obj or .ply file, or builtin:default | builtin:points:N[:seed] | "
                  "builtin:sphere[:subdiv] | builtin:boxes | builtin:room")
       ->capture_default_str();
-  app.add_option("--layout", o.layout, "exhaustive | linear | hash")->capture_default_str();
-  app.add_option("--traversal", o.traversal, "bfs")->capture_default_str();
+  app.add_option("--layout", o.layout, "exhaustive | linear | hash | sparse")
+      ->capture_default_str();
+  app.add_option("--traversal", o.traversal, "bfs | ordered (sparse: ordered only)")
+      ->capture_default_str();
   app.add_option("--max-depth", o.max_depth, "octree depth limit (root 0)")->capture_default_str();
   app.add_option("--max-prims-per-leaf", o.max_prims_per_leaf, "split nodes with more primitives")
       ->capture_default_str();

@@ -1,5 +1,5 @@
 # The one list of kernel variants compiled ahead of time (DESIGN.md section 6): every layout x
-# traversal x feature mask below. The TBB and CUDA backends compile one translation unit per entry
+# traversal pair x feature mask below. The TBB and CUDA backends compile one translation unit per entry
 # (backends/tbb/CMakeLists.txt, backends/cuda/CMakeLists.txt), and the host's chooser
 # (core/src/kernel_variants.cpp) reads the same entries from the generated
 # <build>/generated/octrace/kernel_variant_list.inc, so a backend and the chooser cannot disagree.
@@ -8,8 +8,10 @@
 # A feature mask names the bits a variant may use; `generic` reads the scene's mask at run time and
 # covers every scene. The chooser takes, per layout and traversal, the covering mask with the
 # fewest bits, else the generic one.
-set(OCTRACE_VARIANT_LAYOUTS exhaustive linear hash)
-set(OCTRACE_VARIANT_TRAVERSALS bfs)
+# layout:traversal pairs. The exhaustive layout has no tree, so its one pair serves every traversal
+# name (the chooser ignores the traversal for it); sparse nodes store no cube, so the sparse layout
+# has no bfs pair (core/kernel/octree/sparse/access.h).
+set(OCTRACE_VARIANT_PAIRS exhaustive:bfs linear:bfs hash:bfs linear:ordered hash:ordered sparse:ordered)
 # tri and sph: lit scenes of one primitive kind without mirrors or glass (meshes, point clouds);
 # mirror and glass: scenes with one of the two Whitted effects (docs/shading.md).
 set(OCTRACE_VARIANT_MASKS
@@ -24,26 +26,27 @@ set(OCTRACE_VARIANT_MASKS
 # octrace_variant_parts() splits one.
 set(OCTRACE_KERNEL_VARIANTS "")
 set(_oct_variant_inc "")
-foreach(_layout IN LISTS OCTRACE_VARIANT_LAYOUTS)
+foreach(_pair IN LISTS OCTRACE_VARIANT_PAIRS)
+  string(REPLACE ":" ";" _pair_parts "${_pair}")
+  list(GET _pair_parts 0 _layout)
+  list(GET _pair_parts 1 _traversal)
   string(TOUPPER "${_layout}" _layout_up)
-  foreach(_traversal IN LISTS OCTRACE_VARIANT_TRAVERSALS)
-    string(TOUPPER "${_traversal}" _traversal_up)
-    foreach(_entry IN LISTS OCTRACE_VARIANT_MASKS)
-      string(FIND "${_entry}" "=" _eq)
-      string(SUBSTRING "${_entry}" 0 ${_eq} _mask_name)
-      math(EXPR _mask_at "${_eq} + 1")
-      string(SUBSTRING "${_entry}" ${_mask_at} -1 _mask)
-      set(_name "${_layout}_${_traversal}_${_mask_name}")
-      list(APPEND OCTRACE_KERNEL_VARIANTS
-           "${_name}@OCT_LAYOUT_${_layout_up}@OCT_TRAVERSAL_${_traversal_up}@${_mask}")
-      if(_mask STREQUAL "")
-        string(APPEND _oct_variant_inc
-               "OCT_KERNEL_VARIANT(${_name}, OCT_LAYOUT_${_layout_up}, OCT_TRAVERSAL_${_traversal_up}, OCT_FEATURE_ALL, 1)\n")
-      else()
-        string(APPEND _oct_variant_inc
-               "OCT_KERNEL_VARIANT(${_name}, OCT_LAYOUT_${_layout_up}, OCT_TRAVERSAL_${_traversal_up}, (${_mask}), 0)\n")
-      endif()
-    endforeach()
+  string(TOUPPER "${_traversal}" _traversal_up)
+  foreach(_entry IN LISTS OCTRACE_VARIANT_MASKS)
+    string(FIND "${_entry}" "=" _eq)
+    string(SUBSTRING "${_entry}" 0 ${_eq} _mask_name)
+    math(EXPR _mask_at "${_eq} + 1")
+    string(SUBSTRING "${_entry}" ${_mask_at} -1 _mask)
+    set(_name "${_layout}_${_traversal}_${_mask_name}")
+    list(APPEND OCTRACE_KERNEL_VARIANTS
+         "${_name}@OCT_LAYOUT_${_layout_up}@OCT_TRAVERSAL_${_traversal_up}@${_mask}")
+    if(_mask STREQUAL "")
+      string(APPEND _oct_variant_inc
+             "OCT_KERNEL_VARIANT(${_name}, OCT_LAYOUT_${_layout_up}, OCT_TRAVERSAL_${_traversal_up}, OCT_FEATURE_ALL, 1)\n")
+    else()
+      string(APPEND _oct_variant_inc
+             "OCT_KERNEL_VARIANT(${_name}, OCT_LAYOUT_${_layout_up}, OCT_TRAVERSAL_${_traversal_up}, (${_mask}), 0)\n")
+    endif()
   endforeach()
 endforeach()
 

@@ -18,10 +18,19 @@
 namespace octrace {
 namespace {
 
-using Param = std::tuple<std::string, Layout>;
+using Param = std::tuple<std::string, Layout, Traversal>;
 
 std::string param_name(const testing::TestParamInfo<Param>& info) {
-  return std::get<0>(info.param) + "_" + layout_name(std::get<1>(info.param));
+  return std::get<0>(info.param) + "_" + layout_name(std::get<1>(info.param)) + "_" +
+         traversal_name(std::get<2>(info.param));
+}
+
+std::vector<Param> all_params() {
+  std::vector<Param> v;
+  for (const char* backend : {"tbb", "opencl", "cuda"})
+    for (const auto& [layout, traversal] : layout_traversal_pairs())
+      v.emplace_back(backend, layout, traversal);
+  return v;
 }
 
 class Numerics : public testing::TestWithParam<Param> {
@@ -30,6 +39,7 @@ class Numerics : public testing::TestWithParam<Param> {
       backend_, std::get<0>(GetParam()))} std::unique_ptr<DeviceScene> upload(const Scene& s) {
     PipelineOptions o;
     o.layout = std::get<1>(GetParam());
+    o.traversal = std::get<2>(GetParam());
     o.octree.max_depth = 6;
     o.octree.max_prims_per_leaf = 8;
     run_ = prepare_run(s, o);
@@ -125,11 +135,7 @@ TEST_P(Numerics, ZeroDirectionComponentsFromSplitPlanes) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(AllBackends, Numerics,
-                         testing::Combine(testing::Values("tbb", "opencl", "cuda"),
-                                          testing::Values(Layout::Exhaustive, Layout::Linear,
-                                                          Layout::Hash)),
-                         param_name);
+INSTANTIATE_TEST_SUITE_P(AllBackends, Numerics, testing::ValuesIn(all_params()), param_name);
 
 }  // namespace
 }  // namespace octrace

@@ -291,12 +291,16 @@ std::vector<std::size_t> scene_indices() {
   return v;
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    AllBackends, Conformance,
-    testing::Combine(testing::Values("tbb", "opencl", "cuda"),
-                     testing::Values(Layout::Exhaustive, Layout::Linear, Layout::Hash),
-                     testing::Values(Traversal::Bfs), testing::ValuesIn(scene_indices())),
-    param_name);
+// Every backend x every layout and traversal pairing (layout_traversal_pairs) x every scene.
+std::vector<Param> all_params() {
+  std::vector<Param> v;
+  for (const char* backend : {"tbb", "opencl", "cuda"})
+    for (const auto& [layout, traversal] : layout_traversal_pairs())
+      for (std::size_t scene : scene_indices()) v.emplace_back(backend, layout, traversal, scene);
+  return v;
+}
+
+INSTANTIATE_TEST_SUITE_P(AllBackends, Conformance, testing::ValuesIn(all_params()), param_name);
 
 }  // namespace
 }  // namespace octrace

@@ -38,6 +38,8 @@ PreparedScene tiny_scene(bool with_sphere) {
   p.linear_nodes = {OctLinearNode{}};
   p.hash_nodes = {OctHashNode{}};
   p.leaf_matrix = {-1};
+  p.sparse_nodes = {OctSparseNode{}};
+  p.sparse_prims = {-1};
   p.prim_normals.assign(p.prims.size(), OctPrimNormals{-1, -1, -1, -1});
   p.normals = {float4{0, 0, 1, 0}};
   OctSceneInfo& i = p.info;

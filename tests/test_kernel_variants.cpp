@@ -21,16 +21,6 @@ OctSceneInfo info_for(std::uint32_t layout, std::uint32_t traversal, std::uint32
   return i;
 }
 
-std::string pick(std::uint32_t layout, std::uint32_t features) {
-  const std::size_t k = choose_kernel_variant(info_for(layout, OCT_TRAVERSAL_BFS, features));
-  const KernelVariant& v = kernel_variants()[k];
-  EXPECT_EQ(v.layout, layout);
-  EXPECT_EQ(v.traversal, static_cast<std::uint32_t>(OCT_TRAVERSAL_BFS));
-  EXPECT_TRUE(v.generic || (features & ~v.features) == 0u)
-      << v.name << " does not cover " << features;
-  return v.name;
-}
-
 TEST(KernelVariants, ListCoversEveryLayoutAndTraversalWithAGenericEntry) {
   std::set<std::string> names;
   for (const KernelVariant& v : kernel_variants()) {
@@ -40,17 +30,34 @@ TEST(KernelVariants, ListCoversEveryLayoutAndTraversalWithAGenericEntry) {
                                traversal_name(static_cast<Traversal>(v.traversal)) + "_";
     EXPECT_EQ(std::string(v.name).rfind(prefix, 0), 0u) << v.name << " should start " << prefix;
   }
-  for (Layout l : all_layouts()) {
+  for (const auto& [l, t] : layout_traversal_pairs()) {
     const std::size_t k = choose_kernel_variant(
-        info_for(static_cast<std::uint32_t>(l), OCT_TRAVERSAL_BFS, OCT_FEATURE_ALL));
-    EXPECT_TRUE(kernel_variants()[k].generic) << layout_name(l);
+        info_for(static_cast<std::uint32_t>(l), static_cast<std::uint32_t>(t), OCT_FEATURE_ALL));
+    EXPECT_TRUE(kernel_variants()[k].generic) << layout_name(l) << "/" << traversal_name(t);
   }
+  // The exhaustive layout's variants serve every traversal name.
+  for (Traversal t : all_traversals())
+    EXPECT_STREQ(kernel_variants()[choose_kernel_variant(info_for(OCT_LAYOUT_EXHAUSTIVE,
+                                                                  static_cast<std::uint32_t>(t),
+                                                                  OCT_FEATURE_ALL))]
+                     .name,
+                 "exhaustive_bfs_generic");
 }
 
 TEST(KernelVariants, SmallestCoveringMaskElseGeneric) {
-  for (Layout layout : all_layouts()) {
+  for (const auto& [layout, traversal] : layout_traversal_pairs()) {
     const auto l = static_cast<std::uint32_t>(layout);
-    const std::string p = std::string(layout_name(layout)) + "_bfs_";
+    const auto tr = static_cast<std::uint32_t>(traversal);
+    const std::string p = std::string(layout_name(layout)) + "_" + traversal_name(traversal) + "_";
+    auto pick = [&](std::uint32_t layout_id, std::uint32_t features) {
+      const KernelVariant& v =
+          kernel_variants()[choose_kernel_variant(info_for(layout_id, tr, features))];
+      EXPECT_EQ(v.layout, layout_id);
+      EXPECT_EQ(v.traversal, tr);
+      EXPECT_TRUE(v.generic || (features & ~v.features) == 0u)
+          << v.name << " does not cover " << features;
+      return std::string(v.name);
+    };
     EXPECT_EQ(pick(l, OCT_FEATURE_TRIANGLES), p + "tri");
     EXPECT_EQ(pick(l, OCT_FEATURE_TRIANGLES | OCT_FEATURE_SPECULAR), p + "tri");
     EXPECT_EQ(pick(l, OCT_FEATURE_SPHERES | OCT_FEATURE_SPECULAR), p + "sph");

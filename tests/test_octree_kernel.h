@@ -17,8 +17,9 @@ namespace octrace::octree_test {
 // and the globals struct pointing at them.
 class HostKernelScene {
  public:
-  HostKernelScene(const Scene& s, const PackedLayout& p)
+  HostKernelScene(const Scene& s, const PackedLayout& p, Traversal traversal = Traversal::Bfs)
       : data_(prepare_scene(s, p, OCT_FEATURE_TRIANGLES | OCT_FEATURE_SPHERES)), lights_(1) {
+    data_.info.traversal = static_cast<std::uint32_t>(traversal);
 #define OCT_X_TEST_BIND(type, name) kg_.name = data_.name.data();
     OCT_SCENE_BUFFERS(OCT_X_TEST_BIND)
 #undef OCT_X_TEST_BIND

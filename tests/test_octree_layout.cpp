@@ -194,6 +194,63 @@ void expect_hash_shape(const PackedLayout& p, std::uint32_t bucket) {
   }
 }
 
+// The sparse layout walked through the kernel's layout interface alongside the canonical tree:
+// every node that holds primitives is reached once, with the canonical cube bit for bit (the
+// kernel derives it from the parent's), its kind and its leaf list; empty children are not
+// stored; the compact arrays hold nothing else.
+void expect_sparse_walk_matches(const Scene& s, const CanonicalOctree& t, const PackedLayout& p) {
+  ASSERT_EQ(p.layout, Layout::Sparse);
+  EXPECT_EQ(p.sparse_params.node_count, p.sparse_nodes.size());
+  EXPECT_EQ(p.sparse_params.prim_refs, p.sparse_prims.size());
+  EXPECT_EQ(p.sparse_prims.size(), t.leaf_prims.size()) << "no padding, no copies";
+  EXPECT_TRUE(p.linear_nodes.empty() && p.hash_nodes.empty() && p.leaf_matrix.empty());
+  const HostKernelScene ks(s, p);
+  const OctKernelGlobals* kg = ks.kg();
+  OctNodeRef root{};
+  ASSERT_TRUE(layout_root(kg, &root));
+  EXPECT_EQ(root.handle, 0);
+  std::vector<std::pair<std::size_t, OctNodeRef>> stack{{0, root}};
+  std::set<int> handles;
+  std::size_t stored = 0;
+  while (!stack.empty()) {
+    const auto [i, ref] = stack.back();
+    stack.pop_back();
+    ++stored;
+    ASSERT_TRUE(handles.insert(ref.handle).second) << "two nodes at handle " << ref.handle;
+    const OctreeNode& c = t.nodes[i];
+    ASSERT_EQ(ref.kind, c.kind) << "key " << c.key;
+    EXPECT_EQ(ref.box.x, c.centre.x);
+    EXPECT_EQ(ref.box.y, c.centre.y);
+    EXPECT_EQ(ref.box.z, c.centre.z);
+    EXPECT_EQ(ref.box.w, c.half);
+    if (c.kind == OCT_NODE_LEAF) {  // traversals read lists of leaves only
+      std::vector<std::uint32_t> list;
+      for (std::uint32_t k = 0;; ++k) {
+        const int id = layout_leaf_prim(kg, &ref, k);
+        if (id < 0) break;
+        list.push_back(static_cast<std::uint32_t>(id));
+      }
+      EXPECT_EQ(list, leaf_list(t, c)) << "leaf key " << c.key;
+    }
+    for (std::uint32_t o = 0; o < 8; ++o) {
+      OctNodeRef cn{};
+      const bool found = layout_child(kg, &ref, o, &cn) != 0;
+      const bool expected =
+          c.kind == OCT_NODE_INTERNAL &&
+          t.nodes[static_cast<std::size_t>(c.children[o])].kind != OCT_NODE_EMPTY_LEAF;
+      ASSERT_EQ(found, expected) << "child " << o << " of key " << c.key;
+      if (found) stack.emplace_back(static_cast<std::size_t>(c.children[o]), cn);
+    }
+  }
+  EXPECT_EQ(stored, p.sparse_nodes.size()) << "stored nodes that no walk reaches";
+  EXPECT_EQ(stored, t.nodes.size() - t.empty_leaves + (t.nodes[0].kind == OCT_NODE_EMPTY_LEAF));
+  EXPECT_EQ(p.stats.nodes, stored);
+  EXPECT_EQ(p.stats.leaf_refs, t.leaf_prims.size());
+  EXPECT_EQ(p.stats.bytes, stored * 8 + t.leaf_prims.size() * 4);
+  EXPECT_EQ(p.stats.bytes, sparse_layout_bytes(stored, t.leaf_prims.size()));
+  EXPECT_EQ(p.stats.depth, t.depth);
+}
+
 void check_all_layouts(const Scene& s, const CanonicalOctree& t, std::uint32_t bucket = 4) {
   LayoutLimits limits;
   limits.hash_bucket = bucket;
@@ -212,6 +269,10 @@ void check_all_layouts(const Scene& s, const CanonicalOctree& t, std::uint32_t b
     expect_stats(t, p);
     expect_hash_shape(p, bucket);
     expect_walk_matches(s, t, p);
+  }
+  {
+    SCOPED_TRACE("sparse");
+    expect_sparse_walk_matches(s, t, pack_layout(t, Layout::Sparse, limits));
   }
 }
 
@@ -417,7 +478,13 @@ TEST(Layouts, DepthTenLinearIsRefusedBeforeAllocating) {
 
 TEST(Layouts, NamesRoundTrip) {
   for (Layout l : all_layouts()) EXPECT_EQ(parse_layout(layout_name(l)), l);
-  EXPECT_EQ(all_layouts().size(), 3u);
+  EXPECT_EQ(all_layouts().size(), 4u);
+  for (Traversal tr : all_traversals()) EXPECT_EQ(parse_traversal(traversal_name(tr)), tr);
+  EXPECT_STREQ(layout_name(Layout::Sparse), "sparse");
+  EXPECT_STREQ(traversal_name(Traversal::Ordered), "ordered");
+  EXPECT_FALSE(traversal_supports(Layout::Sparse, Traversal::Bfs));
+  EXPECT_TRUE(traversal_supports(Layout::Sparse, Traversal::Ordered));
+  EXPECT_TRUE(traversal_supports(Layout::Hash, Traversal::Bfs));
   EXPECT_STREQ(layout_name(Layout::Exhaustive), "exhaustive");
   EXPECT_STREQ(layout_name(Layout::Linear), "linear");
   EXPECT_STREQ(layout_name(Layout::Hash), "hash");
@@ -429,7 +496,7 @@ TEST(Layouts, NamesRoundTrip) {
   } catch (const OptionError& e) {
     const std::string msg = e.what();
     EXPECT_EQ(msg.rfind("--layout:", 0), 0u) << msg;
-    EXPECT_NE(msg.find("expected exhaustive, linear or hash"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("expected exhaustive, linear, hash or sparse"), std::string::npos) << msg;
   }
   try {
     parse_traversal("dfs");

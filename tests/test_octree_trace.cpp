@@ -1,8 +1,8 @@
-// End to end on the host: the shared kernel's BFS traversal over the packed linear and hash layouts
-// finds exactly the hit that exhaustive tracing finds, for rays in general position and for the
-// rays that stress conservativeness (lying in cell planes, aimed at cell corners and at primitives
-// that straddle cells). The same float primitive tests run in both, so any difference means a
-// leaf failed to list a primitive the ray reaches inside it.
+// End to end on the host: every traversal of the shared kernel (BFS and ordered) over every packed
+// tree layout (linear, hash, sparse) finds exactly the hit that exhaustive tracing finds, for rays
+// in general position and for the rays that stress conservativeness (lying in cell planes, aimed at
+// cell corners and at primitives that straddle cells). The same float primitive tests run in both,
+// so any difference means a leaf failed to list a primitive the ray reaches inside it.
 
 #include <gtest/gtest.h>
 
@@ -106,8 +106,8 @@ std::vector<TestRay> make_rays(const Scene& s, const CanonicalOctree& t, std::si
   return rays;
 }
 
-void expect_bfs_matches_exhaustive(const Scene& s, const CanonicalOctree& t, std::size_t n_rays,
-                                   std::uint32_t seed) {
+void expect_traversals_match_exhaustive(const Scene& s, const CanonicalOctree& t,
+                                        std::size_t n_rays, std::uint32_t seed) {
   const PackedLayout flat = pack_layout(t, Layout::Exhaustive, LayoutLimits{});
   const HostKernelScene reference(s, flat);
   const std::vector<TestRay> rays = make_rays(s, t, n_rays, seed);
@@ -116,29 +116,39 @@ void expect_bfs_matches_exhaustive(const Scene& s, const CanonicalOctree& t, std
   for (const TestRay& r : rays)
     wants.push_back(
         trace_closest(reference.kg(), v3(r.org), v3(r.dir), 0.0f, OCT_INFINITY, &traced));
-  for (Layout layout : {Layout::Linear, Layout::Hash}) {
-    SCOPED_TRACE(layout_name(layout));
+  double bfs_nodes = 0.0;
+  for (const auto& [layout, traversal] : layout_traversal_pairs()) {
+    if (layout == Layout::Exhaustive) continue;
+    SCOPED_TRACE(std::string(layout_name(layout)) + "/" + traversal_name(traversal));
     const PackedLayout p = pack_layout(t, layout, LayoutLimits{});
-    const HostKernelScene scene(s, p);
+    const HostKernelScene scene(s, p, traversal);
     std::size_t hits = 0, mismatches = 0, overflows = 0;
+    double nodes = 0.0;
+    traced = 0;
     for (std::size_t i = 0; i < rays.size(); ++i) {
       const TestRay& r = rays[i];
       const OctHitState& want = wants[i];
       const OctHitState got =
           trace_closest(scene.kg(), v3(r.org), v3(r.dir), 0.0f, OCT_INFINITY, &traced);
       hits += want.prim >= 0 ? 1 : 0;
+      nodes += got.nodes_visited;
       overflows += (got.flags & OCT_PIXEL_QUEUE_OVERFLOW) ? 1 : 0;
       if (got.prim != want.prim || got.t != want.t) {
         if (++mismatches <= 5)
-          ADD_FAILURE() << "ray " << i << " (kind " << i % 6 << "): bfs prim " << got.prim << " t "
+          ADD_FAILURE() << "ray " << i << " (kind " << i % 6 << "): prim " << got.prim << " t "
                         << got.t << ", exhaustive prim " << want.prim << " t " << want.t;
       }
     }
     EXPECT_EQ(mismatches, 0u);
     EXPECT_EQ(overflows, 0u);
-    EXPECT_EQ(traced,
-              static_cast<std::uint32_t>(rays.size()) * (layout == Layout::Linear ? 2u : 3u))
+    EXPECT_EQ(traced, static_cast<std::uint32_t>(rays.size()))
         << "trace_closest counts every ray it traces";
+    // The ordered walk's early exit: without it, it would box-test exactly the children BFS
+    // tests (every child of every cell the ray crosses), so fewer means the exit works.
+    if (traversal == Traversal::Bfs && layout == Layout::Linear) bfs_nodes = nodes;
+    if (traversal == Traversal::Ordered && bfs_nodes > 0.0)
+      EXPECT_LT(nodes, bfs_nodes) << "ordered visited " << nodes / rays.size()
+                                  << " nodes per ray, bfs " << bfs_nodes / rays.size();
     EXPECT_GT(hits, rays.size() / 10)
         << "the rays hardly hit anything; the test would prove little";
   }
@@ -146,17 +156,17 @@ void expect_bfs_matches_exhaustive(const Scene& s, const CanonicalOctree& t, std
 
 TEST(OctreeTrace, SoupMatchesExhaustive) {
   const Scene s = make_soup(500, 31);
-  expect_bfs_matches_exhaustive(s, build_octree(s, OctreeParams{6, 4}), 6000, 1);
+  expect_traversals_match_exhaustive(s, build_octree(s, OctreeParams{6, 4}), 6000, 1);
 }
 
 TEST(OctreeTrace, DeepSoupMatchesExhaustive) {
   const Scene s = make_soup(300, 32, 0.3f);
-  expect_bfs_matches_exhaustive(s, build_octree(s, OctreeParams{7, 1}), 6000, 2);
+  expect_traversals_match_exhaustive(s, build_octree(s, OctreeParams{7, 1}), 6000, 2);
 }
 
 TEST(OctreeTrace, ThesisCloudMatchesExhaustive) {
   const Scene s = make_cloud(1500, 33);
-  expect_bfs_matches_exhaustive(s, build_octree(s, OctreeParams{7, 1}), 6000, 3);
+  expect_traversals_match_exhaustive(s, build_octree(s, OctreeParams{7, 1}), 6000, 3);
 }
 
 TEST(OctreeTrace, AxisAlignedBoxesMatchExhaustive) {
@@ -180,7 +190,7 @@ TEST(OctreeTrace, AxisAlignedBoxesMatchExhaustive) {
       }
     }
   s = with_material(s);
-  expect_bfs_matches_exhaustive(s, build_octree(s, OctreeParams{6, 2}), 6000, 4);
+  expect_traversals_match_exhaustive(s, build_octree(s, OctreeParams{6, 2}), 6000, 4);
 }
 
 }  // namespace

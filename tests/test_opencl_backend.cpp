@@ -63,7 +63,9 @@ PreparedScene tiny_scene(std::uint32_t layout, std::uint32_t features) {
   root.level = 0;
   s.linear_nodes = {root};
   s.hash_nodes = {OctHashNode{root.box, root.key, root.leaf, root.kind, root.level}};
-  s.leaf_matrix = {0, 1};  // 2 rows x 1 column
+  s.leaf_matrix = {0, 1};                                          // 2 rows x 1 column
+  s.sparse_nodes = {OctSparseNode{OCT_SPARSE_LEAF_BIT | 2u, 0u}};  // a root leaf with both
+  s.sparse_prims = {0, 1};
   s.prim_normals = {OctPrimNormals{-1, -1, -1, -1}, OctPrimNormals{-1, -1, -1, -1}};
   s.normals = {f4(0, 0, 1, 0)};
   OctSceneInfo& i = s.info;
@@ -77,8 +79,10 @@ PreparedScene tiny_scene(std::uint32_t layout, std::uint32_t features) {
   i.hash.bucket = 1;
   i.leaf_matrix.columns = 1;
   i.leaf_matrix.rows = 2;
+  i.sparse.node_count = 1;
+  i.sparse.prim_refs = 2;
   i.layout = layout;
-  i.traversal = OCT_TRAVERSAL_BFS;
+  i.traversal = layout == OCT_LAYOUT_SPARSE ? OCT_TRAVERSAL_ORDERED : OCT_TRAVERSAL_BFS;
   i.features = features;
   i.max_depth = 0;
   return s;
@@ -396,7 +400,8 @@ TEST(OpenclTrace, KnownHitsInATinySceneForEveryLayout) {
       ray(3, 0, 0, 0, 0, -1),            // from the sphere's centre: far side at 0.5
       ray(NAN, 0, 5, 0, 0, -1),          // invalid input hits nothing
   };
-  for (std::uint32_t layout : {OCT_LAYOUT_EXHAUSTIVE, OCT_LAYOUT_LINEAR, OCT_LAYOUT_HASH}) {
+  for (std::uint32_t layout :
+       {OCT_LAYOUT_EXHAUSTIVE, OCT_LAYOUT_LINEAR, OCT_LAYOUT_HASH, OCT_LAYOUT_SPARSE}) {
     SCOPED_TRACE("layout " + std::to_string(layout));
     auto scene = b->upload(tiny_scene(layout, kTinyFeatures));
     std::vector<OctHit> hits;

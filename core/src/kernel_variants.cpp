@@ -27,7 +27,10 @@ std::size_t choose_kernel_variant(const OctSceneInfo& info) {
   std::size_t best = std::size(kVariants), generic = std::size(kVariants);
   for (std::size_t i = 0; i < std::size(kVariants); ++i) {
     const KernelVariant& v = kVariants[i];
-    if (v.layout != info.layout || v.traversal != info.traversal) continue;
+    // The exhaustive layout has no tree: its variants serve every traversal.
+    if (v.layout != info.layout ||
+        (v.traversal != info.traversal && info.layout != OCT_LAYOUT_EXHAUSTIVE))
+      continue;
     if (v.generic) {
       if (generic == std::size(kVariants)) generic = i;
       continue;

@@ -18,6 +18,12 @@ PreparedRun prepare_run(const Scene& scene, const PipelineOptions& opts) {
     flat.max_depth = 0;
     tree = build_octree(scene, flat);
   } else {
+    if (!traversal_supports(opts.layout, opts.traversal))
+      throw OptionError("--traversal",
+                        fmt::format("the {} layout cannot be walked by the {} traversal (its nodes "
+                                    "store no cube to re-read from a queue); use --traversal "
+                                    "ordered",
+                                    layout_name(opts.layout), traversal_name(opts.traversal)));
     tree = build_octree(scene, opts.octree);
     if (opts.traversal == Traversal::Bfs && !bfs_queue_fits(tree.depth))
       throw OptionError(

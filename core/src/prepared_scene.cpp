@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 
 #include "octrace/error.h"
@@ -66,6 +67,7 @@ PreparedScene prepare_scene(const Scene& scene, const PackedLayout& layout,
   info.linear = layout.linear_params;
   info.hash = layout.hash_params;
   info.leaf_matrix = layout.matrix_params;
+  info.sparse = layout.sparse_params;
   info.layout = static_cast<std::uint32_t>(layout.layout);
   info.traversal = OCT_TRAVERSAL_BFS;
   info.features = features;
@@ -77,6 +79,47 @@ PreparedScene prepare_scene(const Scene& scene, const PackedLayout& layout,
 #undef OCT_X_NEVER_EMPTY
   return p;
 }
+
+namespace {
+
+// The kernel follows the sparse layout's links without bounds checks, so every link is checked
+// once here: children and leaf ranges inside their buffers, primitive ids below prim_count.
+void check_sparse_links(const PreparedScene& scene, const std::string& backend) {
+  const OctSceneInfo& i = scene.info;
+  if (i.sparse.node_count == 0)
+    throw Error(fmt::format("{} upload: a sparse layout needs at least its root node", backend));
+  for (std::uint32_t k = 0; k < i.sparse.node_count; ++k) {
+    const OctSparseNode& n = scene.sparse_nodes[k];
+    std::uint64_t end = 0, limit = 0;
+    const char* what = "";
+    if (n.meta & OCT_SPARSE_LEAF_BIT) {
+      end = std::uint64_t{n.first} + (n.meta & ~OCT_SPARSE_LEAF_BIT);
+      limit = i.sparse.prim_refs;
+      what = "primitive references";
+    } else {
+      if (n.meta > 0xffu)
+        throw Error(fmt::format("{} upload: sparse node {} has meta bits above its child mask",
+                                backend, k));
+      end = std::uint64_t{n.first} + static_cast<std::uint64_t>(std::popcount(n.meta));
+      limit = i.sparse.node_count;
+      what = "nodes";
+      // Children come after their parent, so no walk can loop.
+      if (n.meta != 0 && n.first <= k)
+        throw Error(
+            fmt::format("{} upload: sparse node {} links back to node {}", backend, k, n.first));
+    }
+    if (end > limit)
+      throw Error(fmt::format("{} upload: sparse node {} reaches {} {} of {}", backend, k, what,
+                              end, limit));
+  }
+  for (std::uint32_t r = 0; r < i.sparse.prim_refs; ++r)
+    if (scene.sparse_prims[r] < 0 ||
+        static_cast<std::uint32_t>(scene.sparse_prims[r]) >= i.prim_count)
+      throw Error(fmt::format("{} upload: sparse leaf reference {} names primitive {} of {}",
+                              backend, r, scene.sparse_prims[r], i.prim_count));
+}
+
+}  // namespace
 
 void check_prepared_scene(const PreparedScene& scene, const std::string& backend) {
 #define OCT_X_NONEMPTY(type, bname)                                                        \
@@ -114,6 +157,9 @@ void check_prepared_scene(const PreparedScene& scene, const std::string& backend
     within("hash_nodes (slots x bucket)", std::uint64_t{i.hash.slots} * i.hash.bucket,
            scene.hash_nodes.size());
   }
+  within("sparse_nodes", i.sparse.node_count, scene.sparse_nodes.size());
+  within("sparse_prims", i.sparse.prim_refs, scene.sparse_prims.size());
+  if (i.layout == OCT_LAYOUT_SPARSE) check_sparse_links(scene, backend);
 }
 
 FrameParams make_frame(const Camera& cam, const std::vector<PointLight>& lights,

@@ -38,5 +38,6 @@ oct_device_inline int oct_isfinite(float v) { return isfinite(v) ? 1 : 0; }
 oct_device_inline int oct_isnan(float v) { return isnan(v) ? 1 : 0; }
 oct_device_inline uint32_t oct_float_as_uint(float v) { return __float_as_uint(v); }
 oct_device_inline float oct_uint_as_float(uint32_t v) { return __uint_as_float(v); }
+oct_device_inline uint32_t oct_popcount(uint32_t v) { return (uint32_t)__popc(v); }
 
 #endif

@@ -42,5 +42,6 @@ typedef int int32_t;
 /* Reinterpreting the bits of a float (next-float rounding of ray origins). */
 #define oct_float_as_uint(v) as_uint(v)
 #define oct_uint_as_float(v) as_float(v)
+#define oct_popcount(v) popcount(v)
 
 #endif

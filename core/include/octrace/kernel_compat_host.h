@@ -28,3 +28,6 @@ inline int oct_isfinite(float v) { return std::isfinite(v) ? 1 : 0; }
 inline int oct_isnan(float v) { return std::isnan(v) ? 1 : 0; }
 inline std::uint32_t oct_float_as_uint(float v) { return std::bit_cast<std::uint32_t>(v); }
 inline float oct_uint_as_float(std::uint32_t v) { return std::bit_cast<float>(v); }
+inline std::uint32_t oct_popcount(std::uint32_t v) {
+  return static_cast<std::uint32_t>(std::popcount(v));
+}

@@ -1,11 +1,12 @@
 // Device layouts converted from the canonical octree: exhaustive (no structure), linear and hash
-// (thesis sections 3.3.2 and 3.3.3), each packed into its own records (core/kernel/octree/<layout>/
-// format.h) plus the thesis's leaf primitive matrix. One conversion per layout, each in its own
-// file under core/src/layouts/.
+// (thesis sections 3.3.2 and 3.3.3) and sparse (octrace's compact tree), each packed into its own
+// records (core/kernel/octree/<layout>/ format.h) plus the thesis's leaf primitive matrix. One
+// conversion per layout, each in its own file under core/src/layouts/.
 #pragma once
 
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "octrace/kernel_types.h"
@@ -17,14 +18,23 @@ enum class Layout : std::uint32_t {
   Exhaustive = OCT_LAYOUT_EXHAUSTIVE,
   Linear = OCT_LAYOUT_LINEAR,
   Hash = OCT_LAYOUT_HASH,
+  Sparse = OCT_LAYOUT_SPARSE,
 };
-enum class Traversal : std::uint32_t { Bfs = OCT_TRAVERSAL_BFS };
+enum class Traversal : std::uint32_t { Bfs = OCT_TRAVERSAL_BFS, Ordered = OCT_TRAVERSAL_ORDERED };
 
 const char* layout_name(Layout l);
 const char* traversal_name(Traversal t);
 Layout parse_layout(const std::string& s);        // throws OptionError("--layout")
 Traversal parse_traversal(const std::string& s);  // throws OptionError("--traversal")
 std::vector<Layout> all_layouts();
+std::vector<Traversal> all_traversals();
+// False for the one pairing that cannot work: the thesis's BFS re-reads queued nodes from bare
+// handles, and sparse nodes store no cube (core/kernel/octree/sparse/access.h). The exhaustive
+// layout has no tree and accepts every traversal name.
+bool traversal_supports(Layout layout, Traversal traversal);
+// Every pairing worth running: each tree layout with each traversal it supports, and the
+// exhaustive layout once (with bfs, the name its kernel variants carry).
+std::vector<std::pair<Layout, Traversal>> layout_traversal_pairs();
 
 struct LayoutLimits {
   std::uint64_t max_bytes = 2ull << 30;  // refuse a layout bigger than this
@@ -53,6 +63,7 @@ struct PackedLayout {
   OctLinearParams linear_params{};
   OctHashParams hash_params{};
   OctLeafMatrixParams matrix_params{};  // rows x columns of leaf_matrix, row-major, -1 padded
+  OctSparseParams sparse_params{};
   float4 root_box{0, 0, 0, 0};
   int max_depth = 0;
   LayoutStats stats;
@@ -62,6 +73,8 @@ struct PackedLayout {
 std::uint64_t linear_node_count(int depth);
 // Bytes of the linear layout for a tree before it is allocated.
 std::uint64_t linear_layout_bytes(int depth, std::uint64_t leaves, std::uint32_t leaf_rows);
+// Bytes of the sparse layout: 8 per stored node, 4 per leaf reference.
+std::uint64_t sparse_layout_bytes(std::uint64_t nodes, std::uint64_t refs);
 
 // The thesis's own accounting (section 3.3.3, Table 1): a full tree of height h has 8^h leaves and
 // 8^(h-1) internal nodes in its formula; memory in indices = full tree + leaves * rows.

@@ -12,6 +12,7 @@
 #include "kernel/octree/hash/format.h"
 #include "kernel/octree/leaf_matrix/format.h"
 #include "kernel/octree/linear/format.h"
+#include "kernel/octree/sparse/format.h"
 
 /* Primitive kinds, stored in the top four bits of OctPrim.meta. */
 #define OCT_PRIM_TRIANGLE 0u
@@ -87,7 +88,8 @@ OCT_STATIC_ASSERT(sizeof(OctLight) == 32, oct_light_size);
  *   bytes 48..63 linear      OctLinearParams (octree/linear/format.h)
  *   bytes 64..79 hash        OctHashParams (octree/hash/format.h)
  *   bytes 80..95 leaf_matrix OctLeafMatrixParams (octree/leaf_matrix/format.h)
- * 96 bytes. */
+ *   bytes 96..111 sparse     OctSparseParams (octree/sparse/format.h)
+ * 112 bytes. */
 typedef struct OctSceneInfo {
   float4 root_box;
   uint32_t prim_count;
@@ -101,8 +103,9 @@ typedef struct OctSceneInfo {
   OctLinearParams linear;
   OctHashParams hash;
   OctLeafMatrixParams leaf_matrix;
+  OctSparseParams sparse;
 } OctSceneInfo;
-OCT_STATIC_ASSERT(sizeof(OctSceneInfo) == 96, oct_scene_info_size);
+OCT_STATIC_ASSERT(sizeof(OctSceneInfo) == 112, oct_scene_info_size);
 
 /* Per-frame parameters: the camera basis (computed once on the host by the documented
  * convention, docs/camera.md), the light count and the path limits (docs/shading.md). Only this

@@ -14,6 +14,8 @@
   X(OctHashNode, box) X(OctHashNode, key) X(OctHashNode, leaf) X(OctHashNode, kind)            \
   X(OctHashNode, level) X(OctHashParams, slots) X(OctHashParams, bucket)                        \
   X(OctLeafMatrixParams, rows) X(OctLeafMatrixParams, columns)                                  \
+  X(OctSparseNode, meta) X(OctSparseNode, first) X(OctSparseParams, node_count)                 \
+  X(OctSparseParams, prim_refs)                                                                 \
   X(OctPrim, v0) X(OctPrim, v1) X(OctPrim, v2) X(OctPrim, meta)                                 \
   X(OctPrimNormals, n0) X(OctPrimNormals, n1) X(OctPrimNormals, n2)                             \
   X(OctMaterial, ambient) X(OctMaterial, diffuse) X(OctMaterial, specular)                      \
@@ -23,6 +25,7 @@
   X(OctSceneInfo, sphere_count) X(OctSceneInfo, material_count) X(OctSceneInfo, layout)         \
   X(OctSceneInfo, traversal) X(OctSceneInfo, features) X(OctSceneInfo, max_depth)               \
   X(OctSceneInfo, linear) X(OctSceneInfo, hash) X(OctSceneInfo, leaf_matrix)                    \
+  X(OctSceneInfo, sparse)                                                                       \
   X(OctFrame, eye) X(OctFrame, forward) X(OctFrame, right) X(OctFrame, up)                      \
   X(OctFrame, background) X(OctFrame, scale_x) X(OctFrame, scale_y) X(OctFrame, width)          \
   X(OctFrame, height) X(OctFrame, light_count) X(OctFrame, max_bounces)                        \
@@ -34,6 +37,7 @@
 
 #define OCT_PROBE_STRUCTS(X) \
   X(OctLinearNode) X(OctLinearParams) X(OctHashNode) X(OctHashParams) X(OctLeafMatrixParams) \
+  X(OctSparseNode) X(OctSparseParams)                                                        \
   X(OctPrim) X(OctPrimNormals) X(OctMaterial) X(OctLight) X(OctSceneInfo) X(OctFrame) X(OctRay) \
   X(OctHit) X(OctPixel)
 /* clang-format on */

@@ -4,7 +4,8 @@
  *   layout_root      the root node
  *   layout_child     the child of a node in an octant (bit 0 x, bit 1 y, bit 2 z: set means the
  *                    upper half)
- *   layout_node      a node again from the handle a queue or stack kept
+ *   layout_node      a node again from the handle a queue kept (not the sparse layout, whose
+ *                    nodes store no cube: an INVALID node there)
  *   layout_leaf_prim the i-th primitive of a leaf's list, -1 past its end
  * The node's box travels in OctNodeRef.box. A new layout adds one arm to each function. */
 #ifndef OCT_KERNEL_OCTREE_LAYOUT_H
@@ -15,6 +16,7 @@
 #include "kernel/octree/hash/access.h"
 #include "kernel/octree/linear/access.h"
 #include "kernel/octree/node_ref.h"
+#include "kernel/octree/sparse/access.h"
 
 oct_device_inline int layout_is_flat(oct_private const OctKernelGlobals* kg) {
   (void)kg; /* unused where the variant fixes the layout */
@@ -24,6 +26,7 @@ oct_device_inline int layout_is_flat(oct_private const OctKernelGlobals* kg) {
 /* 1 and the root in *out, or 0 when the layout holds no node. */
 oct_device_inline int layout_root(oct_private const OctKernelGlobals* kg,
                                   oct_private OctNodeRef* out) {
+  if (OCT_LAYOUT_IS(kg, OCT_LAYOUT_SPARSE)) return sparse_root(kg, out);
   if (OCT_LAYOUT_IS(kg, OCT_LAYOUT_HASH)) return hash_root(kg, out);
   return linear_root(kg, out);
 }
@@ -32,13 +35,16 @@ oct_device_inline int layout_root(oct_private const OctKernelGlobals* kg,
 oct_device_inline int layout_child(oct_private const OctKernelGlobals* kg,
                                    oct_private const OctNodeRef* node, uint32_t octant,
                                    oct_private OctNodeRef* out) {
+  if (OCT_LAYOUT_IS(kg, OCT_LAYOUT_SPARSE)) return sparse_child(kg, node, octant, out);
   if (OCT_LAYOUT_IS(kg, OCT_LAYOUT_HASH)) return hash_child(kg, node, octant, out);
   return linear_child(kg, node, octant, out);
 }
 
 oct_device_inline void layout_node(oct_private const OctKernelGlobals* kg, int handle,
                                    oct_private OctNodeRef* out) {
-  if (OCT_LAYOUT_IS(kg, OCT_LAYOUT_HASH)) {
+  if (OCT_LAYOUT_IS(kg, OCT_LAYOUT_SPARSE)) {
+    sparse_node(kg, handle, out);
+  } else if (OCT_LAYOUT_IS(kg, OCT_LAYOUT_HASH)) {
     hash_node(kg, handle, out);
   } else {
     linear_node(kg, handle, out);
@@ -47,6 +53,7 @@ oct_device_inline void layout_node(oct_private const OctKernelGlobals* kg, int h
 
 oct_device_inline int layout_leaf_prim(oct_private const OctKernelGlobals* kg,
                                        oct_private const OctNodeRef* leaf, uint32_t i) {
+  if (OCT_LAYOUT_IS(kg, OCT_LAYOUT_SPARSE)) return sparse_leaf_prim(kg, leaf, i);
   if (OCT_LAYOUT_IS(kg, OCT_LAYOUT_HASH)) return hash_leaf_prim(kg, leaf, i);
   return linear_leaf_prim(kg, leaf, i);
 }

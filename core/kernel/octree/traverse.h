@@ -10,6 +10,7 @@
 #include "kernel/octree/layout.h"
 #include "kernel/octree/traverse_bfs.h"
 #include "kernel/octree/traverse_exhaustive.h"
+#include "kernel/octree/traverse_ordered.h"
 
 /* The closest hit (any_hit = 0) or any hit (any_hit = 1, an occlusion query) in the ray's range.
  * Callers pass a constant, so each use compiles to one of the two walks. */
@@ -18,9 +19,9 @@ oct_device_inline void traverse(oct_private const OctKernelGlobals* kg,
                                 int any_hit) {
   if (layout_is_flat(kg)) {
     traverse_exhaustive(kg, ray, hit, any_hit);
+  } else if (OCT_TRAVERSAL_IS(kg, OCT_TRAVERSAL_ORDERED)) {
+    traverse_ordered(kg, ray, hit, any_hit);
   } else {
-    /* OCT_TRAVERSAL_BFS is the only tree traversal so far; the next one adds an
-     * OCT_TRAVERSAL_IS arm here. */
     traverse_bfs(kg, ray, hit, any_hit);
   }
 }

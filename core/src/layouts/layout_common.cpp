@@ -1,6 +1,7 @@
 // What the layout conversions share (layout_internal.h), the layout and traversal names, the
 // thesis's size accounting, the BFS queue bound, and pack_layout, which hands the canonical octree
-// to the one conversion of the chosen layout (linear_layout.cpp, hash_layout.cpp).
+// to the one conversion of the chosen layout (linear_layout.cpp, hash_layout.cpp,
+// sparse_layout.cpp).
 
 #include <fmt/format.h>
 
@@ -88,6 +89,8 @@ const char* layout_name(Layout l) {
       return "linear";
     case Layout::Hash:
       return "hash";
+    case Layout::Sparse:
+      return "sparse";
   }
   return "unknown";
 }
@@ -96,6 +99,8 @@ const char* traversal_name(Traversal t) {
   switch (t) {
     case Traversal::Bfs:
       return "bfs";
+    case Traversal::Ordered:
+      return "ordered";
   }
   return "unknown";
 }
@@ -103,16 +108,38 @@ const char* traversal_name(Traversal t) {
 Layout parse_layout(const std::string& s) {
   for (Layout l : all_layouts())
     if (s == layout_name(l)) return l;
-  throw OptionError("--layout",
-                    fmt::format("unknown layout '{}': expected exhaustive, linear or hash", s));
+  throw OptionError(
+      "--layout",
+      fmt::format("unknown layout '{}': expected exhaustive, linear, hash or sparse", s));
 }
 
 Traversal parse_traversal(const std::string& s) {
-  if (s == traversal_name(Traversal::Bfs)) return Traversal::Bfs;
-  throw OptionError("--traversal", fmt::format("unknown traversal '{}': expected bfs", s));
+  for (Traversal t : all_traversals())
+    if (s == traversal_name(t)) return t;
+  throw OptionError("--traversal",
+                    fmt::format("unknown traversal '{}': expected bfs or ordered", s));
 }
 
-std::vector<Layout> all_layouts() { return {Layout::Exhaustive, Layout::Linear, Layout::Hash}; }
+std::vector<Layout> all_layouts() {
+  return {Layout::Exhaustive, Layout::Linear, Layout::Hash, Layout::Sparse};
+}
+
+std::vector<Traversal> all_traversals() { return {Traversal::Bfs, Traversal::Ordered}; }
+
+bool traversal_supports(Layout layout, Traversal traversal) {
+  return !(layout == Layout::Sparse && traversal == Traversal::Bfs);
+}
+
+std::vector<std::pair<Layout, Traversal>> layout_traversal_pairs() {
+  std::vector<std::pair<Layout, Traversal>> v;
+  for (Layout l : all_layouts())
+    for (Traversal t : all_traversals()) {
+      if (!traversal_supports(l, t)) continue;
+      if (l == Layout::Exhaustive && t != Traversal::Bfs) continue;
+      v.emplace_back(l, t);
+    }
+  return v;
+}
 
 std::uint64_t linear_node_count(int depth) {
   if (depth < 0) return 0;
@@ -123,6 +150,10 @@ std::uint64_t linear_node_count(int depth) {
 std::uint64_t linear_layout_bytes(int depth, std::uint64_t leaves, std::uint32_t leaf_rows) {
   return sat_add(sat_mul(linear_node_count(depth), kNodeBytes),
                  sat_mul(sat_mul(leaves, leaf_rows), kMatrixEntryBytes));
+}
+
+std::uint64_t sparse_layout_bytes(std::uint64_t nodes, std::uint64_t refs) {
+  return sat_add(sat_mul(nodes, sizeof(OctSparseNode)), sat_mul(refs, sizeof(std::int32_t)));
 }
 
 // The thesis writes the full tree of height h as 8^h leaves plus 8^(h-1) internal nodes, which
@@ -157,6 +188,9 @@ PackedLayout pack_layout(const CanonicalOctree& tree, Layout layout, const Layou
       return out;
     case Layout::Hash:
       layout_detail::pack_hash(tree, limits, out);
+      return out;
+    case Layout::Sparse:
+      layout_detail::pack_sparse(tree, limits, out);
       return out;
   }
   throw Error(fmt::format("unknown layout {}", static_cast<std::uint32_t>(layout)));

@@ -1,6 +1,6 @@
-// What the per-layout conversions (linear_layout.cpp, hash_layout.cpp) share: saturating size
-// arithmetic, the thesis's record filled from a canonical node, the leaf primitive matrix and the
-// statistics. Private to core/src/layouts.
+// What the per-layout conversions (linear_layout.cpp, hash_layout.cpp, sparse_layout.cpp) share:
+// saturating size arithmetic, the thesis's record filled from a canonical node, the leaf primitive
+// matrix and the statistics. Private to core/src/layouts.
 #pragma once
 
 #include <cstdint>
@@ -58,5 +58,6 @@ void fill_stats(const CanonicalOctree& tree, std::uint64_t records, PackedLayout
 
 void pack_linear(const CanonicalOctree& tree, const LayoutLimits& limits, PackedLayout& out);
 void pack_hash(const CanonicalOctree& tree, const LayoutLimits& limits, PackedLayout& out);
+void pack_sparse(const CanonicalOctree& tree, const LayoutLimits& limits, PackedLayout& out);
 
 }  // namespace octrace::layout_detail

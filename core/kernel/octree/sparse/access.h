@@ -1,0 +1,77 @@
+/* Sparse layout accessors (octree/sparse/format.h). In the OctNodeRef of a sparse node, `leaf`
+ * holds the record's `first` (first stored child, or first primitive) and `key` its meta word
+ * without the leaf bit (the child mask, or the primitive count); the cube is derived from the
+ * parent's, so a node cannot be re-read from its handle alone (sparse_node). */
+#ifndef OCT_KERNEL_OCTREE_SPARSE_ACCESS_H
+#define OCT_KERNEL_OCTREE_SPARSE_ACCESS_H
+
+#include "kernel/base/kernel_globals.h"
+#include "kernel/octree/node_ref.h"
+
+oct_device_inline void sparse_ref_from(OctSparseNode n, int index, float4 box,
+                                       oct_private OctNodeRef* out) {
+  out->box = box;
+  out->handle = index;
+  out->leaf = (int32_t)n.first;
+  out->key = n.meta & ~OCT_SPARSE_LEAF_BIT;
+  if ((n.meta & OCT_SPARSE_LEAF_BIT) == 0u) {
+    out->kind = OCT_NODE_INTERNAL;
+  } else {
+    out->kind = out->key == 0u ? OCT_NODE_EMPTY_LEAF : OCT_NODE_LEAF;
+  }
+}
+
+/* The cube of the child in `octant` (bit 0 x, bit 1 y, bit 2 z: set means the upper half), the
+ * builder's octree_child_centre in the same float operations. */
+oct_device_inline float4 sparse_child_box(float4 box, uint32_t octant) {
+  float q = box.w * 0.5f;
+  float4 c;
+  c.x = (octant & 1u) ? box.x + q : box.x - q;
+  c.y = (octant & 2u) ? box.y + q : box.y - q;
+  c.z = (octant & 4u) ? box.z + q : box.z - q;
+  c.w = q;
+  return c;
+}
+
+/* 1 and the root in *out, or 0 for an empty array. */
+oct_device_inline int sparse_root(oct_private const OctKernelGlobals* kg,
+                                  oct_private OctNodeRef* out) {
+  if (kg->info.sparse.node_count == 0u) return 0;
+  sparse_ref_from(oct_fetch(kg, sparse_nodes, 0), 0, kg->info.root_box, out);
+  return 1;
+}
+
+/* 1 and the child in *out, or 0 when the parent stores none in that octant (an empty child, or
+ * the parent is a leaf). */
+oct_device_inline int sparse_child(oct_private const OctKernelGlobals* kg,
+                                   oct_private const OctNodeRef* parent, uint32_t octant,
+                                   oct_private OctNodeRef* out) {
+  if (parent->kind != OCT_NODE_INTERNAL) return 0;
+  uint32_t mask = parent->key;
+  if (((mask >> octant) & 1u) == 0u) return 0;
+  int index = parent->leaf + (int)oct_popcount(mask & ((1u << octant) - 1u));
+  sparse_ref_from(oct_fetch(kg, sparse_nodes, index), index, sparse_child_box(parent->box, octant),
+                  out);
+  return 1;
+}
+
+/* A sparse node has no cube of its own to re-read, so a traversal that keeps bare handles (the
+ * thesis's BFS queue) cannot use this layout; the host refuses that pairing (core/src/pipeline.cpp)
+ * and this arm hands back an INVALID node, which every traversal skips. */
+oct_device_inline void sparse_node(oct_private const OctKernelGlobals* kg, int handle,
+                                   oct_private OctNodeRef* out) {
+  (void)kg;
+  out->box = kg->info.root_box;
+  out->handle = handle;
+  out->kind = OCT_NODE_INVALID;
+  out->leaf = -1;
+  out->key = 0u;
+}
+
+oct_device_inline int sparse_leaf_prim(oct_private const OctKernelGlobals* kg,
+                                       oct_private const OctNodeRef* leaf, uint32_t i) {
+  if (i >= leaf->key) return -1;
+  return oct_fetch(kg, sparse_prims, leaf->leaf + (int)i);
+}
+
+#endif

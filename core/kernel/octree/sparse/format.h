@@ -1,0 +1,45 @@
+/* Sparse layout, host-visible part: octrace's compact octree, after Laine and Karras ("Efficient
+ * Sparse Voxel Octrees", 2010). Only nodes that exist are stored: the children of an internal node
+ * that hold primitives are stored together, in octant order, and the node keeps a child mask and
+ * the index of its first stored child; empty children are not stored at all. Leaves are ranges of
+ * one compact primitive-index array, with no -1 padding. No node stores its cube: the traversal
+ * derives each child's cube from its parent's (centre +- half / 2 per octant bit, exact on the
+ * builder's dyadic grid, core/src/octree_build.cpp), starting from OctSceneInfo.root_box.
+ * Accessors in octree/sparse/access.h.
+ *
+ *   sparse_nodes  node 0 is the root; the stored children of a node are contiguous
+ *   sparse_prims  every leaf's primitive ids, leaf after leaf, ascending within a leaf
+ *
+ * Memory: 8 bytes per existing node plus 4 bytes per leaf reference. */
+#ifndef OCT_KERNEL_OCTREE_SPARSE_FORMAT_H
+#define OCT_KERNEL_OCTREE_SPARSE_FORMAT_H
+
+/* Set in OctSparseNode.meta for a leaf. */
+#define OCT_SPARSE_LEAF_BIT 0x80000000u
+
+/* One existing node.
+ *   bytes 0..3 meta   internal: bits 0..7 the child mask (bit o set: the child in octant o is
+ *                     stored), other bits 0. Leaf: OCT_SPARSE_LEAF_BIT | primitive count (a count
+ *                     of 0 is an empty leaf, which only the root of an empty tree can be).
+ *   bytes 4..7 first  internal: index in sparse_nodes of the first stored child. Leaf: index in
+ *                     sparse_prims of the first primitive.
+ * 8 bytes. */
+typedef struct OctSparseNode {
+  uint32_t meta;
+  uint32_t first;
+} OctSparseNode;
+OCT_STATIC_ASSERT(sizeof(OctSparseNode) == 8, oct_sparse_node_size);
+
+/* bytes 0..3 node_count (entries of sparse_nodes), 4..7 prim_refs (entries of sparse_prims),
+ * 8..15 padding. 16 bytes. */
+typedef struct OctSparseParams {
+  uint32_t node_count;
+  uint32_t prim_refs;
+  uint32_t pad0;
+  uint32_t pad1;
+} OctSparseParams;
+OCT_STATIC_ASSERT(sizeof(OctSparseParams) == 16, oct_sparse_params_size);
+
+#define OCT_SPARSE_BUFFERS(X) X(OctSparseNode, sparse_nodes) X(int32_t, sparse_prims)
+
+#endif
