@@ -59,9 +59,10 @@ int run_render(const RenderArgs& a) {
   }
 
   const RayCounts rays = count_rays(pixels);
-  std::uint64_t hit_pixels = 0, overflows = 0, nodes_visited = 0;
+  std::uint64_t hit_pixels = 0, overflows = 0, nodes_visited = 0, prims_tested = 0;
   for (const auto& px : pixels) {
     hit_pixels += px.hit.prim >= 0;
+    prims_tested += px.prims_tested;
     overflows += (px.hit.flags & OCT_PIXEL_QUEUE_OVERFLOW) != 0;
     nodes_visited += px.hit.nodes_visited;
   }
@@ -112,8 +113,11 @@ int run_render(const RenderArgs& a) {
     j["max_bounces"] = frame.frame.max_bounces;
     j["min_weight"] = frame.frame.min_weight;
     j["queue_overflows"] = overflows;
+    // Per primary ray: node box tests and primitive tests.
     j["nodes_visited_per_ray"] =
         pixels.empty() ? 0.0 : static_cast<double>(nodes_visited) / pixels.size();
+    j["prims_tested_per_ray"] =
+        pixels.empty() ? 0.0 : static_cast<double>(prims_tested) / pixels.size();
     write_file_atomic(a.stats_json, j.dump(2) + "\n");
   }
   std::printf("%s: %ux%u, %s/%s/%s, %zu primitives, build %.1f ms, upload %.1f ms\n",

@@ -156,11 +156,14 @@ typedef struct OctHit {
 OCT_STATIC_ASSERT(sizeof(OctHit) == 16, oct_hit_size);
 
 /* One rendered pixel.
- *   bytes  0..15 color  linear rgb, w = 1
- *   bytes 16..31 hit    closest primary hit (OctHit)
- *   bytes 32..47 rays   primary, shadow, reflection, refraction rays traced for this pixel,
- *                       counted by the trace calls themselves (integrator/trace.h)
- * 48 bytes. Per-pixel counters avoid atomics and are summed on the host. */
+ *   bytes  0..15 color         linear rgb, w = 1
+ *   bytes 16..31 hit           closest primary hit (OctHit)
+ *   bytes 32..47 rays          primary, shadow, reflection, refraction rays traced for this pixel,
+ *                              counted by the trace calls themselves (integrator/trace.h)
+ *   bytes 48..51 prims_tested  primitive tests of the primary ray (with nodes_visited in hit, the
+ *                              traversal's work per ray)
+ *   bytes 52..63 padding
+ * 64 bytes. Per-pixel counters avoid atomics and are summed on the host. */
 typedef struct OctPixel {
   float4 color;
   OctHit hit;
@@ -168,7 +171,11 @@ typedef struct OctPixel {
   uint32_t rays_shadow;
   uint32_t rays_reflection;
   uint32_t rays_refraction;
+  uint32_t prims_tested;
+  uint32_t pad0;
+  uint32_t pad1;
+  uint32_t pad2;
 } OctPixel;
-OCT_STATIC_ASSERT(sizeof(OctPixel) == 48, oct_pixel_size);
+OCT_STATIC_ASSERT(sizeof(OctPixel) == 64, oct_pixel_size);
 
 #endif

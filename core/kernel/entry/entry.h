@@ -20,6 +20,9 @@ oct_device_inline void entry_render_pixel(oct_private const OctKernelGlobals* kg
   px.rays_shadow = 0u;
   px.rays_reflection = 0u;
   px.rays_refraction = 0u;
+  px.pad0 = 0u;
+  px.pad1 = 0u;
+  px.pad2 = 0u;
   OctHitState hit = hit_init();
   OctVec3 color = path_radiance(kg, frame, org, dir, &hit, &px);
   px.color.x = color.x;
@@ -30,6 +33,7 @@ oct_device_inline void entry_render_pixel(oct_private const OctKernelGlobals* kg
   px.hit.t = hit.prim >= 0 ? hit.t : OCT_INFINITY;
   px.hit.nodes_visited = hit.nodes_visited;
   px.hit.flags = hit.flags;
+  px.prims_tested = hit.prims_tested;
   out[y * frame.width + x] = px;
 }
 

@@ -33,7 +33,7 @@
   X(OctRay, org_tmin) X(OctRay, dir_tmax)                                                       \
   X(OctHit, prim) X(OctHit, t) X(OctHit, nodes_visited) X(OctHit, flags)                        \
   X(OctPixel, color) X(OctPixel, hit) X(OctPixel, rays_primary) X(OctPixel, rays_shadow)        \
-  X(OctPixel, rays_reflection) X(OctPixel, rays_refraction)
+  X(OctPixel, rays_reflection) X(OctPixel, rays_refraction) X(OctPixel, prims_tested)
 
 #define OCT_PROBE_STRUCTS(X) \
   X(OctLinearNode) X(OctLinearParams) X(OctHashNode) X(OctHashParams) X(OctLeafMatrixParams) \

@@ -9,7 +9,8 @@
 typedef struct OctHitState {
   int prim;
   float t;
-  uint32_t nodes_visited;
+  uint32_t nodes_visited; /* box tests of tree nodes */
+  uint32_t prims_tested;  /* primitive tests */
   uint32_t flags;
 } OctHitState;
 
@@ -18,6 +19,7 @@ oct_device_inline OctHitState hit_init(void) {
   h.prim = -1;
   h.t = OCT_INFINITY;
   h.nodes_visited = 0u;
+  h.prims_tested = 0u;
   h.flags = 0u;
   return h;
 }

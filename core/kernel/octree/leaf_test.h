@@ -17,6 +17,7 @@ oct_device_inline void leaf_test(oct_private const OctKernelGlobals* kg,
   for (uint32_t i = 0u;; ++i) {
     int id = layout_leaf_prim(kg, leaf, i);
     if (id < 0) break;
+    hit->prims_tested += 1u;
     prim_test(kg, ray, id, hit);
     if (any_hit && hit->prim >= 0) return;
   }

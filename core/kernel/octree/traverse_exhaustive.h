@@ -12,6 +12,7 @@ oct_device_inline void traverse_exhaustive(oct_private const OctKernelGlobals* k
                                            oct_private const OctRayState* ray,
                                            oct_private OctHitState* hit, int any_hit) {
   for (uint32_t i = 0u; i < kg->info.prim_count; ++i) {
+    hit->prims_tested += 1u;
     prim_test(kg, ray, (int)i, hit);
     if (any_hit && hit->prim >= 0) return;
   }
