@@ -14,8 +14,8 @@ namespace octrace::cli {
 
 struct SceneOptions {
   std::string scene = "builtin:default";
-  std::string layout = "hash";
-  std::string traversal = "bfs";
+  std::string layout = "sparse";
+  std::string traversal = "ordered";
   int max_depth = 7;
   int max_prims_per_leaf = 8;
   double max_layout_mb = 2048.0;

@@ -1,8 +1,11 @@
-// Frame-time benchmark over scenes x backends x layouts. Every configuration is validated against
-// the double-precision reference on a sample of its primary rays before it is timed; each is
-// warmed up, timed over --frames frames, and reported as median, min and max. Ratios compare
-// configurations measured in this same run (against the first backend, same scene and layout; and
-// against the exhaustive layout, same scene and backend).
+// Frame-time benchmark over scenes x backends x layout:traversal configurations. Every
+// configuration is validated against the double-precision reference on a sample of its primary
+// rays before it is timed; each is warmed up, timed over --frames frames, and reported as median,
+// min and max, with the traversal's work per primary ray (node box tests, primitive tests) and the
+// layout's bytes and build time. Ratios compare configurations measured in this same run: against
+// the first backend (same scene and configuration), against the first configuration (same scene
+// and backend; by default the thesis's hash:bfs) and against the exhaustive layout. --quick runs a
+// small version in seconds, as the test suite does, so that the benchmark cannot rot.
 #include <fmt/format.h>
 #include <tbb/parallel_for.h>
 
@@ -26,17 +29,20 @@ namespace octrace {
 namespace {
 
 struct Row {
-  std::string scene, backend, layout;
+  std::string scene, backend, layout;  // layout is "layout:traversal"
   std::size_t prims = 0;
   double build_ms = 0, min = 0, median = 0, max = 0;
+  double nodes_per_ray = 0, prims_per_ray = 0;
   std::uint64_t layout_bytes = 0;
   std::size_t validated = 0, ties = 0;
 };
 
 int run(int argc, char** argv) {
   CLI::App app{"octrace frame-time benchmark"};
-  std::vector<std::string> scenes{"builtin:points:16000"}, backends{"tbb"},
-      layouts{"exhaustive", "linear", "hash"};
+  std::vector<std::string> scenes{"builtin:points:16000"}, backends{"tbb"};
+  std::vector<std::string> layouts{"hash:bfs",     "linear:bfs",     "linear:ordered",
+                                   "hash:ordered", "sparse:ordered", "exhaustive:bfs"};
+  bool quick = false;
   unsigned width = 512, height = 512;
   int frames = 10, max_depth = 7, max_prims = 8, points_max_prims = 1;
   std::size_t validate_rays = 2048;
@@ -46,7 +52,12 @@ int run(int argc, char** argv) {
   app.add_option("--scenes", scenes, "scene specs")->delimiter(',');
   app.add_option("--backends", backends, "backends; the first is the ratio baseline")
       ->delimiter(',');
-  app.add_option("--layouts", layouts, "layouts")->delimiter(',');
+  app.add_option("--layouts", layouts,
+                 "layout:traversal configurations (a bare layout means its ordered traversal, or "
+                 "bfs for exhaustive); the first is the ratio baseline")
+      ->delimiter(',');
+  app.add_flag("--quick", quick,
+               "a seconds-long run for the test suite: 64x64, 2 frames, two small built-in scenes");
   app.add_option("--width", width);
   app.add_option("--height", height);
   app.add_option("--frames", frames, "timed frames per configuration");
@@ -62,8 +73,30 @@ int run(int argc, char** argv) {
   app.add_option("--csv", csv_path, "CSV output");
   app.add_option("--md", md_path, "Markdown table output");
   CLI11_PARSE(app, argc, argv);
+  if (quick) {
+    scenes = {"builtin:points:1000", "builtin:sphere:2"};
+    width = height = 64;
+    frames = 2;
+    validate_rays = 512;
+  }
   if (frames < 1) throw OptionError("--frames", "must be at least 1");
-
+  struct Config {
+    std::string name;
+    Layout layout;
+    Traversal traversal;
+  };
+  std::vector<Config> configs;
+  for (const auto& c : layouts) {
+    const auto colon = c.find(':');
+    const Layout l = parse_layout(c.substr(0, colon));
+    const Traversal t = colon != std::string::npos ? parse_traversal(c.substr(colon + 1))
+                        : l == Layout::Exhaustive  ? Traversal::Bfs
+                                                   : Traversal::Ordered;
+    if (!traversal_supports(l, t))
+      throw OptionError("--layouts", fmt::format("{} cannot be paired with {}", layout_name(l),
+                                                 traversal_name(t)));
+    configs.push_back(Config{fmt::format("{}:{}", layout_name(l), traversal_name(t)), l, t});
+  }
   std::vector<Row> rows;
   for (const auto& spec : scenes) {
     const Scene scene = load_scene(spec);
@@ -84,8 +117,9 @@ int run(int argc, char** argv) {
     for (const auto& bname : backends) {
       const std::unique_ptr<Backend> backend = bench::backend_or_skip(bname);
       if (!backend) continue;
-      for (const auto& lname : layouts) {
-        if (lname == "exhaustive" && exhaustive_max_prims > 0 &&
+      for (const Config& config : configs) {
+        const std::string& lname = config.name;
+        if (config.layout == Layout::Exhaustive && exhaustive_max_prims > 0 &&
             scene.prim_count() > exhaustive_max_prims) {
           std::fprintf(stderr,
                        "skipping %s exhaustive: %zu primitives > --exhaustive-max-prims %zu\n",
@@ -93,7 +127,8 @@ int run(int argc, char** argv) {
           continue;
         }
         PipelineOptions o;
-        o.layout = parse_layout(lname);
+        o.layout = config.layout;
+        o.traversal = config.traversal;
         o.octree.max_depth = max_depth;
         o.octree.max_prims_per_leaf = points ? points_max_prims : max_prims;
         o.limits.max_bytes = static_cast<std::uint64_t>(max_layout_mb * 1024 * 1024);
@@ -119,15 +154,23 @@ int run(int argc, char** argv) {
           r.ties += v == HitVerdict::Tie;
         }
         r.validated = sample.size();
+        for (const OctPixel& px : pixels) {
+          r.nodes_per_ray += px.hit.nodes_visited;
+          r.prims_per_ray += px.prims_tested;
+        }
+        r.nodes_per_ray /= static_cast<double>(std::max<std::size_t>(1, pixels.size()));
+        r.prims_per_ray /= static_cast<double>(std::max<std::size_t>(1, pixels.size()));
         const TimeSummary s =
             summarize_times(time_frames(*backend, *ds, frame, frames, pixels).frame_ms);
         r.min = s.min;
         r.max = s.max;
         r.median = s.median;
         std::fprintf(
-            stderr, "%s %s %s: median %.2f ms (min %.2f, max %.2f), %zu rays validated, %zu ties\n",
-            spec.c_str(), bname.c_str(), lname.c_str(), r.median, r.min, r.max, r.validated,
-            r.ties);
+            stderr,
+            "%s %s %s: median %.2f ms (min %.2f, max %.2f), %.1f nodes and %.1f prims per ray, "
+            "%zu rays validated, %zu ties\n",
+            spec.c_str(), bname.c_str(), lname.c_str(), r.median, r.min, r.max, r.nodes_per_ray,
+            r.prims_per_ray, r.validated, r.ties);
         rows.push_back(r);
       }
     }
@@ -142,24 +185,31 @@ int run(int argc, char** argv) {
     return base && base->median > 0 ? fmt::format("{:.3f}", r.median / base->median)
                                     : std::string("");
   };
+  const std::string& base_config = configs.front().name;
   std::string csv =
-      "scene,primitives,backend,layout,build_ms,layout_bytes,median_ms,min_ms,max_ms,validated_"
-      "rays,ties,ratio_vs_" +
-      backends.front() + ",ratio_vs_exhaustive\n";
+      "scene,primitives,backend,layout,build_ms,layout_bytes,median_ms,min_ms,max_ms,nodes_per_ray,"
+      "prims_per_ray,validated_rays,ties,ratio_vs_" +
+      backends.front() + ",ratio_vs_" + base_config + ",ratio_vs_exhaustive\n";
   std::string md = fmt::format(
-      "| scene | prims | backend | layout | median ms | min ms | max ms | / {} | / exhaustive | "
-      "layout MiB | build ms |\n|---|---:|---|---|---:|---:|---:|---:|---:|---:|---:|\n",
-      backends.front());
+      "| scene | prims | backend | layout:traversal | median ms | min ms | max ms | nodes/ray | "
+      "prims/ray | / {} | / {} | / exhaustive | layout MiB | build ms |\n"
+      "|---|---:|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n",
+      backends.front(), base_config);
   for (const auto& r : rows) {
     const std::string rb = ratio(find(r.scene, backends.front(), r.layout), r);
-    const std::string re = ratio(find(r.scene, r.backend, "exhaustive"), r);
-    csv += fmt::format("{},{},{},{},{:.3f},{},{:.3f},{:.3f},{:.3f},{},{},{},{}\n", r.scene, r.prims,
-                       r.backend, r.layout, r.build_ms, r.layout_bytes, r.median, r.min, r.max,
-                       r.validated, r.ties, rb, re);
+    const std::string rc = ratio(find(r.scene, r.backend, base_config), r);
+    const std::string re = ratio(find(r.scene, r.backend, "exhaustive:bfs"), r);
+    csv += fmt::format("{},{},{},{},{:.3f},{},{:.3f},{:.3f},{:.3f},{:.2f},{:.2f},{},{},{},{},{}\n",
+                       r.scene, r.prims, r.backend, r.layout, r.build_ms, r.layout_bytes, r.median,
+                       r.min, r.max, r.nodes_per_ray, r.prims_per_ray, r.validated, r.ties, rb, rc,
+                       re);
     md += fmt::format(
-        "| {} | {} | {} | {} | {:.2f} | {:.2f} | {:.2f} | {} | {} | {:.2f} | {:.1f} |\n", r.scene,
-        r.prims, r.backend, r.layout, r.median, r.min, r.max, rb, re,
-        static_cast<double>(r.layout_bytes) / (1024.0 * 1024.0), r.build_ms);
+        "| {} | {} | {} | {} | {:.2f} | {:.2f} | {:.2f} | {:.1f} | {:.1f} | {} | {} | {} | {:.2f} "
+        "| "
+        "{:.1f} |\n",
+        r.scene, r.prims, r.backend, r.layout, r.median, r.min, r.max, r.nodes_per_ray,
+        r.prims_per_ray, rb, rc, re, static_cast<double>(r.layout_bytes) / (1024.0 * 1024.0),
+        r.build_ms);
   }
   if (!csv_path.empty()) write_file_atomic(csv_path, csv);
   if (!md_path.empty()) write_file_atomic(md_path, md);

@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
-# The thesis's chapter 5 series on this machine: point clouds of 1k..64k points (1 primitive per
-# leaf, as the thesis) and the meshes in ../shared/models, 512x512 primary rays, every layout on
+# The thesis's chapter 5 series on this machine: point clouds of 1k..1M points (1 primitive per
+# leaf, as the thesis) and the meshes in ../shared/models, 512x512, every layout:traversal pairing
+# (the thesis's hash:bfs and linear:bfs beside octrace's ordered traversal and sparse layout) on
 # the given backends. Writes CSV, a Markdown table and a PNG plot under the output folder.
 #   bench/run_series.sh [build-dir] [out-dir] [backends, comma separated] [frames]
-# EXHAUSTIVE_MAX (default 16000) skips the exhaustive layout above that many primitives: on a
+# POINTS overrides the cloud sizes (space separated). EXHAUSTIVE_MAX (default 16000) skips the exhaustive layout above that many primitives: on a
 # 2-core CPU the 64k cloud takes about 40 s per exhaustive frame.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -17,7 +18,7 @@ bin="$build/bench/bench_frames"
 [ -x "$bin" ] || { echo "run_series: $bin not built (cmake --build --preset release)" >&2; exit 2; }
 
 points=""
-for n in 1000 2000 4000 8000 16000 32000 64000; do points+="builtin:points:$n,"; done
+for n in ${POINTS:-1000 4000 16000 64000 250000 1000000}; do points+="builtin:points:$n,"; done
 "$bin" --scenes "${points%,}" --backends "$backends" --frames "$frames" \
   --exhaustive-max-prims "$exhaustive_max" --csv "$out/points.csv" --md "$out/points.md" 2>&1 | tee "$out/points.log"
 

@@ -141,6 +141,10 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"render scene.xyz", "scene.xyz"},
         BadCase{"render --layout octagon builtin:room", "--layout"},
         BadCase{"render --traversal dfs builtin:room", "--traversal"},
+        BadCase{"render --layout sparse --traversal bfs builtin:room", "--traversal"},
+        BadCase{"render --layout sparse --max-prims-per-leaf 1 --max-layout-mb 0.01 "
+                "builtin:points:4000",
+                "the sparse layout"},
         BadCase{"render --backend quantum builtin:room", "--backend"},
         BadCase{"render --width 0 builtin:room", "--width"},
         BadCase{"render --fov 200 builtin:room", "--fov"},

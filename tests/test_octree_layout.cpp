@@ -476,6 +476,24 @@ TEST(Layouts, DepthTenLinearIsRefusedBeforeAllocating) {
   EXPECT_LT(hash.stats.bytes, 1u << 20);
 }
 
+TEST(Layouts, SparseTooLargeIsRefusedWithItsSize) {
+  const Scene s = make_cloud(2000, 41);
+  const CanonicalOctree t = build_octree(s, OctreeParams{7, 1});
+  const std::uint64_t need =
+      sparse_layout_bytes(t.nodes.size() - t.empty_leaves, t.leaf_prims.size());
+  LayoutLimits small;
+  small.max_bytes = need - 1;
+  try {
+    pack_layout(t, Layout::Sparse, small);
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("the sparse layout"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(mib_text(need)), std::string::npos) << e.what();
+  }
+  small.max_bytes = need;
+  EXPECT_EQ(pack_layout(t, Layout::Sparse, small).stats.bytes, need);
+}
+
 TEST(Layouts, NamesRoundTrip) {
   for (Layout l : all_layouts()) EXPECT_EQ(parse_layout(layout_name(l)), l);
   EXPECT_EQ(all_layouts().size(), 4u);

@@ -13,8 +13,10 @@
 namespace octrace {
 
 struct PipelineOptions {
-  Layout layout = Layout::Hash;
-  Traversal traversal = Traversal::Bfs;
+  // The fastest and smallest pairing (docs/benchmarks.md); the thesis's are hash or linear with
+  // bfs.
+  Layout layout = Layout::Sparse;
+  Traversal traversal = Traversal::Ordered;
   OctreeParams octree;
   LayoutLimits limits;
   std::optional<std::uint32_t> features;  // overrides scene.features() (tests)
