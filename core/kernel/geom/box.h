@@ -9,20 +9,26 @@
 #include "kernel/base/vec3.h"
 #include "kernel/geom/ray.h"
 
-oct_device_inline int box_slab(float lo, float hi, float o, float inv_d, oct_private float* t0,
-                               oct_private float* t1) {
+/* One slab from the distances to its two planes, t_lo = (lo - o) * inv_d and likewise t_hi; split
+ * out so that a traversal can compute a parent's three planes per axis once and test all eight
+ * children with them (the children's faces are the parent's faces and mid-planes, exactly). */
+oct_device_inline int box_slab_t(float t_lo, float t_hi, float inv_d, oct_private float* t0,
+                                 oct_private float* t1) {
   /* Near and far come from the sign of the reciprocal, not from comparing the two distances: with
    * a -0 direction component (inv_d = -inf) and the origin exactly on a face, one distance is
    * 0 * -inf = NaN, a comparison-based swap then leaves the NaN in the wrong slot, and a ray
    * lying in the shared face of two cells is rejected by both. */
-  float t_lo = (lo - o) * inv_d;
-  float t_hi = (hi - o) * inv_d;
   float tn = inv_d < 0.0f ? t_hi : t_lo;
   float tf = inv_d < 0.0f ? t_lo : t_hi;
   tf *= 1.0f + 2.0f * OCT_GAMMA3;
   *t0 = tn > *t0 ? tn : *t0;
   *t1 = tf < *t1 ? tf : *t1;
   return *t0 <= *t1;
+}
+
+oct_device_inline int box_slab(float lo, float hi, float o, float inv_d, oct_private float* t0,
+                               oct_private float* t1) {
+  return box_slab_t((lo - o) * inv_d, (hi - o) * inv_d, inv_d, t0, t1);
 }
 
 /* Returns 1 when the ray's [tmin, tmax] range overlaps the cube, with the overlap in t_enter and

@@ -9,7 +9,7 @@
 typedef struct OctHitState {
   int prim;
   float t;
-  uint32_t nodes_visited; /* box tests of tree nodes */
+  uint32_t nodes_visited; /* tree nodes fetched and considered (layout records read) */
   uint32_t prims_tested;  /* primitive tests */
   uint32_t flags;
 } OctHitState;

@@ -44,6 +44,49 @@ oct_device_inline uint32_t ordered_flip(oct_private const OctRayState* ray) {
          (ray->inv_dir.z < 0.0f ? 4u : 0u);
 }
 
+/* The distances along the ray to a node's three planes per axis (lower face, mid-plane, upper
+ * face): the faces of its eight children, which lie exactly on them (the builder's dyadic grid,
+ * core/src/octree_build.cpp), so testing a child with them gives the same bits as box_intersect
+ * on the child's own cube, for a third of the arithmetic. */
+typedef struct OctNodePlanes {
+  float t[3][3]; /* [axis][0 lower, 1 mid, 2 upper] */
+} OctNodePlanes;
+
+oct_device_inline OctNodePlanes ordered_planes(float4 box, oct_private const OctRayState* ray) {
+  OctNodePlanes p;
+  float c[3];
+  float o[3];
+  float inv[3];
+  c[0] = box.x;
+  c[1] = box.y;
+  c[2] = box.z;
+  o[0] = ray->org.x;
+  o[1] = ray->org.y;
+  o[2] = ray->org.z;
+  inv[0] = ray->inv_dir.x;
+  inv[1] = ray->inv_dir.y;
+  inv[2] = ray->inv_dir.z;
+  for (int a = 0; a < 3; ++a) {
+    p.t[a][0] = ((c[a] - box.w) - o[a]) * inv[a];
+    p.t[a][1] = (c[a] - o[a]) * inv[a];
+    p.t[a][2] = ((c[a] + box.w) - o[a]) * inv[a];
+  }
+  return p;
+}
+
+/* box_intersect of the child in `octant`, from its parent's planes. */
+oct_device_inline int ordered_child_hit(oct_private const OctNodePlanes* p,
+                                        oct_private const OctRayState* ray, uint32_t octant,
+                                        oct_private float* t_enter) {
+  float t0 = ray->tmin, t1 = ray->tmax;
+  uint32_t bx = octant & 1u, by = (octant >> 1) & 1u, bz = (octant >> 2) & 1u;
+  if (!box_slab_t(p->t[0][bx], p->t[0][bx + 1u], ray->inv_dir.x, &t0, &t1)) return 0;
+  if (!box_slab_t(p->t[1][by], p->t[1][by + 1u], ray->inv_dir.y, &t0, &t1)) return 0;
+  if (!box_slab_t(p->t[2][bz], p->t[2][bz + 1u], ray->inv_dir.z, &t0, &t1)) return 0;
+  *t_enter = t0;
+  return 1;
+}
+
 /* 1 when a cell entered at t_enter may still hold a hit at or before the closest one so far. */
 oct_device_inline int ordered_may_improve(float t_enter, oct_private const OctHitState* hit) {
   return t_enter <= hit->t * (1.0f + 2.0f * OCT_GAMMA3);
@@ -66,15 +109,17 @@ oct_device_inline void traverse_ordered(oct_private const OctKernelGlobals* kg,
       leaf_test(kg, ray, &node, hit, any_hit);
       if (any_hit && hit->prim >= 0) return;
     } else if (node.kind == OCT_NODE_INTERNAL) {
-      /* Far to near, so that the nearest child ends on top. */
+      OctNodePlanes planes = ordered_planes(node.box, ray);
+      /* Far to near, so that the nearest child ends on top. The box test comes first: it needs
+       * only the parent's planes, so a child the ray misses is never fetched. */
       for (int i = 7; i >= 0; --i) {
         uint32_t octant = (uint32_t)i ^ flip;
+        if (!ordered_child_hit(&planes, ray, octant, &te)) continue;
+        if (!ordered_may_improve(te, hit)) continue;
         OctNodeRef c;
         if (!layout_child(kg, &node, octant, &c)) continue;
         if (c.kind != OCT_NODE_LEAF && c.kind != OCT_NODE_INTERNAL) continue;
         hit->nodes_visited += 1u;
-        if (!box_intersect(c.box, ray, &te, &tx)) continue;
-        if (!ordered_may_improve(te, hit)) continue;
         if (top < OCT_ORDERED_STACK_SIZE) {
           stack[top] = c;
           stack_enter[top] = te;
