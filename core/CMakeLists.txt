@@ -4,5 +4,5 @@ add_library(octrace_core STATIC ${OCTRACE_CORE_SOURCES})
 # as "kernel/..." (the kernel's one include root); the generated folder holds the variant list.
 target_include_directories(octrace_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR}
                                                ${OCTRACE_GENERATED_INCLUDE_DIR})
-target_link_libraries(octrace_core PUBLIC glm::glm fmt::fmt PRIVATE PNG::PNG)
+target_link_libraries(octrace_core PUBLIC glm::glm fmt::fmt PRIVATE PNG::PNG TBB::tbb)
 target_compile_options(octrace_core PRIVATE ${OCTRACE_HOST_FP_FLAGS} -Wall -Wextra)

@@ -9,18 +9,27 @@
 // And the overlap tests run in double against the node's cube enlarged by a small relative
 // margin, which puts any remaining rounding (in the kernel's primitive tests, in the tests here)
 // on the side of listing a primitive once too often, never once too few.
+//
+// The build runs one level at a time (build_levels): every node of a level classifies its
+// primitives into its children, in chunks that TBB may run on any thread, and the next level's
+// primitive lists are scattered from those results in a fixed order. Nodes are therefore produced
+// breadth first, which is CanonicalOctree's own order, and nothing about the result depends on the
+// scheduling or the thread count.
 
 #include <fmt/format.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <array>
-#include <atomic>
+#include <bit>
 #include <cmath>
-#include <exception>
-#include <mutex>
-#include <thread>
+#include <memory_resource>
 #include <utility>
 
+#include "fresh_memory.h"
 #include "octrace/error.h"
 #include "octrace/octree.h"
 
@@ -42,9 +51,17 @@ constexpr double kRootRelativeMargin = 1e-4;
 // a few ulps off the primitive, and keeps this file correct should a cube ever not be exact.
 constexpr double kOverlapRelativeMargin = 1e-6;
 
-// Below this many primitives the build runs on one thread: starting threads costs more than a
-// small tree takes to build.
+// OctreeBuildMode::Auto builds smaller scenes on the calling thread: below this, handing chunks
+// to other threads costs about what it saves.
 constexpr std::size_t kParallelMinPrims = 20000;
+
+// A node's primitives are classified in chunks of at most this many, the unit of parallel work.
+// Small enough that the root's list keeps every thread busy, large enough that the per-chunk setup
+// (the children's cubes) is noise.
+constexpr std::uint32_t kChunkPrims = 2048;
+
+// How many primitives ahead of the one being classified the loop prefetches.
+constexpr std::uint32_t kPrefetchAhead = 16;
 
 struct DBox {
   glm::dvec3 lo{0.0};
@@ -64,11 +81,28 @@ double enlarged_half(const glm::vec3& centre, float half) {
   return h + kOverlapRelativeMargin * (h + max_abs(centre));
 }
 
+// The largest float not above d, and the smallest not below it. For a float x, x <= d exactly
+// when x <= float_at_or_below(d), so the candidate tests below can compare float bounds against
+// float thresholds and decide exactly what the double comparison would.
+float float_at_or_below(double d) {
+  float f = static_cast<float>(d);
+  if (static_cast<double>(f) > d) f = std::nextafter(f, -INFINITY);
+  return f;
+}
+
+float float_at_or_above(double d) {
+  float f = static_cast<float>(d);
+  if (static_cast<double>(f) < d) f = std::nextafter(f, INFINITY);
+  return f;
+}
+
 // Separating-axis test (Akenine-Moller 2001) of a triangle against a cube at the origin with
-// half-size h: the three box normals, the nine cross products of box axes and triangle edges, and
-// the triangle's plane. Written with general cross products instead of the unrolled original;
-// the axes and the projections are the same. A degenerate triangle keeps the axes that are
-// non-zero, so a segment or a point is tested as such and never rejected wrongly.
+// half-size h: the three box normals, the triangle's plane, and the nine cross products of box
+// axes and triangle edges. The cross products with a unit axis are written out (x cross e is
+// (0, -e.z, e.y)); each projection and radius is the same floating-point expression as the general
+// cross and dot products give, without their multiplications by zero, so the answers are those of
+// the general form bit for bit. A degenerate triangle keeps the axes that are non-zero, so a
+// segment or a point is tested as such and never rejected wrongly.
 bool sat_triangle_cube(const glm::dvec3& v0, const glm::dvec3& v1, const glm::dvec3& v2, double h) {
   for (int a = 0; a < 3; ++a) {
     const double lo = std::min({v0[a], v1[a], v2[a]});
@@ -76,19 +110,25 @@ bool sat_triangle_cube(const glm::dvec3& v0, const glm::dvec3& v1, const glm::dv
     if (lo > h || hi < -h) return false;
   }
   const glm::dvec3 edges[3] = {v1 - v0, v2 - v1, v0 - v2};
-  for (int a = 0; a < 3; ++a) {
-    glm::dvec3 unit(0.0);
-    unit[a] = 1.0;
-    for (const glm::dvec3& e : edges) {
-      const glm::dvec3 axis = glm::cross(unit, e);
-      const double p0 = glm::dot(axis, v0), p1 = glm::dot(axis, v1), p2 = glm::dot(axis, v2);
-      const double r = h * (std::fabs(axis.x) + std::fabs(axis.y) + std::fabs(axis.z));
-      if (std::min({p0, p1, p2}) > r || std::max({p0, p1, p2}) < -r) return false;
-    }
-  }
   const glm::dvec3 n = glm::cross(edges[0], edges[1]);
-  const double r = h * (std::fabs(n.x) + std::fabs(n.y) + std::fabs(n.z));
-  return std::fabs(glm::dot(n, v0)) <= r;
+  if (!(std::fabs(glm::dot(n, v0)) <= h * (std::fabs(n.x) + std::fabs(n.y) + std::fabs(n.z))))
+    return false;
+  const auto separated = [h](double p0, double p1, double p2, double extent) {
+    const double r = h * extent;
+    return std::min({p0, p1, p2}) > r || std::max({p0, p1, p2}) < -r;
+  };
+  for (const glm::dvec3& e : edges) {
+    if (separated(e.y * v0.z - e.z * v0.y, e.y * v1.z - e.z * v1.y, e.y * v2.z - e.z * v2.y,
+                  std::fabs(e.z) + std::fabs(e.y)))
+      return false;
+    if (separated(e.z * v0.x - e.x * v0.z, e.z * v1.x - e.x * v1.z, e.z * v2.x - e.x * v2.z,
+                  std::fabs(e.z) + std::fabs(e.x)))
+      return false;
+    if (separated(e.x * v0.y - e.y * v0.x, e.x * v1.y - e.y * v1.x, e.x * v2.y - e.y * v2.x,
+                  std::fabs(e.y) + std::fabs(e.x)))
+      return false;
+  }
+  return true;
 }
 
 // Arvo's test: the squared distance from the sphere's centre to the cube against r squared,
@@ -105,178 +145,186 @@ bool arvo_sphere_cube_strict(const glm::dvec3& c, double r, const glm::dvec3& bc
   return d2 < r * r;
 }
 
-// A node while the tree is being built. Subtrees are built into flat per-task arrays (no
-// allocation per node, which dominated the build time) with the eight children of a node
-// contiguous, and flattened into CanonicalOctree::nodes at the end, so that the final order
-// (breadth first) does not depend on which thread built which subtree.
-struct BuildNode {
-  glm::vec3 centre{0.0f};
+bool triangle_cube(const glm::vec3& centre, float half, const glm::vec3& a, const glm::vec3& b,
+                   const glm::vec3& c) {
+  const glm::dvec3 bc = to_d(centre);
+  return sat_triangle_cube(to_d(a) - bc, to_d(b) - bc, to_d(c) - bc, enlarged_half(centre, half));
+}
+
+bool sphere_cube(const glm::vec3& centre, float half, const glm::vec3& sc, float r) {
+  return arvo_sphere_cube_strict(to_d(sc), std::fabs(static_cast<double>(r)), to_d(centre),
+                                 static_cast<double>(half));
+}
+
+// Octant o lies on side (o >> a) & 1 of axis a. kSideOctants[a][s] is the set of octants (bit o)
+// on the sides in s (bit 0: the lower side, bit 1: the upper one).
+constexpr std::uint8_t kSideOctants[3][4] = {
+    {0x00, 0x55, 0xaa, 0xff}, {0x00, 0x33, 0xcc, 0xff}, {0x00, 0x0f, 0xf0, 0xff}};
+
+// What classifying a node's primitives needs to know about its eight children.
+struct ChildFrame {
+  glm::vec3 centres[8];
   float half = 0.0f;
-  int level = 0;
-  std::uint32_t key = 1;
-  std::int32_t kind = OCT_NODE_EMPTY_LEAF;
-  std::int32_t first_child = -1;  // internal nodes: index of child 0 in the same BuildTree
-  std::int32_t subtree = -1;      // top tree only: the task tree that continues this node
-  std::uint32_t first_prim = 0;   // leaves: range in BuildTree::prims
-  std::uint32_t prim_count = 0;
+  // The children's enlarged cubes along each axis, per side (siblings on the same side of an axis
+  // share that axis's float interval, since octree_child_centre computes it the same way for
+  // each): in double for spheres, and as the equivalent float thresholds for triangles.
+  double side_lo[3][2], side_hi[3][2];
+  float fside_lo[3][2], fside_hi[3][2];
+  // The children's float cubes themselves, per axis and side.
+  float face_lo[3][2], face_hi[3][2];
+
+  ChildFrame(const glm::vec3& centre, float parent_half) {
+    for (int o = 0; o < 8; ++o) centres[o] = octree_child_centre(centre, parent_half, o);
+    half = parent_half * 0.5f;
+    for (int a = 0; a < 3; ++a) {
+      for (int s = 0; s < 2; ++s) {
+        const glm::vec3& c = centres[s << a];
+        const double h = enlarged_half(c, half);
+        side_lo[a][s] = static_cast<double>(c[a]) - h;
+        side_hi[a][s] = static_cast<double>(c[a]) + h;
+        fside_lo[a][s] = float_at_or_above(side_lo[a][s]);
+        fside_hi[a][s] = float_at_or_below(side_hi[a][s]);
+        face_lo[a][s] = c[a] - half;
+        face_hi[a][s] = c[a] + half;
+      }
+    }
+  }
 };
 
-struct BuildTree {
-  std::vector<BuildNode> nodes;
-  std::vector<std::uint32_t> prims;
-};
+bool at_most_one(unsigned set) { return (set & (set - 1)) == 0; }
 
-using PrimList = std::vector<std::uint32_t>;
-using ChildLists = std::array<PrimList, 8>;
-// Child lists per level, reused across the nodes one thread builds.
-using Scratch = std::vector<ChildLists>;
-
-class Builder {
+// Decides which children of a node list each primitive.
+class Classifier {
  public:
-  Builder(const Scene& scene, const OctreeParams& params) : scene_(scene), params_(params) {
-    const std::size_t tris = scene.triangles.size();
-    boxes_.resize(scene.prim_count());
-    for (std::size_t i = 0; i < tris; ++i) {
-      const Triangle& t = scene.triangles[i];
-      DBox b{glm::dvec3(INFINITY), glm::dvec3(-INFINITY)};
-      for (std::uint32_t v : t.v) {
+  explicit Classifier(const Scene& scene) : scene_(scene) {}
+
+  // The children (bit o for octant o) that list primitive `id`. A box that reaches one child only
+  // needs no exact test: whatever part of the primitive lies in the parent lies in that child, so
+  // listing it is conservative either way. Otherwise each candidate child is tested exactly.
+  // The lists hold ascending but scattered ids, so reading a primitive usually misses the cache;
+  // the classification loop asks for the ones it will need a few steps ahead.
+  void prefetch(std::uint32_t id) const {
+    if (id < scene_.triangles.size()) __builtin_prefetch(&scene_.triangles[id]);
+  }
+  void prefetch_vertices(std::uint32_t id) const {
+    if (id >= scene_.triangles.size()) return;
+    for (std::uint32_t v : scene_.triangles[id].v) __builtin_prefetch(&scene_.vertices[v]);
+  }
+
+  unsigned children(const ChildFrame& f, std::uint32_t id) const {
+    const std::size_t tris = scene_.triangles.size();
+    if (id < tris) {
+      const Triangle& t = scene_.triangles[id];
+      return triangle_children(f, scene_.vertices[t.v[0]], scene_.vertices[t.v[1]],
+                               scene_.vertices[t.v[2]]);
+    }
+    return sphere_children(f, scene_.spheres[id - tris]);
+  }
+
+ private:
+  static unsigned triangle_children(const ChildFrame& f, const glm::vec3& v0, const glm::vec3& v1,
+                                    const glm::vec3& v2) {
+    // The triangle's bounds are exact (minimum and maximum of floats), so comparing them with the
+    // float thresholds decides what the double comparison would.
+    const glm::vec3 lo = glm::min(glm::min(v0, v1), v2), hi = glm::max(glm::max(v0, v1), v2);
+    unsigned candidates = 0xff;
+    for (int a = 0; a < 3; ++a) {
+      const unsigned s = (lo[a] <= f.fside_hi[a][0] && hi[a] >= f.fside_lo[a][0] ? 1u : 0u) |
+                         (lo[a] <= f.fside_hi[a][1] && hi[a] >= f.fside_lo[a][1] ? 2u : 0u);
+      candidates &= kSideOctants[a][s];
+    }
+    if (at_most_one(candidates)) return candidates;
+    // A child that holds a corner of the triangle in its float cube overlaps it by at least the
+    // margin, far more than the exact test's rounding, so that test would say yes: no need to run
+    // it.
+    unsigned holding = 0;
+    for (const glm::vec3* v : {&v0, &v1, &v2}) {
+      unsigned in = 0xff;
+      for (int a = 0; a < 3; ++a) {
+        const float x = (*v)[a];
+        const unsigned s = (x >= f.face_lo[a][0] && x <= f.face_hi[a][0] ? 1u : 0u) |
+                           (x >= f.face_lo[a][1] && x <= f.face_hi[a][1] ? 2u : 0u);
+        in &= kSideOctants[a][s];
+      }
+      holding |= in;
+    }
+    unsigned result = candidates & holding;
+    for (unsigned rest = candidates & ~holding; rest != 0; rest &= rest - 1) {
+      const int o = std::countr_zero(rest);
+      if (triangle_cube(f.centres[o], f.half, v0, v1, v2)) result |= 1u << o;
+    }
+    return result;
+  }
+
+  static unsigned sphere_children(const ChildFrame& f, const Sphere& sp) {
+    const glm::dvec3 c = to_d(sp.centre);
+    const double r = std::fabs(static_cast<double>(sp.radius));
+    unsigned candidates = 0xff;
+    for (int a = 0; a < 3; ++a) {
+      const double lo = c[a] - r, hi = c[a] + r;
+      const unsigned s = (lo <= f.side_hi[a][0] && hi >= f.side_lo[a][0] ? 1u : 0u) |
+                         (lo <= f.side_hi[a][1] && hi >= f.side_lo[a][1] ? 2u : 0u);
+      candidates &= kSideOctants[a][s];
+    }
+    if (at_most_one(candidates)) return candidates;
+    unsigned result = 0;
+    for (unsigned rest = candidates; rest != 0; rest &= rest - 1) {
+      const int o = std::countr_zero(rest);
+      if (sphere_cube(f.centres[o], f.half, sp.centre, sp.radius)) result |= 1u << o;
+    }
+    return result;
+  }
+
+  const Scene& scene_;
+};
+
+// Runs f(i) for i in [0, n), on TBB's threads or on this one.
+template <class F>
+void for_each_index(bool parallel, std::size_t n, const F& f) {
+  if (parallel && n > 1) {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
+                        for (std::size_t i = r.begin(); i != r.end(); ++i) f(i);
+                      });
+  } else {
+    for (std::size_t i = 0; i < n; ++i) f(i);
+  }
+}
+
+// The bounds of every primitive together. Minimum and maximum are exact, so the order in which a
+// parallel reduction combines them does not matter. Vertex indices are checked here, once, so the
+// classification can read them unchecked.
+DBox scene_bounds(const Scene& scene, bool parallel) {
+  const auto join = [](DBox a, const DBox& b) {
+    a.lo = glm::min(a.lo, b.lo);
+    a.hi = glm::max(a.hi, b.hi);
+    return a;
+  };
+  const DBox none{glm::dvec3(INFINITY), glm::dvec3(-INFINITY)};
+  const auto triangles = [&](std::size_t begin, std::size_t end, DBox b) {
+    for (std::size_t i = begin; i < end; ++i)
+      for (std::uint32_t v : scene.triangles[i].v) {
         const glm::dvec3 p = to_d(scene.vertices.at(v));
         b.lo = glm::min(b.lo, p);
         b.hi = glm::max(b.hi, p);
       }
-      boxes_[i] = b;
-    }
-    for (std::size_t i = 0; i < scene.spheres.size(); ++i) {
-      const Sphere& s = scene.spheres[i];
-      const glm::dvec3 c = to_d(s.centre);
-      const double r = std::fabs(static_cast<double>(s.radius));
-      boxes_[tris + i] = DBox{c - r, c + r};
-    }
+    return b;
+  };
+  const std::size_t n = scene.triangles.size();
+  DBox all = parallel ? tbb::parallel_reduce(
+                            tbb::blocked_range<std::size_t>(0, n), none,
+                            [&](const tbb::blocked_range<std::size_t>& r, DBox b) {
+                              return triangles(r.begin(), r.end(), b);
+                            },
+                            join)
+                      : triangles(0, n, none);
+  for (const Sphere& s : scene.spheres) {
+    const glm::dvec3 c = to_d(s.centre);
+    const double r = std::fabs(static_cast<double>(s.radius));
+    all = join(all, DBox{c - r, c + r});
   }
-
-  const std::vector<DBox>& boxes() const { return boxes_; }
-
-  // Decides what node `index` of `tree`, holding `prims`, becomes. A leaf copies its list into
-  // the tree; an internal node gets its eight children appended to the tree, and `lists` holds
-  // their primitives. Returns true for an internal node.
-  bool split(BuildTree& tree, std::int32_t index, const PrimList& prims, ChildLists& lists) const {
-    const BuildNode node = tree.nodes[static_cast<std::size_t>(index)];
-    if (prims.empty()) {
-      tree.nodes[static_cast<std::size_t>(index)].kind = OCT_NODE_EMPTY_LEAF;
-      return false;
-    }
-    if (prims.size() <= static_cast<std::size_t>(params_.max_prims_per_leaf) ||
-        node.level >= params_.max_depth) {
-      make_leaf(tree, index, prims);
-      return false;
-    }
-    glm::vec3 centres[8];
-    for (int o = 0; o < 8; ++o) centres[o] = octree_child_centre(node.centre, node.half, o);
-    const float child_half = node.half * 0.5f;
-    // Siblings on the same side of an axis share that axis's float interval (octree_child_centre
-    // computes it the same way for each), so one interval per side and axis describes all eight
-    // enlarged children.
-    double side_lo[3][2], side_hi[3][2];
-    for (int a = 0; a < 3; ++a) {
-      for (int s = 0; s < 2; ++s) {
-        const glm::vec3& c = centres[s << a];
-        const double h = enlarged_half(c, child_half);
-        side_lo[a][s] = static_cast<double>(c[a]) - h;
-        side_hi[a][s] = static_cast<double>(c[a]) + h;
-      }
-    }
-    for (auto& l : lists) l.clear();
-    for (std::uint32_t id : prims) {
-      const DBox& b = boxes_[id];
-      int sides[3];  // bit s set: the primitive's box reaches side s of this axis
-      for (int a = 0; a < 3; ++a) {
-        sides[a] = (b.lo[a] <= side_hi[a][0] && b.hi[a] >= side_lo[a][0] ? 1 : 0) |
-                   (b.lo[a] <= side_hi[a][1] && b.hi[a] >= side_lo[a][1] ? 2 : 0);
-      }
-      int candidates[8], n = 0;
-      for (int o = 0; o < 8; ++o)
-        if ((sides[0] >> (o & 1) & 1) && (sides[1] >> (o >> 1 & 1) & 1) &&
-            (sides[2] >> (o >> 2 & 1) & 1))
-          candidates[n++] = o;
-      // A box that reaches one child only needs no exact test: whatever part of the primitive
-      // lies in the parent lies in that child. Listing it is conservative either way.
-      if (n == 1) {
-        lists[candidates[0]].push_back(id);
-        continue;
-      }
-      for (int i = 0; i < n; ++i) {
-        const int o = candidates[i];
-        if (overlaps(id, centres[o], child_half)) lists[o].push_back(id);
-      }
-    }
-    // A split is futile when every child that receives primitives receives all of them and at
-    // least two do: coincident or overlapping primitives that straddle a plane stay together at
-    // every depth, and splitting them further would only copy the same list into ever more cells
-    // (1000 identical triangles would fill every cell along their surface down to max_depth).
-    // Such a node becomes a leaf with more than max_prims_per_leaf primitives. One non-empty
-    // child holding everything is not futile: a tight cluster descends into a smaller cube until
-    // it separates, and the depth cap bounds that chain.
-    int non_empty = 0;
-    bool all_full = true;
-    for (const auto& l : lists) {
-      if (l.empty()) continue;
-      ++non_empty;
-      if (l.size() != prims.size()) all_full = false;
-    }
-    if (non_empty >= 2 && all_full) {
-      make_leaf(tree, index, prims);
-      return false;
-    }
-    const auto first = static_cast<std::int32_t>(tree.nodes.size());
-    tree.nodes[static_cast<std::size_t>(index)].kind = OCT_NODE_INTERNAL;
-    tree.nodes[static_cast<std::size_t>(index)].first_child = first;
-    for (int o = 0; o < 8; ++o) {
-      BuildNode child;
-      child.centre = centres[o];
-      child.half = child_half;
-      child.level = node.level + 1;
-      child.key = morton_child_key(node.key, static_cast<std::uint32_t>(o));
-      tree.nodes.push_back(child);
-    }
-    return true;
-  }
-
-  // Builds the whole subtree below node `index` on the calling thread, depth first.
-  void build(BuildTree& tree, std::int32_t index, const PrimList& prims, Scratch& scratch) const {
-    const int level = tree.nodes[static_cast<std::size_t>(index)].level;
-    ChildLists& lists = scratch[static_cast<std::size_t>(level)];
-    if (!split(tree, index, prims, lists)) return;
-    const std::int32_t first = tree.nodes[static_cast<std::size_t>(index)].first_child;
-    // The children's lists live in this level's scratch, which deeper levels do not touch.
-    for (int o = 0; o < 8; ++o) build(tree, first + o, lists[o], scratch);
-  }
-
-  Scratch make_scratch() const { return Scratch(static_cast<std::size_t>(params_.max_depth) + 1); }
-
- private:
-  bool overlaps(std::uint32_t id, const glm::vec3& centre, float half) const {
-    const std::size_t tris = scene_.triangles.size();
-    if (id < tris) {
-      const Triangle& t = scene_.triangles[id];
-      return triangle_box_overlap(centre, half, scene_.vertices[t.v[0]], scene_.vertices[t.v[1]],
-                                  scene_.vertices[t.v[2]]);
-    }
-    const Sphere& s = scene_.spheres[id - tris];
-    return sphere_box_overlap(centre, half, s.centre, s.radius);
-  }
-
-  static void make_leaf(BuildTree& tree, std::int32_t index, const PrimList& prims) {
-    BuildNode& n = tree.nodes[static_cast<std::size_t>(index)];
-    n.kind = OCT_NODE_LEAF;
-    n.first_prim = static_cast<std::uint32_t>(tree.prims.size());
-    n.prim_count = static_cast<std::uint32_t>(prims.size());
-    tree.prims.insert(tree.prims.end(), prims.begin(), prims.end());
-  }
-
-  const Scene& scene_;
-  const OctreeParams& params_;
-  std::vector<DBox> boxes_;
-};
+  return all;
+}
 
 // The root cube: centred on the primitives' bounds, half the largest extent, grown so that every
 // primitive lies strictly inside it, and placed on a dyadic grid so that every node's float cube is
@@ -318,12 +366,7 @@ bool anchored_root_cube(const DBox& all, int max_depth, glm::vec3& centre, float
   return true;
 }
 
-void root_cube(const std::vector<DBox>& boxes, int max_depth, glm::vec3& centre, float& half) {
-  DBox all{glm::dvec3(INFINITY), glm::dvec3(-INFINITY)};
-  for (const DBox& b : boxes) {
-    all.lo = glm::min(all.lo, b.lo);
-    all.hi = glm::max(all.hi, b.hi);
-  }
+void root_cube(const DBox& all, int max_depth, glm::vec3& centre, float& half) {
   for (int a = 0; a < 3; ++a)
     if (!std::isfinite(all.lo[a]) || !std::isfinite(all.hi[a]))
       throw Error(
@@ -368,113 +411,188 @@ void root_cube(const std::vector<DBox>& boxes, int max_depth, glm::vec3& centre,
   }
 }
 
-// Builds the top levels on the calling thread, then the subtrees below them on all hardware
-// threads, each into a task tree of its own that the top tree's node points at (subtree). Each
-// subtree depends only on its node and primitives, so the result is the same whatever the
-// scheduling.
-void build_parallel(const Builder& builder, BuildTree& top, std::vector<BuildTree>& tasks,
-                    PrimList prims) {
-  struct Pending {
-    std::int32_t index;
-    PrimList prims;
-  };
-  std::vector<Pending> frontier;
-  frontier.push_back(Pending{0, std::move(prims)});
-  // Two levels give up to 64 subtrees, enough to balance uneven ones over a few cores.
-  for (int round = 0; round < 2; ++round) {
-    std::vector<Pending> next;
-    for (Pending& p : frontier) {
-      ChildLists lists;
-      if (!builder.split(top, p.index, p.prims, lists)) continue;
-      const std::int32_t first = top.nodes[static_cast<std::size_t>(p.index)].first_child;
-      for (int o = 0; o < 8; ++o) next.push_back(Pending{first + o, std::move(lists[o])});
-    }
-    frontier = std::move(next);
+// A node while the tree is built: its cube and key, its range of its level's primitive list,
+// and, once its level is classified, what it becomes.
+struct LevelNode {
+  glm::vec3 centre{0.0f};
+  float half = 0.0f;
+  std::uint32_t key = 1;
+  std::uint32_t begin = 0, count = 0;
+  std::int32_t kind = OCT_NODE_EMPTY_LEAF;
+  std::uint32_t first_child = 0;  // internal nodes: index of child 0 in the next level
+};
+
+// One level of the tree: its nodes in breadth-first order and their primitive lists, concatenated
+// in the same order.
+struct Level {
+  explicit Level(std::pmr::memory_resource* memory) : nodes(memory), prims(memory) {}
+  std::pmr::vector<LevelNode> nodes;
+  std::pmr::vector<std::uint32_t> prims;
+};
+
+// A run of one node's primitives, classified as one piece of work.
+struct Chunk {
+  std::uint32_t node = 0, begin = 0, end = 0;
+  std::uint32_t counts[8] = {};  // how many of the run's primitives each child lists
+  std::uint32_t out[8] = {};     // where the run's first primitive for each child goes
+};
+
+// A split is futile when every child that receives primitives receives all of them and at least
+// two do: coincident or overlapping primitives that straddle a plane stay together at every depth,
+// and splitting them further would only copy the same list into ever more cells (1000 identical
+// triangles would fill every cell along their surface down to max_depth). Such a node stays a
+// leaf with more than max_prims_per_leaf primitives. One non-empty child holding everything is
+// not futile: a tight cluster descends into a smaller cube until it separates, and the depth cap
+// bounds that chain.
+bool futile_split(const std::array<std::uint32_t, 8>& child_counts, std::uint32_t count) {
+  int non_empty = 0;
+  for (std::uint32_t c : child_counts) {
+    if (c == 0) continue;
+    ++non_empty;
+    if (c != count) return false;
   }
-  tasks.resize(frontier.size());
-  for (std::size_t i = 0; i < frontier.size(); ++i) {
-    top.nodes[static_cast<std::size_t>(frontier[i].index)].subtree = static_cast<std::int32_t>(i);
-    tasks[i].nodes.push_back(top.nodes[static_cast<std::size_t>(frontier[i].index)]);
-    tasks[i].nodes[0].subtree = -1;
-  }
-  const unsigned threads =
-      std::min<unsigned>(std::max(1u, std::thread::hardware_concurrency()),
-                         static_cast<unsigned>(std::max<std::size_t>(1, frontier.size())));
-  std::atomic<std::size_t> next_task{0};
-  std::exception_ptr failure;
-  std::mutex failure_mutex;
-  auto worker = [&] {
-    Scratch scratch = builder.make_scratch();
-    for (;;) {
-      const std::size_t i = next_task.fetch_add(1);
-      if (i >= frontier.size()) return;
-      try {
-        builder.build(tasks[i], 0, frontier[i].prims, scratch);
-        PrimList().swap(frontier[i].prims);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(failure_mutex);
-        if (!failure) failure = std::current_exception();
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
-  if (failure) std::rethrow_exception(failure);
+  return non_empty >= 2;
 }
 
-// Breadth-first flattening: parents before children, the eight children of a node contiguous and
-// in octant order, leaf lists concatenated in node order.
-void flatten(const BuildTree& top, const std::vector<BuildTree>& tasks, CanonicalOctree& tree) {
-  struct Ref {
-    const BuildTree* tree;
-    std::int32_t index;
-  };
-  auto resolve = [&](Ref r) {
-    const BuildNode& n = r.tree->nodes[static_cast<std::size_t>(r.index)];
-    return n.subtree >= 0 ? Ref{&tasks[static_cast<std::size_t>(n.subtree)], 0} : r;
-  };
-  std::size_t total_nodes = top.nodes.size(), total_prims = top.prims.size();
-  for (const BuildTree& t : tasks) {
-    total_nodes += t.nodes.size();
-    total_prims += t.prims.size();
+// Builds the levels below the root, which `levels` holds, one at a time. Each level is classified
+// in chunks (in parallel or not), decided node by node in order, and scattered into the next
+// level's list in chunk order, so every list keeps the ascending order of the one above it and
+// the result is the same on any number of threads.
+void build_levels(const Classifier& classifier, const OctreeParams& params, bool parallel,
+                  std::pmr::memory_resource* memory, std::vector<Level>& levels) {
+  std::pmr::vector<std::uint8_t> sets(memory);  // per entry of the level's list: the children
+                                                // that list it
+  std::pmr::vector<Chunk> chunks(memory);
+  std::pmr::vector<std::array<std::uint32_t, 8>> child_counts(memory);
+  const auto leaf_limit = static_cast<std::uint32_t>(params.max_prims_per_leaf);
+  for (int depth = 0; depth < params.max_depth; ++depth) {
+    Level& level = levels[static_cast<std::size_t>(depth)];
+    chunks.clear();
+    for (std::uint32_t i = 0; i < level.nodes.size(); ++i) {
+      const LevelNode& n = level.nodes[i];
+      if (n.count <= leaf_limit) continue;
+      for (std::uint32_t b = n.begin, end = n.begin + n.count; b < end; b += kChunkPrims)
+        chunks.push_back(Chunk{i, b, std::min(b + kChunkPrims, end)});
+    }
+    if (chunks.empty()) break;
+    sets.resize(level.prims.size());
+    for_each_index(parallel, chunks.size(), [&](std::size_t c) {
+      Chunk& ch = chunks[c];
+      const LevelNode& n = level.nodes[ch.node];
+      const ChildFrame frame(n.centre, n.half);
+      for (std::uint32_t r = ch.begin; r < ch.end; ++r) {
+        if (r + kPrefetchAhead < ch.end) classifier.prefetch(level.prims[r + kPrefetchAhead]);
+        if (r + kPrefetchAhead / 2 < ch.end)
+          classifier.prefetch_vertices(level.prims[r + kPrefetchAhead / 2]);
+        const unsigned s = classifier.children(frame, level.prims[r]);
+        sets[r] = static_cast<std::uint8_t>(s);
+        for (unsigned rest = s; rest != 0; rest &= rest - 1) ++ch.counts[std::countr_zero(rest)];
+      }
+    });
+    child_counts.assign(level.nodes.size(), {});
+    for (const Chunk& ch : chunks)
+      for (int o = 0; o < 8; ++o) child_counts[ch.node][o] += ch.counts[o];
+
+    std::uint32_t internal = 0;
+    for (std::uint32_t i = 0; i < level.nodes.size(); ++i) {
+      LevelNode& n = level.nodes[i];
+      if (n.count > leaf_limit && !futile_split(child_counts[i], n.count)) {
+        n.kind = OCT_NODE_INTERNAL;
+        n.first_child = 8 * internal++;
+      }
+    }
+    if (internal == 0) break;
+    Level next(memory);
+    next.nodes.reserve(8 * static_cast<std::size_t>(internal));
+    std::uint64_t next_total = 0;
+    for (std::uint32_t i = 0; i < level.nodes.size(); ++i) {
+      const LevelNode& n = level.nodes[i];
+      if (n.kind != OCT_NODE_INTERNAL) continue;
+      for (int o = 0; o < 8; ++o) {
+        LevelNode c;
+        c.centre = octree_child_centre(n.centre, n.half, o);
+        c.half = n.half * 0.5f;
+        c.key = morton_child_key(n.key, static_cast<std::uint32_t>(o));
+        c.begin = static_cast<std::uint32_t>(next_total);
+        c.count = child_counts[i][static_cast<std::size_t>(o)];
+        c.kind = c.count == 0 ? OCT_NODE_EMPTY_LEAF : OCT_NODE_LEAF;
+        next_total += c.count;
+        next.nodes.push_back(c);
+      }
+    }
+    if (next_total > UINT32_MAX)
+      throw Error(fmt::format("octree build: level {} would list {} primitives, more than 2^32",
+                              depth + 1, next_total));
+
+    // Each chunk's place in the next level: its node's children's ranges, after the chunks of the
+    // same node before it.
+    std::uint32_t cursor[8] = {};
+    for (std::size_t c = 0; c < chunks.size(); ++c) {
+      Chunk& ch = chunks[c];
+      const LevelNode& n = level.nodes[ch.node];
+      if (n.kind != OCT_NODE_INTERNAL) continue;
+      if (c == 0 || chunks[c - 1].node != ch.node)
+        for (int o = 0; o < 8; ++o) cursor[o] = next.nodes[n.first_child + o].begin;
+      for (int o = 0; o < 8; ++o) {
+        ch.out[o] = cursor[o];
+        cursor[o] += ch.counts[o];
+      }
+    }
+    next.prims.resize(next_total);
+    for_each_index(parallel, chunks.size(), [&](std::size_t c) {
+      Chunk& ch = chunks[c];
+      if (level.nodes[ch.node].kind != OCT_NODE_INTERNAL) return;
+      for (std::uint32_t r = ch.begin; r < ch.end; ++r)
+        for (unsigned rest = sets[r]; rest != 0; rest &= rest - 1)
+          next.prims[ch.out[std::countr_zero(rest)]++] = level.prims[r];
+    });
+    levels.push_back(std::move(next));
   }
-  std::vector<Ref> order;
-  order.reserve(total_nodes);
-  order.push_back(resolve(Ref{&top, 0}));
+}
+
+// Writes the levels into `tree` breadth first: each level's nodes in order, after all of the
+// levels above, and the leaf lists concatenated in the same order.
+void emit(const std::vector<Level>& levels, CanonicalOctree& tree) {
+  std::size_t total_nodes = 0, total_refs = 0;
+  for (const Level& l : levels) {
+    total_nodes += l.nodes.size();
+    for (const LevelNode& n : l.nodes)
+      if (n.kind == OCT_NODE_LEAF) total_refs += n.count;
+  }
   tree.nodes.clear();
   tree.nodes.reserve(total_nodes);
+  prepare_for_writing(tree.nodes.data(), total_nodes * sizeof(OctreeNode));
   tree.leaf_prims.clear();
-  tree.leaf_prims.reserve(total_prims);
-  for (std::size_t i = 0; i < order.size(); ++i) {
-    const Ref r = order[i];
-    const BuildNode& b = r.tree->nodes[static_cast<std::size_t>(r.index)];
-    OctreeNode n;
-    n.centre = b.centre;
-    n.half = b.half;
-    n.kind = b.kind;
-    n.level = b.level;
-    n.key = b.key;
-    tree.depth = std::max(tree.depth, b.level);
-    if (b.kind == OCT_NODE_INTERNAL) {
-      ++tree.internal;
-      for (int o = 0; o < 8; ++o) {
-        n.children[o] = static_cast<std::int32_t>(order.size());
-        order.push_back(resolve(Ref{r.tree, b.first_child + o}));
+  tree.leaf_prims.reserve(total_refs);
+  prepare_for_writing(tree.leaf_prims.data(), total_refs * sizeof(std::uint32_t));
+  for (std::size_t d = 0; d < levels.size(); ++d) {
+    const Level& l = levels[d];
+    const std::size_t next_base = tree.nodes.size() + l.nodes.size();
+    for (const LevelNode& n : l.nodes) {
+      OctreeNode out;
+      out.centre = n.centre;
+      out.half = n.half;
+      out.kind = n.kind;
+      out.level = static_cast<std::int32_t>(d);
+      out.key = n.key;
+      if (n.kind == OCT_NODE_INTERNAL) {
+        ++tree.internal;
+        for (int o = 0; o < 8; ++o)
+          out.children[o] = static_cast<std::int32_t>(next_base + n.first_child + o);
+      } else if (n.kind == OCT_NODE_LEAF) {
+        ++tree.leaves;
+        out.first_prim = static_cast<std::uint32_t>(tree.leaf_prims.size());
+        out.prim_count = n.count;
+        tree.leaf_prims.insert(tree.leaf_prims.end(), l.prims.begin() + n.begin,
+                               l.prims.begin() + n.begin + n.count);
+        tree.max_leaf_prims = std::max(tree.max_leaf_prims, n.count);
+      } else {
+        ++tree.empty_leaves;
       }
-    } else if (b.kind == OCT_NODE_LEAF) {
-      ++tree.leaves;
-      n.first_prim = static_cast<std::uint32_t>(tree.leaf_prims.size());
-      n.prim_count = b.prim_count;
-      const auto src = r.tree->prims.begin() + b.first_prim;
-      tree.leaf_prims.insert(tree.leaf_prims.end(), src, src + b.prim_count);
-      tree.max_leaf_prims = std::max(tree.max_leaf_prims, n.prim_count);
-    } else {
-      ++tree.empty_leaves;
+      tree.nodes.push_back(out);
     }
-    tree.nodes.push_back(n);
   }
+  tree.depth = static_cast<int>(levels.size()) - 1;
 }
 
 }  // namespace
@@ -497,8 +615,7 @@ glm::vec3 octree_child_centre(const glm::vec3& centre, float half, int octant) {
 
 bool triangle_box_overlap(const glm::vec3& centre, float half, const glm::vec3& a,
                           const glm::vec3& b, const glm::vec3& c) {
-  const glm::dvec3 bc = to_d(centre);
-  return sat_triangle_cube(to_d(a) - bc, to_d(b) - bc, to_d(c) - bc, enlarged_half(centre, half));
+  return triangle_cube(centre, half, a, b, c);
 }
 
 // Spheres are tested exactly and strictly (squared distance < r^2, no margin). A sphere that only
@@ -508,11 +625,11 @@ bool triangle_box_overlap(const glm::vec3& centre, float half, const glm::vec3& 
 // what lets the thesis's cloud (radius 0.5 in unit cells, touching its neighbours' faces) end in
 // leaves of exactly one cell, as its section 3.2 says, instead of splitting to the depth limit.
 bool sphere_box_overlap(const glm::vec3& centre, float half, const glm::vec3& sc, float r) {
-  return arvo_sphere_cube_strict(to_d(sc), std::fabs(static_cast<double>(r)), to_d(centre),
-                                 static_cast<double>(half));
+  return sphere_cube(centre, half, sc, r);
 }
 
-CanonicalOctree build_octree(const Scene& scene, const OctreeParams& params) {
+CanonicalOctree build_octree(const Scene& scene, const OctreeParams& params,
+                             const OctreeBuildOptions& options) {
   validate_octree_params(params);
   CanonicalOctree tree;
   tree.params = params;
@@ -525,24 +642,29 @@ CanonicalOctree build_octree(const Scene& scene, const OctreeParams& params) {
     tree.empty_leaves = 1;
     return tree;
   }
-  const Builder builder(scene, params);
-  root_cube(builder.boxes(), params.max_depth, tree.centre, tree.half);
-
-  BuildTree top;
-  BuildNode root;
+  if (scene.prim_count() > UINT32_MAX)
+    throw Error("octree build: more than 2^32 primitives (ids are 32-bit)");
+  const int threads = tbb::this_task_arena::max_concurrency();
+  const bool parallel = options.mode == OctreeBuildMode::Parallel ||
+                        (options.mode == OctreeBuildMode::Auto &&
+                         scene.prim_count() >= kParallelMinPrims && threads > 1);
+  root_cube(scene_bounds(scene, parallel), params.max_depth, tree.centre, tree.half);
+  // Everything the build allocates for itself lives until it ends, and goes at once.
+  HugePageResource pages;
+  std::pmr::monotonic_buffer_resource arena(std::size_t{4} << 20, &pages);
+  std::vector<Level> levels;
+  levels.emplace_back(&arena);
+  levels[0].nodes.resize(1);
+  LevelNode& root = levels[0].nodes[0];
   root.centre = tree.centre;
   root.half = tree.half;
-  top.nodes.push_back(root);
-  std::vector<BuildTree> tasks;
-  PrimList all(scene.prim_count());
-  for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<std::uint32_t>(i);
-  if (all.size() >= kParallelMinPrims && std::thread::hardware_concurrency() > 1) {
-    build_parallel(builder, top, tasks, std::move(all));
-  } else {
-    Scratch scratch = builder.make_scratch();
-    builder.build(top, 0, all, scratch);
-  }
-  flatten(top, tasks, tree);
+  root.count = static_cast<std::uint32_t>(scene.prim_count());
+  root.kind = OCT_NODE_LEAF;
+  levels[0].prims.resize(root.count);
+  for (std::uint32_t i = 0; i < root.count; ++i) levels[0].prims[i] = i;
+  build_levels(Classifier(scene), params, parallel, &arena, levels);
+  emit(levels, tree);
+  tree.build_threads = parallel ? threads : 1;
   return tree;
 }
 

@@ -36,6 +36,20 @@ struct CanonicalOctree {
   int depth = 0;                          // deepest level present
   std::uint64_t leaves = 0, empty_leaves = 0, internal = 0;
   std::uint32_t max_leaf_prims = 0;  // longest leaf list
+  int build_threads = 1;             // threads the build could use (1: it ran serially)
+};
+
+// How build_octree runs. The tree is the same in every mode and at every thread count (the build
+// is deterministic by construction, and tests/test_octree_build_parallel.cpp checks it); the mode
+// only chooses whether the work is spread over TBB's threads.
+enum class OctreeBuildMode {
+  Auto,      // parallel for scenes large enough to gain from it, when TBB has several threads
+  Serial,    // on the calling thread only
+  Parallel,  // on the calling thread's TBB arena (tbb::global_control limits it)
+};
+
+struct OctreeBuildOptions {
+  OctreeBuildMode mode = OctreeBuildMode::Auto;
 };
 
 // Throws OptionError("--max-depth" / "--max-prims-per-leaf") for values outside what the layouts
@@ -45,7 +59,8 @@ void validate_octree_params(const OctreeParams& p);
 // Builds the tree: a bounding cube around the scene, split while a node holds more than
 // max_prims_per_leaf primitives and is above max_depth; a primitive goes to every child it
 // overlaps (Akenine-Moller triangle-box test, sphere-box test).
-CanonicalOctree build_octree(const Scene& scene, const OctreeParams& params);
+CanonicalOctree build_octree(const Scene& scene, const OctreeParams& params,
+                             const OctreeBuildOptions& options = {});
 
 // The exact float cube the kernel tests for a node with this centre and half-size. Child c of a
 // node gets centre + (+-half/2 per octant bit) and half/2.

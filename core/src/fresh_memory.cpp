@@ -1,0 +1,89 @@
+#include "fresh_memory.h"
+
+#include <cstdint>
+#include <new>
+
+#if defined(__linux__)
+#include <sys/mman.h>
+#include <unistd.h>
+#endif
+
+namespace octrace {
+
+namespace {
+
+constexpr std::size_t kHugePage = std::size_t{2} << 20;
+
+// Below this a buffer gains too little from either hint to pay for the system calls.
+constexpr std::size_t kMinHintBytes = std::size_t{256} << 10;
+
+#if defined(__linux__)
+// A block's real mapping, kept in front of it: the block is aligned to kHugePage inside a larger
+// mapping.
+struct MappedHeader {
+  void* base;
+  std::size_t length;
+};
+#endif
+
+}  // namespace
+
+void* HugePageResource::do_allocate(std::size_t bytes, std::size_t alignment) {
+#if defined(__linux__)
+  if (bytes >= kMinHintBytes && alignment <= kHugePage) {
+    // Room for the header page in front, the block rounded up to whole huge pages, and the slack
+    // that lets it start on a huge-page boundary.
+    const std::size_t page = static_cast<std::size_t>(sysconf(_SC_PAGESIZE));
+    const std::size_t body = (bytes + kHugePage - 1) / kHugePage * kHugePage;
+    const std::size_t length = body + kHugePage + page;
+    void* base = mmap(nullptr, length, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+    if (base == MAP_FAILED) throw std::bad_alloc();
+    auto start = reinterpret_cast<std::uintptr_t>(base) + page;
+    start = (start + kHugePage - 1) / kHugePage * kHugePage;
+    void* block = reinterpret_cast<void*>(start);
+#if defined(MADV_HUGEPAGE)
+    madvise(block, body, MADV_HUGEPAGE);
+#endif
+    static_cast<MappedHeader*>(block)[-1] = MappedHeader{base, length};
+    return block;
+  }
+#endif
+  return ::operator new(bytes, std::align_val_t(alignment));
+}
+
+void HugePageResource::do_deallocate(void* p, std::size_t bytes, std::size_t alignment) {
+#if defined(__linux__)
+  // do_allocate mapped every block of this size and alignment itself.
+  if (bytes >= kMinHintBytes && alignment <= kHugePage) {
+    const MappedHeader h = static_cast<MappedHeader*>(p)[-1];
+    munmap(h.base, h.length);
+    return;
+  }
+#endif
+  ::operator delete(p, bytes, std::align_val_t(alignment));
+}
+
+void prepare_for_writing(void* data, std::size_t bytes) {
+#if defined(__linux__)
+  if (data == nullptr || bytes < kMinHintBytes) return;
+  const auto begin = reinterpret_cast<std::uintptr_t>(data), end = begin + bytes;
+#if defined(MADV_HUGEPAGE)
+  const std::uintptr_t huge_begin = (begin + kHugePage - 1) / kHugePage * kHugePage;
+  const std::uintptr_t huge_end = end / kHugePage * kHugePage;
+  if (huge_end > huge_begin)
+    madvise(reinterpret_cast<void*>(huge_begin), huge_end - huge_begin, MADV_HUGEPAGE);
+#endif
+#if defined(MADV_POPULATE_WRITE)
+  // The pages that hold the first and last bytes belong to the same allocation's mapping, so the
+  // rounded range is mapped; populating pages that are already present changes nothing.
+  const std::uintptr_t page = static_cast<std::uintptr_t>(sysconf(_SC_PAGESIZE));
+  const std::uintptr_t first = begin / page * page, last = (end + page - 1) / page * page;
+  madvise(reinterpret_cast<void*>(first), last - first, MADV_POPULATE_WRITE);
+#endif
+#else
+  (void)data;
+  (void)bytes;
+#endif
+}
+
+}  // namespace octrace
