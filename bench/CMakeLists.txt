@@ -5,3 +5,6 @@ target_compile_options(bench_frames PRIVATE ${OCTRACE_HOST_FP_FLAGS} -Wall -Wext
 add_executable(bench_effects bench_effects.cpp)
 target_link_libraries(bench_effects PRIVATE octrace_scenes octrace_backends CLI11::CLI11 fmt::fmt TBB::tbb)
 target_compile_options(bench_effects PRIVATE ${OCTRACE_HOST_FP_FLAGS} -Wall -Wextra)
+add_executable(bench_octree_build bench_octree_build.cpp)
+target_link_libraries(bench_octree_build PRIVATE octrace_scenes CLI11::CLI11 fmt::fmt TBB::tbb)
+target_compile_options(bench_octree_build PRIVATE ${OCTRACE_HOST_FP_FLAGS} -Wall -Wextra)

@@ -1,0 +1,125 @@
+// Octree build-time benchmark: the canonical build (core/src/octree_build.cpp) of each scene,
+// serial and parallel, timed over --repeats builds after one warm-up, reported as median, min and
+// max. Both modes are measured in this same run, alternating, and the parallel tree is checked to
+// be the serial one before anything is timed.
+#include <fmt/format.h>
+#include <tbb/global_control.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <ctime>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "bench_main.h"
+#include "octrace/octree.h"
+#include "octrace/scenes.h"
+
+namespace octrace {
+namespace {
+
+double cpu_ms() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
+}
+
+// One timed build: wall-clock milliseconds and the process's CPU milliseconds over it (all
+// threads, kernel time included).
+std::pair<double, double> build_ms(const Scene& s, const OctreeParams& p, OctreeBuildMode mode) {
+  const double c0 = cpu_ms();
+  const auto t0 = std::chrono::steady_clock::now();
+  const CanonicalOctree t = build_octree(s, p, OctreeBuildOptions{mode});
+  const double ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  const double cpu = cpu_ms() - c0;
+  if (t.nodes.empty()) throw Error("octree build produced no nodes");
+  return {ms, cpu};
+}
+
+bool same_tree(const CanonicalOctree& a, const CanonicalOctree& b) {
+  if (a.nodes.size() != b.nodes.size() || a.leaf_prims != b.leaf_prims) return false;
+  for (std::size_t i = 0; i < a.nodes.size(); ++i) {
+    const OctreeNode &x = a.nodes[i], &y = b.nodes[i];
+    if (x.key != y.key || x.kind != y.kind || x.first_prim != y.first_prim ||
+        x.prim_count != y.prim_count || x.centre != y.centre || x.half != y.half ||
+        !std::equal(x.children, x.children + 8, y.children))
+      return false;
+  }
+  return true;
+}
+
+struct Summary {
+  double min = 0, median = 0, max = 0;
+};
+
+Summary summarize(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return Summary{v.front(), n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]), v.back()};
+}
+
+int run(int argc, char** argv) {
+  CLI::App app{"octrace octree build-time benchmark"};
+  std::vector<std::string> scenes;
+  std::vector<int> depths{7};
+  int max_prims = 8, repeats = 5;
+  std::size_t threads = 0;
+  app.add_option("--scenes", scenes, "scene specs")->delimiter(',')->required();
+  app.add_option("--max-depth", depths, "one or more depth limits")->delimiter(',');
+  app.add_option("--max-prims-per-leaf", max_prims);
+  app.add_option("--repeats", repeats, "timed builds per configuration (after one warm-up)");
+  app.add_option("--threads", threads, "TBB parallelism for the parallel build (0: all cores)");
+  CLI11_PARSE(app, argc, argv);
+  if (repeats < 1) throw OptionError("--repeats", "must be at least 1");
+  std::unique_ptr<tbb::global_control> limit;
+  if (threads > 0)
+    limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                                  threads);
+  const std::size_t used =
+      tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism);
+  std::printf(
+      "| scene | triangles | depth | per leaf | nodes | refs | serial ms (min..max) | "
+      "parallel ms, %zu threads (min..max) | serial / parallel |\n",
+      used);
+  std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  for (const std::string& spec : scenes) {
+    const Scene scene = load_scene(spec);
+    for (int depth : depths) {
+      const OctreeParams p{depth, max_prims};
+      const CanonicalOctree serial =
+          build_octree(scene, p, OctreeBuildOptions{OctreeBuildMode::Serial});
+      const CanonicalOctree parallel =
+          build_octree(scene, p, OctreeBuildOptions{OctreeBuildMode::Parallel});
+      if (!same_tree(serial, parallel))
+        throw Error(fmt::format("{}: the parallel tree differs from the serial one", spec));
+      std::vector<double> ts, tp, cs;
+      for (int i = 0; i < repeats; ++i) {
+        const auto [wall, cpu] = build_ms(scene, p, OctreeBuildMode::Serial);
+        ts.push_back(wall);
+        cs.push_back(cpu);
+        tp.push_back(build_ms(scene, p, OctreeBuildMode::Parallel).first);
+      }
+      const Summary s = summarize(ts), q = summarize(tp), c = summarize(cs);
+      std::printf(
+          "| %s | %zu | %d | %d | %zu | %zu | %.1f (%.1f..%.1f) | %.1f | %.1f (%.1f..%.1f) | "
+          "%.2f |\n",
+          spec.c_str(), scene.prim_count(), depth, max_prims, serial.nodes.size(),
+          serial.leaf_prims.size(), s.median, s.min, s.max, c.median, q.median, q.min, q.max,
+          s.median / q.median);
+      std::fflush(stdout);
+    }
+  }
+  return 0;
+}
+
+}  // namespace
+}  // namespace octrace
+
+int main(int argc, char** argv) {
+  return octrace::bench::guarded_main("bench_octree_build", octrace::run, argc, argv);
+}
