@@ -26,7 +26,9 @@
 #include <array>
 #include <bit>
 #include <cmath>
+#include <cstring>
 #include <memory_resource>
+#include <type_traits>
 #include <utility>
 
 #include "fresh_memory.h"
@@ -59,9 +61,6 @@ constexpr std::size_t kParallelMinPrims = 20000;
 // Small enough that the root's list keeps every thread busy, large enough that the per-chunk setup
 // (the children's cubes) is noise.
 constexpr std::uint32_t kChunkPrims = 2048;
-
-// How many primitives ahead of the one being classified the loop prefetches.
-constexpr std::uint32_t kPrefetchAhead = 16;
 
 struct DBox {
   glm::dvec3 lo{0.0};
@@ -99,33 +98,32 @@ float float_at_or_above(double d) {
 // Separating-axis test (Akenine-Moller 2001) of a triangle against a cube at the origin with
 // half-size h: the three box normals, the triangle's plane, and the nine cross products of box
 // axes and triangle edges. The cross products with a unit axis are written out (x cross e is
-// (0, -e.z, e.y)); each projection and radius is the same floating-point expression as the general
-// cross and dot products give, without their multiplications by zero, so the answers are those of
-// the general form bit for bit. A degenerate triangle keeps the axes that are non-zero, so a
-// segment or a point is tested as such and never rejected wrongly.
+// (0, -e.z, e.y)), and "the least projection exceeds r" as "every projection does"; each
+// projection and radius is the same floating-point expression as the general cross and dot
+// products give, without their multiplications by zero, so the answers are those of the general
+// form bit for bit. A degenerate triangle keeps the axes that are non-zero, so a segment or a
+// point is tested as such and never rejected wrongly.
 bool sat_triangle_cube(const glm::dvec3& v0, const glm::dvec3& v1, const glm::dvec3& v2, double h) {
-  for (int a = 0; a < 3; ++a) {
-    const double lo = std::min({v0[a], v1[a], v2[a]});
-    const double hi = std::max({v0[a], v1[a], v2[a]});
-    if (lo > h || hi < -h) return false;
-  }
+  // Whether the projections p0..p2 lie all beyond r or all beyond -r. Bitwise operators, so that
+  // the test is branch-free; the caller branches once on its result.
+  const auto separated = [](double p0, double p1, double p2, double r) {
+    return ((p0 > r) & (p1 > r) & (p2 > r)) | ((p0 < -r) & (p1 < -r) & (p2 < -r));
+  };
+  for (int a = 0; a < 3; ++a)
+    if (separated(v0[a], v1[a], v2[a], h)) return false;
   const glm::dvec3 edges[3] = {v1 - v0, v2 - v1, v0 - v2};
   const glm::dvec3 n = glm::cross(edges[0], edges[1]);
   if (!(std::fabs(glm::dot(n, v0)) <= h * (std::fabs(n.x) + std::fabs(n.y) + std::fabs(n.z))))
     return false;
-  const auto separated = [h](double p0, double p1, double p2, double extent) {
-    const double r = h * extent;
-    return std::min({p0, p1, p2}) > r || std::max({p0, p1, p2}) < -r;
-  };
   for (const glm::dvec3& e : edges) {
     if (separated(e.y * v0.z - e.z * v0.y, e.y * v1.z - e.z * v1.y, e.y * v2.z - e.z * v2.y,
-                  std::fabs(e.z) + std::fabs(e.y)))
+                  h * (std::fabs(e.z) + std::fabs(e.y))))
       return false;
     if (separated(e.z * v0.x - e.x * v0.z, e.z * v1.x - e.x * v1.z, e.z * v2.x - e.x * v2.z,
-                  std::fabs(e.z) + std::fabs(e.x)))
+                  h * (std::fabs(e.z) + std::fabs(e.x))))
       return false;
     if (separated(e.x * v0.y - e.y * v0.x, e.x * v1.y - e.y * v1.x, e.x * v2.y - e.y * v2.x,
-                  std::fabs(e.y) + std::fabs(e.x)))
+                  h * (std::fabs(e.y) + std::fabs(e.x))))
       return false;
   }
   return true;
@@ -161,6 +159,43 @@ bool sphere_cube(const glm::vec3& centre, float half, const glm::vec3& sc, float
 constexpr std::uint8_t kSideOctants[3][4] = {
     {0x00, 0x55, 0xaa, 0xff}, {0x00, 0x33, 0xcc, 0xff}, {0x00, 0x0f, 0xf0, 0xff}};
 
+// Four floats in one vector register, through the GCC and Clang vector extension (SSE on x86,
+// NEON on ARM): the classification compares every primitive's box with twelve thresholds, and
+// doing that one float at a time was, after the exact tests, the largest cost of the build. Lane
+// a holds axis a; lane 3 is unused and masked out wherever it could matter.
+using Float4 = float __attribute__((vector_size(16)));
+using Int4 = std::int32_t __attribute__((vector_size(16)));
+
+Float4 float4(const float (&axes)[3][2], int side) {
+  return Float4{axes[0][side], axes[1][side], axes[2][side], 0.0f};
+}
+
+// Loads 16 bytes from a corner of a PrimRef: its three coordinates and whatever follows (the next
+// corner, or the id), which lands in lane 3.
+Float4 load_corner(const glm::vec3& v) {
+  Float4 out;
+  std::memcpy(&out, &v, sizeof out);
+  return out;
+}
+
+Float4 min4(Float4 a, Float4 b) { return a < b ? a : b; }
+Float4 max4(Float4 a, Float4 b) { return a > b ? a : b; }
+
+// The children (bit o) on the sides that a box reaches, indexed by six bits: bit a for the lower
+// side of axis a, bit 3 + a for the upper one.
+constexpr std::array<std::uint8_t, 64> kReachedOctants = [] {
+  std::array<std::uint8_t, 64> t{};
+  for (unsigned i = 0; i < 64; ++i) {
+    unsigned set = 0xff;
+    for (unsigned a = 0; a < 3; ++a) {
+      const unsigned sides = ((i >> a) & 1u) | ((i >> (a + 3)) & 1u) << 1;
+      set &= (sides & 1u ? kSideOctants[a][1] : 0u) | (sides & 2u ? kSideOctants[a][2] : 0u);
+    }
+    t[i] = static_cast<std::uint8_t>(set);
+  }
+  return t;
+}();
+
 // What classifying a node's primitives needs to know about its eight children.
 struct ChildFrame {
   glm::vec3 centres[8];
@@ -172,6 +207,8 @@ struct ChildFrame {
   float fside_lo[3][2], fside_hi[3][2];
   // The children's float cubes themselves, per axis and side.
   float face_lo[3][2], face_hi[3][2];
+  // fside_* and face_* per side, one axis per lane.
+  Float4 vside_lo[2], vside_hi[2], vface_lo[2], vface_hi[2];
 
   ChildFrame(const glm::vec3& centre, float parent_half) {
     for (int o = 0; o < 8; ++o) centres[o] = octree_child_centre(centre, parent_half, o);
@@ -188,77 +225,144 @@ struct ChildFrame {
         face_hi[a][s] = c[a] + half;
       }
     }
+    for (int s = 0; s < 2; ++s) {
+      vside_lo[s] = float4(fside_lo, s);
+      vside_hi[s] = float4(fside_hi, s);
+      vface_lo[s] = float4(face_lo, s);
+      vface_hi[s] = float4(face_hi, s);
+    }
   }
 };
 
 bool at_most_one(unsigned set) { return (set & (set - 1)) == 0; }
 
-// Decides which children of a node list each primitive.
-class Classifier {
+// The child whose closed float cube holds the point, as a one-bit set, or 0 for a point outside
+// the node. A point on a plane between two children is given to the upper one only: callers
+// need one child that holds it, not all. No branches: the answers are close to random for the
+// straddling primitives this is asked about, and branches on them mispredict.
+unsigned child_holding(const ChildFrame& f, Float4 x) {
+  const Int4 upper = x >= f.vface_lo[1];
+  const Int4 inside = (x >= f.vface_lo[0]) & (x <= f.vface_hi[1]) & (upper | (x <= f.vface_hi[0]));
+  const Int4 octant = upper & Int4{1, 2, 4, 0};
+  return static_cast<unsigned>(inside[0] & inside[1] & inside[2] & 1)
+         << (octant[0] | octant[1] | octant[2]);
+}
+
+// A primitive as the levels' lists carry it: its id and its geometry, copied from the scene, so
+// that classifying a list reads it in order instead of the scene at random (the lists hold
+// ascending but scattered ids, and a cache miss per primitive cost more than the tests).
+// Triangles keep their three corners, spheres their centre in v[0] and radius in v[1].x.
+struct PrimRef {
+  glm::vec3 v[3];
+  std::uint32_t id;
+};
+static_assert(std::is_trivially_default_constructible_v<PrimRef>);
+
+// An array for the build's large lists, whose elements are written before they are read: sizing
+// it does not zero them (zeroing the levels' lists showed in the profile), and it takes its
+// memory straight from a HugePageResource, which returns it to the system when the array grows
+// or goes. Its first capacity is generous, since memory that is reserved but never touched costs
+// nothing; regrowth doubles it.
+template <class T>
+class ScratchArray {
+  static_assert(std::is_trivially_copyable_v<T>);
+
  public:
-  explicit Classifier(const Scene& scene) : scene_(scene) {}
+  ScratchArray(std::pmr::memory_resource* memory, std::size_t first_capacity)
+      : memory_(memory), first_capacity_(std::max<std::size_t>(first_capacity, 1)) {}
+  ScratchArray(const ScratchArray&) = delete;
+  ScratchArray& operator=(const ScratchArray&) = delete;
+  ~ScratchArray() { release(); }
 
-  // The children (bit o for octant o) that list primitive `id`. A box that reaches one child only
-  // needs no exact test: whatever part of the primitive lies in the parent lies in that child, so
-  // listing it is conservative either way. Otherwise each candidate child is tested exactly.
-  // The lists hold ascending but scattered ids, so reading a primitive usually misses the cache;
-  // the classification loop asks for the ones it will need a few steps ahead.
-  void prefetch(std::uint32_t id) const {
-    if (id < scene_.triangles.size()) __builtin_prefetch(&scene_.triangles[id]);
-  }
-  void prefetch_vertices(std::uint32_t id) const {
-    if (id >= scene_.triangles.size()) return;
-    for (std::uint32_t v : scene_.triangles[id].v) __builtin_prefetch(&scene_.vertices[v]);
-  }
-
-  unsigned children(const ChildFrame& f, std::uint32_t id) const {
-    const std::size_t tris = scene_.triangles.size();
-    if (id < tris) {
-      const Triangle& t = scene_.triangles[id];
-      return triangle_children(f, scene_.vertices[t.v[0]], scene_.vertices[t.v[1]],
-                               scene_.vertices[t.v[2]]);
+  // Sizes the array to n elements, without keeping the old ones if it has to grow.
+  void reset(std::size_t n) {
+    if (n > capacity_) {
+      release();
+      allocate(n);
     }
-    return sphere_children(f, scene_.spheres[id - tris]);
+    size_ = n;
+  }
+  // Adds n elements at the end, keeping the old ones, and returns the first new one.
+  T* extend(std::size_t n) {
+    if (size_ + n > capacity_) {
+      T* old = data_;
+      const std::size_t old_capacity = capacity_;
+      allocate(size_ + n);
+      if (old != nullptr) {
+        std::memcpy(data_, old, size_ * sizeof(T));
+        memory_->deallocate(old, old_capacity * sizeof(T), alignof(T));
+      }
+    }
+    size_ += n;
+    return data_ + size_ - n;
+  }
+  std::size_t size() const { return size_; }
+  T* data() { return data_; }
+  const T* data() const { return data_; }
+  T& operator[](std::size_t i) { return data_[i]; }
+  const T& operator[](std::size_t i) const { return data_[i]; }
+  void swap(ScratchArray& other) noexcept {
+    std::swap(memory_, other.memory_);
+    std::swap(data_, other.data_);
+    std::swap(size_, other.size_);
+    std::swap(capacity_, other.capacity_);
+    std::swap(first_capacity_, other.first_capacity_);
   }
 
  private:
-  static unsigned triangle_children(const ChildFrame& f, const glm::vec3& v0, const glm::vec3& v1,
-                                    const glm::vec3& v2) {
+  void allocate(std::size_t n) {
+    capacity_ = std::max({n, 2 * capacity_, first_capacity_});
+    data_ = static_cast<T*>(memory_->allocate(capacity_ * sizeof(T), alignof(T)));
+  }
+  void release() {
+    if (data_ != nullptr) memory_->deallocate(data_, capacity_ * sizeof(T), alignof(T));
+    data_ = nullptr;
+    capacity_ = 0;
+  }
+
+  std::pmr::memory_resource* memory_;
+  T* data_ = nullptr;
+  std::size_t size_ = 0, capacity_ = 0, first_capacity_;
+};
+
+// Decides which children of a node list each primitive.
+class Classifier {
+ public:
+  explicit Classifier(std::size_t triangles) : triangles_(triangles) {}
+
+  // The children (bit o for octant o) that list the primitive. A box that reaches one child only
+  // needs no exact test: whatever part of the primitive lies in the parent lies in that child, so
+  // listing it is conservative either way. Otherwise each candidate child is tested exactly.
+  unsigned children(const ChildFrame& f, const PrimRef& p) const {
+    return p.id < triangles_ ? triangle_children(f, p) : sphere_children(f, p.v[0], p.v[1].x);
+  }
+
+ private:
+  static unsigned triangle_children(const ChildFrame& f, const PrimRef& p) {
+    const Float4 v0 = load_corner(p.v[0]), v1 = load_corner(p.v[1]), v2 = load_corner(p.v[2]);
     // The triangle's bounds are exact (minimum and maximum of floats), so comparing them with the
-    // float thresholds decides what the double comparison would.
-    const glm::vec3 lo = glm::min(glm::min(v0, v1), v2), hi = glm::max(glm::max(v0, v1), v2);
-    unsigned candidates = 0xff;
-    for (int a = 0; a < 3; ++a) {
-      const unsigned s = (lo[a] <= f.fside_hi[a][0] && hi[a] >= f.fside_lo[a][0] ? 1u : 0u) |
-                         (lo[a] <= f.fside_hi[a][1] && hi[a] >= f.fside_lo[a][1] ? 2u : 0u);
-      candidates &= kSideOctants[a][s];
-    }
+    // float thresholds decides what the double comparison would. No branches, as above.
+    const Float4 lo = min4(min4(v0, v1), v2), hi = max4(max4(v0, v1), v2);
+    const Int4 lower = (lo <= f.vside_hi[0]) & (hi >= f.vside_lo[0]);
+    const Int4 upper = (lo <= f.vside_hi[1]) & (hi >= f.vside_lo[1]);
+    const Int4 bits = (lower & Int4{1, 2, 4, 0}) | (upper & Int4{8, 16, 32, 0});
+    const unsigned candidates = kReachedOctants[static_cast<unsigned>(bits[0] | bits[1] | bits[2])];
     if (at_most_one(candidates)) return candidates;
     // A child that holds a corner of the triangle in its float cube overlaps it by at least the
     // margin, far more than the exact test's rounding, so that test would say yes: no need to run
     // it.
-    unsigned holding = 0;
-    for (const glm::vec3* v : {&v0, &v1, &v2}) {
-      unsigned in = 0xff;
-      for (int a = 0; a < 3; ++a) {
-        const float x = (*v)[a];
-        const unsigned s = (x >= f.face_lo[a][0] && x <= f.face_hi[a][0] ? 1u : 0u) |
-                           (x >= f.face_lo[a][1] && x <= f.face_hi[a][1] ? 2u : 0u);
-        in &= kSideOctants[a][s];
-      }
-      holding |= in;
-    }
+    const unsigned holding = child_holding(f, v0) | child_holding(f, v1) | child_holding(f, v2);
     unsigned result = candidates & holding;
     for (unsigned rest = candidates & ~holding; rest != 0; rest &= rest - 1) {
       const int o = std::countr_zero(rest);
-      if (triangle_cube(f.centres[o], f.half, v0, v1, v2)) result |= 1u << o;
+      if (triangle_cube(f.centres[o], f.half, p.v[0], p.v[1], p.v[2])) result |= 1u << o;
     }
     return result;
   }
 
-  static unsigned sphere_children(const ChildFrame& f, const Sphere& sp) {
-    const glm::dvec3 c = to_d(sp.centre);
-    const double r = std::fabs(static_cast<double>(sp.radius));
+  static unsigned sphere_children(const ChildFrame& f, const glm::vec3& centre, float radius) {
+    const glm::dvec3 c = to_d(centre);
+    const double r = std::fabs(static_cast<double>(radius));
     unsigned candidates = 0xff;
     for (int a = 0; a < 3; ++a) {
       const double lo = c[a] - r, hi = c[a] + r;
@@ -270,12 +374,12 @@ class Classifier {
     unsigned result = 0;
     for (unsigned rest = candidates; rest != 0; rest &= rest - 1) {
       const int o = std::countr_zero(rest);
-      if (sphere_cube(f.centres[o], f.half, sp.centre, sp.radius)) result |= 1u << o;
+      if (sphere_cube(f.centres[o], f.half, centre, radius)) result |= 1u << o;
     }
     return result;
   }
 
-  const Scene& scene_;
+  std::size_t triangles_;
 };
 
 // Runs f(i) for i in [0, n), on TBB's threads or on this one.
@@ -291,10 +395,11 @@ void for_each_index(bool parallel, std::size_t n, const F& f) {
   }
 }
 
-// The bounds of every primitive together. Minimum and maximum are exact, so the order in which a
-// parallel reduction combines them does not matter. Vertex indices are checked here, once, so the
-// classification can read them unchecked.
-DBox scene_bounds(const Scene& scene, bool parallel) {
+// Fills `refs` (one per primitive, in id order) and returns the bounds of every primitive
+// together. Minimum and maximum are exact, so the order in which a parallel reduction combines
+// them does not matter. Vertex indices are checked here, once.
+template <class Refs>
+DBox make_refs(const Scene& scene, bool parallel, Refs& refs) {
   const auto join = [](DBox a, const DBox& b) {
     a.lo = glm::min(a.lo, b.lo);
     a.hi = glm::max(a.hi, b.hi);
@@ -302,12 +407,16 @@ DBox scene_bounds(const Scene& scene, bool parallel) {
   };
   const DBox none{glm::dvec3(INFINITY), glm::dvec3(-INFINITY)};
   const auto triangles = [&](std::size_t begin, std::size_t end, DBox b) {
-    for (std::size_t i = begin; i < end; ++i)
-      for (std::uint32_t v : scene.triangles[i].v) {
-        const glm::dvec3 p = to_d(scene.vertices.at(v));
-        b.lo = glm::min(b.lo, p);
-        b.hi = glm::max(b.hi, p);
+    for (std::size_t i = begin; i < end; ++i) {
+      const Triangle& t = scene.triangles[i];
+      PrimRef& r = refs[i];
+      r.id = static_cast<std::uint32_t>(i);
+      for (int k = 0; k < 3; ++k) {
+        r.v[k] = scene.vertices.at(t.v[k]);
+        b.lo = glm::min(b.lo, to_d(r.v[k]));
+        b.hi = glm::max(b.hi, to_d(r.v[k]));
       }
+    }
     return b;
   };
   const std::size_t n = scene.triangles.size();
@@ -318,10 +427,16 @@ DBox scene_bounds(const Scene& scene, bool parallel) {
                             },
                             join)
                       : triangles(0, n, none);
-  for (const Sphere& s : scene.spheres) {
+  for (std::size_t i = 0; i < scene.spheres.size(); ++i) {
+    const Sphere& s = scene.spheres[i];
     const glm::dvec3 c = to_d(s.centre);
     const double r = std::fabs(static_cast<double>(s.radius));
     all = join(all, DBox{c - r, c + r});
+    PrimRef& ref = refs[n + i];
+    ref.id = static_cast<std::uint32_t>(n + i);
+    ref.v[0] = s.centre;
+    ref.v[1] = glm::vec3(s.radius, 0.0f, 0.0f);
+    ref.v[2] = glm::vec3(0.0f);
   }
   return all;
 }
@@ -422,14 +537,6 @@ struct LevelNode {
   std::uint32_t first_child = 0;  // internal nodes: index of child 0 in the next level
 };
 
-// One level of the tree: its nodes in breadth-first order and their primitive lists, concatenated
-// in the same order.
-struct Level {
-  explicit Level(std::pmr::memory_resource* memory) : nodes(memory), prims(memory) {}
-  std::pmr::vector<LevelNode> nodes;
-  std::pmr::vector<std::uint32_t> prims;
-};
-
 // A run of one node's primitives, classified as one piece of work.
 struct Chunk {
   std::uint32_t node = 0, begin = 0, end = 0;
@@ -454,59 +561,80 @@ bool futile_split(const std::array<std::uint32_t, 8>& child_counts, std::uint32_
   return non_empty >= 2;
 }
 
-// Builds the levels below the root, which `levels` holds, one at a time. Each level is classified
-// in chunks (in parallel or not), decided node by node in order, and scattered into the next
-// level's list in chunk order, so every list keeps the ascending order of the one above it and
-// the result is the same on any number of threads.
+// The tree as build_levels leaves it: the nodes of each level in breadth-first order, and the
+// leaf lists in the same order (each level's leaves after the levels above).
+struct Levels {
+  Levels(std::pmr::memory_resource* memory, std::size_t prims) : leaf_prims(memory, 4 * prims) {}
+  std::vector<std::pmr::vector<LevelNode>> nodes;
+  ScratchArray<std::uint32_t> leaf_prims;
+};
+
+// Builds the tree below the root, given as the one node of the first level and `refs`, its list.
+// Each level is classified in chunks (in parallel or not), decided node by node in order, and
+// scattered into the next level's list in chunk order, so every list keeps the ascending order of
+// the one above it and the result is the same on any number of threads.
+// `pages` backs the large lists, `arena` the levels' nodes.
 void build_levels(const Classifier& classifier, const OctreeParams& params, bool parallel,
-                  std::pmr::memory_resource* memory, std::vector<Level>& levels) {
-  std::pmr::vector<std::uint8_t> sets(memory);  // per entry of the level's list: the children
-                                                // that list it
-  std::pmr::vector<Chunk> chunks(memory);
-  std::pmr::vector<std::array<std::uint32_t, 8>> child_counts(memory);
+                  std::pmr::memory_resource* pages, std::pmr::memory_resource* arena,
+                  ScratchArray<PrimRef>& refs, Levels& out) {
+  const std::size_t guess = 4 * refs.size();  // a level's entries, rarely exceeded
+  ScratchArray<PrimRef> next_refs(pages, guess);
+  ScratchArray<std::uint8_t> sets(pages, guess);  // per entry of refs: the children that list it
+  ScratchArray<Chunk> chunks(pages, refs.size() / 64);
+  ScratchArray<std::array<std::uint32_t, 8>> child_counts(pages, refs.size() / 4);
   const auto leaf_limit = static_cast<std::uint32_t>(params.max_prims_per_leaf);
-  for (int depth = 0; depth < params.max_depth; ++depth) {
-    Level& level = levels[static_cast<std::size_t>(depth)];
-    chunks.clear();
-    for (std::uint32_t i = 0; i < level.nodes.size(); ++i) {
-      const LevelNode& n = level.nodes[i];
+  for (int depth = 0;; ++depth) {
+    std::pmr::vector<LevelNode>& level = out.nodes.back();
+    std::size_t chunk_count = 0;
+    for (const LevelNode& n : level)
+      if (depth < params.max_depth && n.count > leaf_limit)
+        chunk_count += (n.count + kChunkPrims - 1) / kChunkPrims;
+    chunks.reset(chunk_count);
+    chunk_count = 0;
+    for (std::uint32_t i = 0; depth < params.max_depth && i < level.size(); ++i) {
+      const LevelNode& n = level[i];
       if (n.count <= leaf_limit) continue;
       for (std::uint32_t b = n.begin, end = n.begin + n.count; b < end; b += kChunkPrims)
-        chunks.push_back(Chunk{i, b, std::min(b + kChunkPrims, end)});
+        chunks[chunk_count++] = Chunk{i, b, std::min(b + kChunkPrims, end)};
     }
-    if (chunks.empty()) break;
-    sets.resize(level.prims.size());
+    sets.reset(refs.size());
     for_each_index(parallel, chunks.size(), [&](std::size_t c) {
       Chunk& ch = chunks[c];
-      const LevelNode& n = level.nodes[ch.node];
+      const LevelNode& n = level[ch.node];
       const ChildFrame frame(n.centre, n.half);
       for (std::uint32_t r = ch.begin; r < ch.end; ++r) {
-        if (r + kPrefetchAhead < ch.end) classifier.prefetch(level.prims[r + kPrefetchAhead]);
-        if (r + kPrefetchAhead / 2 < ch.end)
-          classifier.prefetch_vertices(level.prims[r + kPrefetchAhead / 2]);
-        const unsigned s = classifier.children(frame, level.prims[r]);
+        const unsigned s = classifier.children(frame, refs[r]);
         sets[r] = static_cast<std::uint8_t>(s);
         for (unsigned rest = s; rest != 0; rest &= rest - 1) ++ch.counts[std::countr_zero(rest)];
       }
     });
-    child_counts.assign(level.nodes.size(), {});
-    for (const Chunk& ch : chunks)
-      for (int o = 0; o < 8; ++o) child_counts[ch.node][o] += ch.counts[o];
+    child_counts.reset(level.size());
+    std::memset(child_counts.data(), 0, level.size() * sizeof(child_counts[0]));
+    for (std::size_t c = 0; c < chunks.size(); ++c)
+      for (int o = 0; o < 8; ++o) child_counts[chunks[c].node][o] += chunks[c].counts[o];
 
+    // What each node becomes; the leaves' lists go to the output now, in node order.
     std::uint32_t internal = 0;
-    for (std::uint32_t i = 0; i < level.nodes.size(); ++i) {
-      LevelNode& n = level.nodes[i];
-      if (n.count > leaf_limit && !futile_split(child_counts[i], n.count)) {
+    for (std::uint32_t i = 0; i < level.size(); ++i) {
+      LevelNode& n = level[i];
+      if (n.count == 0) continue;
+      if (depth < params.max_depth && n.count > leaf_limit &&
+          !futile_split(child_counts[i], n.count)) {
         n.kind = OCT_NODE_INTERNAL;
         n.first_child = 8 * internal++;
+        continue;
       }
+      n.kind = OCT_NODE_LEAF;
+      std::uint32_t* ids = out.leaf_prims.extend(n.count);
+      for (std::uint32_t r = 0; r < n.count; ++r) ids[r] = refs[n.begin + r].id;
     }
-    if (internal == 0) break;
-    Level next(memory);
-    next.nodes.reserve(8 * static_cast<std::size_t>(internal));
+    if (internal == 0) return;
+
+    std::pmr::vector<LevelNode> next(arena);
+    next.reserve(8 * static_cast<std::size_t>(internal));
     std::uint64_t next_total = 0;
-    for (std::uint32_t i = 0; i < level.nodes.size(); ++i) {
-      const LevelNode& n = level.nodes[i];
+    for (std::uint32_t i = 0; i < level.size(); ++i) {
+      const LevelNode& n = level[i];
       if (n.kind != OCT_NODE_INTERNAL) continue;
       for (int o = 0; o < 8; ++o) {
         LevelNode c;
@@ -515,9 +643,8 @@ void build_levels(const Classifier& classifier, const OctreeParams& params, bool
         c.key = morton_child_key(n.key, static_cast<std::uint32_t>(o));
         c.begin = static_cast<std::uint32_t>(next_total);
         c.count = child_counts[i][static_cast<std::size_t>(o)];
-        c.kind = c.count == 0 ? OCT_NODE_EMPTY_LEAF : OCT_NODE_LEAF;
         next_total += c.count;
-        next.nodes.push_back(c);
+        next.push_back(c);
       }
     }
     if (next_total > UINT32_MAX)
@@ -529,46 +656,46 @@ void build_levels(const Classifier& classifier, const OctreeParams& params, bool
     std::uint32_t cursor[8] = {};
     for (std::size_t c = 0; c < chunks.size(); ++c) {
       Chunk& ch = chunks[c];
-      const LevelNode& n = level.nodes[ch.node];
+      const LevelNode& n = level[ch.node];
       if (n.kind != OCT_NODE_INTERNAL) continue;
       if (c == 0 || chunks[c - 1].node != ch.node)
-        for (int o = 0; o < 8; ++o) cursor[o] = next.nodes[n.first_child + o].begin;
+        for (int o = 0; o < 8; ++o) cursor[o] = next[n.first_child + o].begin;
       for (int o = 0; o < 8; ++o) {
         ch.out[o] = cursor[o];
         cursor[o] += ch.counts[o];
       }
     }
-    next.prims.resize(next_total);
+    next_refs.reset(next_total);
     for_each_index(parallel, chunks.size(), [&](std::size_t c) {
       Chunk& ch = chunks[c];
-      if (level.nodes[ch.node].kind != OCT_NODE_INTERNAL) return;
+      if (level[ch.node].kind != OCT_NODE_INTERNAL) return;
       for (std::uint32_t r = ch.begin; r < ch.end; ++r)
         for (unsigned rest = sets[r]; rest != 0; rest &= rest - 1)
-          next.prims[ch.out[std::countr_zero(rest)]++] = level.prims[r];
+          next_refs[ch.out[std::countr_zero(rest)]++] = refs[r];
     });
-    levels.push_back(std::move(next));
+    out.nodes.push_back(std::move(next));
+    refs.swap(next_refs);
   }
 }
 
 // Writes the levels into `tree` breadth first: each level's nodes in order, after all of the
 // levels above, and the leaf lists concatenated in the same order.
-void emit(const std::vector<Level>& levels, CanonicalOctree& tree) {
-  std::size_t total_nodes = 0, total_refs = 0;
-  for (const Level& l : levels) {
-    total_nodes += l.nodes.size();
-    for (const LevelNode& n : l.nodes)
-      if (n.kind == OCT_NODE_LEAF) total_refs += n.count;
-  }
+void emit(const Levels& levels, CanonicalOctree& tree) {
+  std::size_t total = 0;
+  for (const auto& l : levels.nodes) total += l.size();
   tree.nodes.clear();
-  tree.nodes.reserve(total_nodes);
-  prepare_for_writing(tree.nodes.data(), total_nodes * sizeof(OctreeNode));
+  tree.nodes.reserve(total);
+  prepare_for_writing(tree.nodes.data(), total * sizeof(OctreeNode));
   tree.leaf_prims.clear();
-  tree.leaf_prims.reserve(total_refs);
-  prepare_for_writing(tree.leaf_prims.data(), total_refs * sizeof(std::uint32_t));
-  for (std::size_t d = 0; d < levels.size(); ++d) {
-    const Level& l = levels[d];
-    const std::size_t next_base = tree.nodes.size() + l.nodes.size();
-    for (const LevelNode& n : l.nodes) {
+  tree.leaf_prims.reserve(levels.leaf_prims.size());
+  prepare_for_writing(tree.leaf_prims.data(), levels.leaf_prims.size() * sizeof(std::uint32_t));
+  tree.leaf_prims.assign(levels.leaf_prims.data(),
+                         levels.leaf_prims.data() + levels.leaf_prims.size());
+  std::uint32_t first_prim = 0;
+  for (std::size_t d = 0; d < levels.nodes.size(); ++d) {
+    const auto& l = levels.nodes[d];
+    const std::size_t next_base = tree.nodes.size() + l.size();
+    for (const LevelNode& n : l) {
       OctreeNode out;
       out.centre = n.centre;
       out.half = n.half;
@@ -581,10 +708,9 @@ void emit(const std::vector<Level>& levels, CanonicalOctree& tree) {
           out.children[o] = static_cast<std::int32_t>(next_base + n.first_child + o);
       } else if (n.kind == OCT_NODE_LEAF) {
         ++tree.leaves;
-        out.first_prim = static_cast<std::uint32_t>(tree.leaf_prims.size());
+        out.first_prim = first_prim;
         out.prim_count = n.count;
-        tree.leaf_prims.insert(tree.leaf_prims.end(), l.prims.begin() + n.begin,
-                               l.prims.begin() + n.begin + n.count);
+        first_prim += n.count;
         tree.max_leaf_prims = std::max(tree.max_leaf_prims, n.count);
       } else {
         ++tree.empty_leaves;
@@ -592,7 +718,7 @@ void emit(const std::vector<Level>& levels, CanonicalOctree& tree) {
       tree.nodes.push_back(out);
     }
   }
-  tree.depth = static_cast<int>(levels.size()) - 1;
+  tree.depth = static_cast<int>(levels.nodes.size()) - 1;
 }
 
 }  // namespace
@@ -648,21 +774,20 @@ CanonicalOctree build_octree(const Scene& scene, const OctreeParams& params,
   const bool parallel = options.mode == OctreeBuildMode::Parallel ||
                         (options.mode == OctreeBuildMode::Auto &&
                          scene.prim_count() >= kParallelMinPrims && threads > 1);
-  root_cube(scene_bounds(scene, parallel), params.max_depth, tree.centre, tree.half);
-  // Everything the build allocates for itself lives until it ends, and goes at once.
+  // The large lists come from `pages` directly; the levels' nodes, which live until the end, from
+  // an arena over it.
   HugePageResource pages;
-  std::pmr::monotonic_buffer_resource arena(std::size_t{4} << 20, &pages);
-  std::vector<Level> levels;
-  levels.emplace_back(&arena);
-  levels[0].nodes.resize(1);
-  LevelNode& root = levels[0].nodes[0];
+  std::pmr::monotonic_buffer_resource arena(std::size_t{1} << 20, &pages);
+  ScratchArray<PrimRef> refs(&pages, scene.prim_count());
+  refs.reset(scene.prim_count());
+  root_cube(make_refs(scene, parallel, refs), params.max_depth, tree.centre, tree.half);
+  Levels levels(&pages, scene.prim_count());
+  LevelNode root;
   root.centre = tree.centre;
   root.half = tree.half;
   root.count = static_cast<std::uint32_t>(scene.prim_count());
-  root.kind = OCT_NODE_LEAF;
-  levels[0].prims.resize(root.count);
-  for (std::uint32_t i = 0; i < root.count; ++i) levels[0].prims[i] = i;
-  build_levels(Classifier(scene), params, parallel, &arena, levels);
+  levels.nodes.emplace_back(1, root, &arena);
+  build_levels(Classifier(scene.triangles.size()), params, parallel, &pages, &arena, refs, levels);
   emit(levels, tree);
   tree.build_threads = parallel ? threads : 1;
   return tree;
