@@ -91,6 +91,8 @@ int run_render(const RenderArgs& a) {
     j["height"] = a.view.height;
     j["frames"] = frames;
     j["build_ms"] = run.build_ms;
+    j["build"] = {
+        {"octree_ms", run.octree_ms}, {"layout_ms", run.layout_ms}, {"threads", run.build_threads}};
     j["upload_ms"] = upload_ms;
     j["frame_ms"] = {{"min", fs.min}, {"median", fs.median}, {"max", fs.max}};
     j["kernel_ms"] = {{"min", ks.min}, {"median", ks.median}, {"max", ks.max}};

@@ -55,6 +55,11 @@ TEST(Cli, RendersDefaultSceneWithStatsAndHits) {
                         "upload_ms", "frame_ms", "mrays", "hit_pixels", "rays", "octree"})
     EXPECT_TRUE(j.contains(k)) << k;
   EXPECT_EQ(j["width"], 64);
+  // The build's two phases add up to build_ms (all three from one clock's readings).
+  ASSERT_TRUE(j.contains("build"));
+  EXPECT_NEAR(j["build"]["octree_ms"].get<double>() + j["build"]["layout_ms"].get<double>(),
+              j["build_ms"].get<double>(), 1e-6);
+  EXPECT_GE(j["build"]["threads"].get<int>(), 1);
   EXPECT_EQ(j["rays"]["primary"], 64 * 48);
   EXPECT_LE(j["frame_ms"]["min"].get<double>(), j["frame_ms"]["median"].get<double>());
   EXPECT_LE(j["frame_ms"]["median"].get<double>(), j["frame_ms"]["max"].get<double>());

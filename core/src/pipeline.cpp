@@ -25,12 +25,16 @@ PreparedRun prepare_run(const Scene& scene, const PipelineOptions& opts) {
           fmt::format("a tree of depth {} can overflow the bfs queue; use a smaller depth",
                       tree.depth));
   }
+  const auto t1 = std::chrono::steady_clock::now();
   const PackedLayout packed = pack_layout(tree, opts.layout, opts.limits);
   PreparedRun run;
   run.prepared = prepare_scene(scene, packed, opts.features.value_or(scene.features()));
   run.prepared.info.traversal = static_cast<std::uint32_t>(opts.traversal);
-  run.build_ms =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  const auto t2 = std::chrono::steady_clock::now();
+  run.octree_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
+  run.layout_ms = std::chrono::duration<double, std::milli>(t2 - t1).count();
+  run.build_ms = std::chrono::duration<double, std::milli>(t2 - t0).count();
+  run.build_threads = tree.build_threads;
   return run;
 }
 

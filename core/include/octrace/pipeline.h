@@ -22,7 +22,10 @@ struct PipelineOptions {
 
 struct PreparedRun {
   PreparedScene prepared;
-  double build_ms = 0.0;  // octree build plus layout conversion
+  double build_ms = 0.0;   // octree build plus layout conversion (octree_ms + layout_ms)
+  double octree_ms = 0.0;  // build_octree
+  double layout_ms = 0.0;  // pack_layout and prepare_scene: the layout and the device buffers
+  int build_threads = 1;   // threads the octree build could use (CanonicalOctree::build_threads)
 };
 
 // Validates the parameters (OptionError naming the option), builds and packs. The exhaustive
