@@ -535,6 +535,9 @@ struct LevelNode {
   std::uint32_t begin = 0, count = 0;
   std::int32_t kind = OCT_NODE_EMPTY_LEAF;
   std::uint32_t first_child = 0;  // internal nodes: index of child 0 in the next level
+  // The node cannot be split (it is at the depth limit or small enough), so its level keeps its
+  // list as bare ids, not as PrimRefs: begin indexes the level's ids.
+  bool by_id = false;
 };
 
 // A run of one node's primitives, classified as one piece of work.
@@ -542,7 +545,20 @@ struct Chunk {
   std::uint32_t node = 0, begin = 0, end = 0;
   std::uint32_t counts[8] = {};  // how many of the run's primitives each child lists
   std::uint32_t out[8] = {};     // where the run's first primitive for each child goes
+  unsigned by_id = 0;            // the children (bit o) whose lists are bare ids
 };
+
+// A chunk counts its primitives per child in 16-bit fields, four to a word, by adding
+// kCountFields[set] for each primitive listed by `set`: no loop over the set's bits, whose exit
+// mispredicts.
+static_assert(kChunkPrims < 65536);
+constexpr std::array<std::array<std::uint64_t, 2>, 256> kCountFields = [] {
+  std::array<std::array<std::uint64_t, 2>, 256> t{};
+  for (unsigned s = 0; s < 256; ++s)
+    for (unsigned o = 0; o < 8; ++o)
+      if (s >> o & 1u) t[s][o / 4] |= std::uint64_t{1} << (16 * (o % 4));
+  return t;
+}();
 
 // A split is futile when every child that receives primitives receives all of them and at least
 // two do: coincident or overlapping primitives that straddle a plane stay together at every depth,
@@ -579,6 +595,7 @@ void build_levels(const Classifier& classifier, const OctreeParams& params, bool
                   ScratchArray<PrimRef>& refs, Levels& out) {
   const std::size_t guess = 4 * refs.size();  // a level's entries, rarely exceeded
   ScratchArray<PrimRef> next_refs(pages, guess);
+  ScratchArray<std::uint32_t> ids(pages, guess), next_ids(pages, guess);  // by_id nodes' lists
   ScratchArray<std::uint8_t> sets(pages, guess);  // per entry of refs: the children that list it
   ScratchArray<Chunk> chunks(pages, refs.size() / 64);
   ScratchArray<std::array<std::uint32_t, 8>> child_counts(pages, refs.size() / 4);
@@ -602,11 +619,15 @@ void build_levels(const Classifier& classifier, const OctreeParams& params, bool
       Chunk& ch = chunks[c];
       const LevelNode& n = level[ch.node];
       const ChildFrame frame(n.centre, n.half);
+      std::uint64_t fields[2] = {0, 0};
       for (std::uint32_t r = ch.begin; r < ch.end; ++r) {
         const unsigned s = classifier.children(frame, refs[r]);
         sets[r] = static_cast<std::uint8_t>(s);
-        for (unsigned rest = s; rest != 0; rest &= rest - 1) ++ch.counts[std::countr_zero(rest)];
+        fields[0] += kCountFields[s][0];
+        fields[1] += kCountFields[s][1];
       }
+      for (int o = 0; o < 8; ++o)
+        ch.counts[o] = static_cast<std::uint32_t>(fields[o / 4] >> (16 * (o % 4)) & 0xffffu);
     });
     child_counts.reset(level.size());
     std::memset(child_counts.data(), 0, level.size() * sizeof(child_counts[0]));
@@ -625,14 +646,21 @@ void build_levels(const Classifier& classifier, const OctreeParams& params, bool
         continue;
       }
       n.kind = OCT_NODE_LEAF;
-      std::uint32_t* ids = out.leaf_prims.extend(n.count);
-      for (std::uint32_t r = 0; r < n.count; ++r) ids[r] = refs[n.begin + r].id;
+      std::uint32_t* out_ids = out.leaf_prims.extend(n.count);
+      if (n.by_id) {
+        std::memcpy(out_ids, &ids[n.begin], n.count * sizeof(std::uint32_t));
+      } else {
+        for (std::uint32_t r = 0; r < n.count; ++r) out_ids[r] = refs[n.begin + r].id;
+      }
     }
     if (internal == 0) return;
 
+    // The next level's nodes, and where their lists go: children that will be split get PrimRefs,
+    // the others (most of them, near the depth limit) only ids.
     std::pmr::vector<LevelNode> next(arena);
     next.reserve(8 * static_cast<std::size_t>(internal));
-    std::uint64_t next_total = 0;
+    std::uint64_t ref_total = 0, id_total = 0;
+    const bool next_is_last = depth + 1 >= params.max_depth;
     for (std::uint32_t i = 0; i < level.size(); ++i) {
       const LevelNode& n = level[i];
       if (n.kind != OCT_NODE_INTERNAL) continue;
@@ -641,15 +669,18 @@ void build_levels(const Classifier& classifier, const OctreeParams& params, bool
         c.centre = octree_child_centre(n.centre, n.half, o);
         c.half = n.half * 0.5f;
         c.key = morton_child_key(n.key, static_cast<std::uint32_t>(o));
-        c.begin = static_cast<std::uint32_t>(next_total);
         c.count = child_counts[i][static_cast<std::size_t>(o)];
-        next_total += c.count;
+        c.kind = c.count == 0 ? OCT_NODE_EMPTY_LEAF : OCT_NODE_LEAF;
+        c.by_id = next_is_last || c.count <= leaf_limit;
+        std::uint64_t& total = c.by_id ? id_total : ref_total;
+        c.begin = static_cast<std::uint32_t>(total);
+        total += c.count;
         next.push_back(c);
       }
     }
-    if (next_total > UINT32_MAX)
+    if (std::max(ref_total, id_total) > UINT32_MAX)
       throw Error(fmt::format("octree build: level {} would list {} primitives, more than 2^32",
-                              depth + 1, next_total));
+                              depth + 1, ref_total + id_total));
 
     // Each chunk's place in the next level: its node's children's ranges, after the chunks of the
     // same node before it.
@@ -660,21 +691,29 @@ void build_levels(const Classifier& classifier, const OctreeParams& params, bool
       if (n.kind != OCT_NODE_INTERNAL) continue;
       if (c == 0 || chunks[c - 1].node != ch.node)
         for (int o = 0; o < 8; ++o) cursor[o] = next[n.first_child + o].begin;
+      ch.by_id = 0;
       for (int o = 0; o < 8; ++o) {
         ch.out[o] = cursor[o];
         cursor[o] += ch.counts[o];
+        ch.by_id |= unsigned{next[n.first_child + o].by_id} << o;
       }
     }
-    next_refs.reset(next_total);
+    next_refs.reset(ref_total);
+    next_ids.reset(id_total);
     for_each_index(parallel, chunks.size(), [&](std::size_t c) {
       Chunk& ch = chunks[c];
       if (level[ch.node].kind != OCT_NODE_INTERNAL) return;
-      for (std::uint32_t r = ch.begin; r < ch.end; ++r)
-        for (unsigned rest = sets[r]; rest != 0; rest &= rest - 1)
+      for (std::uint32_t r = ch.begin; r < ch.end; ++r) {
+        const unsigned s = sets[r];
+        for (unsigned rest = s & ~ch.by_id; rest != 0; rest &= rest - 1)
           next_refs[ch.out[std::countr_zero(rest)]++] = refs[r];
+        for (unsigned rest = s & ch.by_id; rest != 0; rest &= rest - 1)
+          next_ids[ch.out[std::countr_zero(rest)]++] = refs[r].id;
+      }
     });
     out.nodes.push_back(std::move(next));
     refs.swap(next_refs);
+    ids.swap(next_ids);
   }
 }
 
