@@ -9,18 +9,29 @@
 // And the overlap tests run in double against the node's cube enlarged by a small relative
 // margin, which puts any remaining rounding (in the kernel's primitive tests, in the tests here)
 // on the side of listing a primitive once too often, never once too few.
+//
+// The build runs one level at a time (build_levels): every node of a level classifies its
+// primitives into its children, in chunks that TBB may run on any thread, and the next level's
+// primitive lists are scattered from those results in a fixed order. Nodes are therefore produced
+// breadth first, which is CanonicalOctree's own order, and nothing about the result depends on the
+// scheduling or the thread count.
 
 #include <fmt/format.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <array>
-#include <atomic>
+#include <bit>
 #include <cmath>
-#include <exception>
-#include <mutex>
-#include <thread>
+#include <cstring>
+#include <memory_resource>
+#include <type_traits>
 #include <utility>
 
+#include "fresh_memory.h"
 #include "octrace/error.h"
 #include "octrace/octree.h"
 
@@ -42,9 +53,14 @@ constexpr double kRootRelativeMargin = 1e-4;
 // a few ulps off the primitive, and keeps this file correct should a cube ever not be exact.
 constexpr double kOverlapRelativeMargin = 1e-6;
 
-// Below this many primitives the build runs on one thread: starting threads costs more than a
-// small tree takes to build.
+// OctreeBuildMode::Auto builds smaller scenes on the calling thread: below this, handing chunks
+// to other threads costs about what it saves.
 constexpr std::size_t kParallelMinPrims = 20000;
+
+// A node's primitives are classified in chunks of at most this many, the unit of parallel work.
+// Small enough that the root's list keeps every thread busy, large enough that the per-chunk setup
+// (the children's cubes) is noise.
+constexpr std::uint32_t kChunkPrims = 2048;
 
 struct DBox {
   glm::dvec3 lo{0.0};
@@ -64,31 +80,53 @@ double enlarged_half(const glm::vec3& centre, float half) {
   return h + kOverlapRelativeMargin * (h + max_abs(centre));
 }
 
+// The largest float not above d, and the smallest not below it. For a float x, x <= d exactly
+// when x <= float_at_or_below(d), so the candidate tests below can compare float bounds against
+// float thresholds and decide exactly what the double comparison would.
+float float_at_or_below(double d) {
+  float f = static_cast<float>(d);
+  if (static_cast<double>(f) > d) f = std::nextafter(f, -INFINITY);
+  return f;
+}
+
+float float_at_or_above(double d) {
+  float f = static_cast<float>(d);
+  if (static_cast<double>(f) < d) f = std::nextafter(f, INFINITY);
+  return f;
+}
+
 // Separating-axis test (Akenine-Moller 2001) of a triangle against a cube at the origin with
-// half-size h: the three box normals, the nine cross products of box axes and triangle edges, and
-// the triangle's plane. Written with general cross products instead of the unrolled original;
-// the axes and the projections are the same. A degenerate triangle keeps the axes that are
-// non-zero, so a segment or a point is tested as such and never rejected wrongly.
+// half-size h: the three box normals, the triangle's plane, and the nine cross products of box
+// axes and triangle edges. The cross products with a unit axis are written out (x cross e is
+// (0, -e.z, e.y)), and "the least projection exceeds r" as "every projection does"; each
+// projection and radius is the same floating-point expression as the general cross and dot
+// products give, without their multiplications by zero, so the answers are those of the general
+// form bit for bit. A degenerate triangle keeps the axes that are non-zero, so a segment or a
+// point is tested as such and never rejected wrongly.
 bool sat_triangle_cube(const glm::dvec3& v0, const glm::dvec3& v1, const glm::dvec3& v2, double h) {
-  for (int a = 0; a < 3; ++a) {
-    const double lo = std::min({v0[a], v1[a], v2[a]});
-    const double hi = std::max({v0[a], v1[a], v2[a]});
-    if (lo > h || hi < -h) return false;
-  }
+  // Whether the projections p0..p2 lie all beyond r or all beyond -r. Bitwise operators, so that
+  // the test is branch-free; the caller branches once on its result.
+  const auto separated = [](double p0, double p1, double p2, double r) {
+    return ((p0 > r) & (p1 > r) & (p2 > r)) | ((p0 < -r) & (p1 < -r) & (p2 < -r));
+  };
+  for (int a = 0; a < 3; ++a)
+    if (separated(v0[a], v1[a], v2[a], h)) return false;
   const glm::dvec3 edges[3] = {v1 - v0, v2 - v1, v0 - v2};
-  for (int a = 0; a < 3; ++a) {
-    glm::dvec3 unit(0.0);
-    unit[a] = 1.0;
-    for (const glm::dvec3& e : edges) {
-      const glm::dvec3 axis = glm::cross(unit, e);
-      const double p0 = glm::dot(axis, v0), p1 = glm::dot(axis, v1), p2 = glm::dot(axis, v2);
-      const double r = h * (std::fabs(axis.x) + std::fabs(axis.y) + std::fabs(axis.z));
-      if (std::min({p0, p1, p2}) > r || std::max({p0, p1, p2}) < -r) return false;
-    }
-  }
   const glm::dvec3 n = glm::cross(edges[0], edges[1]);
-  const double r = h * (std::fabs(n.x) + std::fabs(n.y) + std::fabs(n.z));
-  return std::fabs(glm::dot(n, v0)) <= r;
+  if (!(std::fabs(glm::dot(n, v0)) <= h * (std::fabs(n.x) + std::fabs(n.y) + std::fabs(n.z))))
+    return false;
+  for (const glm::dvec3& e : edges) {
+    if (separated(e.y * v0.z - e.z * v0.y, e.y * v1.z - e.z * v1.y, e.y * v2.z - e.z * v2.y,
+                  h * (std::fabs(e.z) + std::fabs(e.y))))
+      return false;
+    if (separated(e.z * v0.x - e.x * v0.z, e.z * v1.x - e.x * v1.z, e.z * v2.x - e.x * v2.z,
+                  h * (std::fabs(e.z) + std::fabs(e.x))))
+      return false;
+    if (separated(e.x * v0.y - e.y * v0.x, e.x * v1.y - e.y * v1.x, e.x * v2.y - e.y * v2.x,
+                  h * (std::fabs(e.y) + std::fabs(e.x))))
+      return false;
+  }
+  return true;
 }
 
 // Arvo's test: the squared distance from the sphere's centre to the cube against r squared,
@@ -105,178 +143,303 @@ bool arvo_sphere_cube_strict(const glm::dvec3& c, double r, const glm::dvec3& bc
   return d2 < r * r;
 }
 
-// A node while the tree is being built. Subtrees are built into flat per-task arrays (no
-// allocation per node, which dominated the build time) with the eight children of a node
-// contiguous, and flattened into CanonicalOctree::nodes at the end, so that the final order
-// (breadth first) does not depend on which thread built which subtree.
-struct BuildNode {
-  glm::vec3 centre{0.0f};
-  float half = 0.0f;
-  int level = 0;
-  std::uint32_t key = 1;
-  std::int32_t kind = OCT_NODE_EMPTY_LEAF;
-  std::int32_t first_child = -1;  // internal nodes: index of child 0 in the same BuildTree
-  std::int32_t subtree = -1;      // top tree only: the task tree that continues this node
-  std::uint32_t first_prim = 0;   // leaves: range in BuildTree::prims
-  std::uint32_t prim_count = 0;
-};
+bool triangle_cube(const glm::vec3& centre, float half, const glm::vec3& a, const glm::vec3& b,
+                   const glm::vec3& c) {
+  const glm::dvec3 bc = to_d(centre);
+  return sat_triangle_cube(to_d(a) - bc, to_d(b) - bc, to_d(c) - bc, enlarged_half(centre, half));
+}
 
-struct BuildTree {
-  std::vector<BuildNode> nodes;
-  std::vector<std::uint32_t> prims;
-};
+bool sphere_cube(const glm::vec3& centre, float half, const glm::vec3& sc, float r) {
+  return arvo_sphere_cube_strict(to_d(sc), std::fabs(static_cast<double>(r)), to_d(centre),
+                                 static_cast<double>(half));
+}
 
-using PrimList = std::vector<std::uint32_t>;
-using ChildLists = std::array<PrimList, 8>;
-// Child lists per level, reused across the nodes one thread builds.
-using Scratch = std::vector<ChildLists>;
+// Octant o lies on side (o >> a) & 1 of axis a. kSideOctants[a][s] is the set of octants (bit o)
+// on the sides in s (bit 0: the lower side, bit 1: the upper one).
+constexpr std::uint8_t kSideOctants[3][4] = {
+    {0x00, 0x55, 0xaa, 0xff}, {0x00, 0x33, 0xcc, 0xff}, {0x00, 0x0f, 0xf0, 0xff}};
 
-class Builder {
- public:
-  Builder(const Scene& scene, const OctreeParams& params) : scene_(scene), params_(params) {
-    const std::size_t tris = scene.triangles.size();
-    boxes_.resize(scene.prim_count());
-    for (std::size_t i = 0; i < tris; ++i) {
-      const Triangle& t = scene.triangles[i];
-      DBox b{glm::dvec3(INFINITY), glm::dvec3(-INFINITY)};
-      for (std::uint32_t v : t.v) {
-        const glm::dvec3 p = to_d(scene.vertices.at(v));
-        b.lo = glm::min(b.lo, p);
-        b.hi = glm::max(b.hi, p);
-      }
-      boxes_[i] = b;
+// Four floats in one vector register, through the GCC and Clang vector extension (SSE on x86,
+// NEON on ARM): the classification compares every primitive's box with twelve thresholds, and
+// doing that one float at a time was, after the exact tests, the largest cost of the build. Lane
+// a holds axis a; lane 3 is unused and masked out wherever it could matter.
+using Float4 = float __attribute__((vector_size(16)));
+using Int4 = std::int32_t __attribute__((vector_size(16)));
+
+Float4 float4(const float (&axes)[3][2], int side) {
+  return Float4{axes[0][side], axes[1][side], axes[2][side], 0.0f};
+}
+
+// Loads 16 bytes from a corner of a PrimRef: its three coordinates and whatever follows (the next
+// corner, or the id), which lands in lane 3.
+Float4 load_corner(const glm::vec3& v) {
+  Float4 out;
+  std::memcpy(&out, &v, sizeof out);
+  return out;
+}
+
+Float4 min4(Float4 a, Float4 b) { return a < b ? a : b; }
+Float4 max4(Float4 a, Float4 b) { return a > b ? a : b; }
+
+// The children (bit o) on the sides that a box reaches, indexed by six bits: bit a for the lower
+// side of axis a, bit 3 + a for the upper one.
+constexpr std::array<std::uint8_t, 64> kReachedOctants = [] {
+  std::array<std::uint8_t, 64> t{};
+  for (unsigned i = 0; i < 64; ++i) {
+    unsigned set = 0xff;
+    for (unsigned a = 0; a < 3; ++a) {
+      const unsigned sides = ((i >> a) & 1u) | ((i >> (a + 3)) & 1u) << 1;
+      set &= (sides & 1u ? kSideOctants[a][1] : 0u) | (sides & 2u ? kSideOctants[a][2] : 0u);
     }
-    for (std::size_t i = 0; i < scene.spheres.size(); ++i) {
-      const Sphere& s = scene.spheres[i];
-      const glm::dvec3 c = to_d(s.centre);
-      const double r = std::fabs(static_cast<double>(s.radius));
-      boxes_[tris + i] = DBox{c - r, c + r};
-    }
+    t[i] = static_cast<std::uint8_t>(set);
   }
+  return t;
+}();
 
-  const std::vector<DBox>& boxes() const { return boxes_; }
+// What classifying a node's primitives needs to know about its eight children.
+struct ChildFrame {
+  glm::vec3 centres[8];
+  float half = 0.0f;
+  // The children's enlarged cubes along each axis, per side (siblings on the same side of an axis
+  // share that axis's float interval, since octree_child_centre computes it the same way for
+  // each): in double for spheres, and as the equivalent float thresholds for triangles.
+  double side_lo[3][2], side_hi[3][2];
+  float fside_lo[3][2], fside_hi[3][2];
+  // The children's float cubes themselves, per axis and side.
+  float face_lo[3][2], face_hi[3][2];
+  // fside_* and face_* per side, one axis per lane.
+  Float4 vside_lo[2], vside_hi[2], vface_lo[2], vface_hi[2];
 
-  // Decides what node `index` of `tree`, holding `prims`, becomes. A leaf copies its list into
-  // the tree; an internal node gets its eight children appended to the tree, and `lists` holds
-  // their primitives. Returns true for an internal node.
-  bool split(BuildTree& tree, std::int32_t index, const PrimList& prims, ChildLists& lists) const {
-    const BuildNode node = tree.nodes[static_cast<std::size_t>(index)];
-    if (prims.empty()) {
-      tree.nodes[static_cast<std::size_t>(index)].kind = OCT_NODE_EMPTY_LEAF;
-      return false;
-    }
-    if (prims.size() <= static_cast<std::size_t>(params_.max_prims_per_leaf) ||
-        node.level >= params_.max_depth) {
-      make_leaf(tree, index, prims);
-      return false;
-    }
-    glm::vec3 centres[8];
-    for (int o = 0; o < 8; ++o) centres[o] = octree_child_centre(node.centre, node.half, o);
-    const float child_half = node.half * 0.5f;
-    // Siblings on the same side of an axis share that axis's float interval (octree_child_centre
-    // computes it the same way for each), so one interval per side and axis describes all eight
-    // enlarged children.
-    double side_lo[3][2], side_hi[3][2];
+  ChildFrame(const glm::vec3& centre, float parent_half) {
+    for (int o = 0; o < 8; ++o) centres[o] = octree_child_centre(centre, parent_half, o);
+    half = parent_half * 0.5f;
     for (int a = 0; a < 3; ++a) {
       for (int s = 0; s < 2; ++s) {
         const glm::vec3& c = centres[s << a];
-        const double h = enlarged_half(c, child_half);
+        const double h = enlarged_half(c, half);
         side_lo[a][s] = static_cast<double>(c[a]) - h;
         side_hi[a][s] = static_cast<double>(c[a]) + h;
+        fside_lo[a][s] = float_at_or_above(side_lo[a][s]);
+        fside_hi[a][s] = float_at_or_below(side_hi[a][s]);
+        face_lo[a][s] = c[a] - half;
+        face_hi[a][s] = c[a] + half;
       }
     }
-    for (auto& l : lists) l.clear();
-    for (std::uint32_t id : prims) {
-      const DBox& b = boxes_[id];
-      int sides[3];  // bit s set: the primitive's box reaches side s of this axis
-      for (int a = 0; a < 3; ++a) {
-        sides[a] = (b.lo[a] <= side_hi[a][0] && b.hi[a] >= side_lo[a][0] ? 1 : 0) |
-                   (b.lo[a] <= side_hi[a][1] && b.hi[a] >= side_lo[a][1] ? 2 : 0);
-      }
-      int candidates[8], n = 0;
-      for (int o = 0; o < 8; ++o)
-        if ((sides[0] >> (o & 1) & 1) && (sides[1] >> (o >> 1 & 1) & 1) &&
-            (sides[2] >> (o >> 2 & 1) & 1))
-          candidates[n++] = o;
-      // A box that reaches one child only needs no exact test: whatever part of the primitive
-      // lies in the parent lies in that child. Listing it is conservative either way.
-      if (n == 1) {
-        lists[candidates[0]].push_back(id);
-        continue;
-      }
-      for (int i = 0; i < n; ++i) {
-        const int o = candidates[i];
-        if (overlaps(id, centres[o], child_half)) lists[o].push_back(id);
-      }
+    for (int s = 0; s < 2; ++s) {
+      vside_lo[s] = float4(fside_lo, s);
+      vside_hi[s] = float4(fside_hi, s);
+      vface_lo[s] = float4(face_lo, s);
+      vface_hi[s] = float4(face_hi, s);
     }
-    // A split is futile when every child that receives primitives receives all of them and at
-    // least two do: coincident or overlapping primitives that straddle a plane stay together at
-    // every depth, and splitting them further would only copy the same list into ever more cells
-    // (1000 identical triangles would fill every cell along their surface down to max_depth).
-    // Such a node becomes a leaf with more than max_prims_per_leaf primitives. One non-empty
-    // child holding everything is not futile: a tight cluster descends into a smaller cube until
-    // it separates, and the depth cap bounds that chain.
-    int non_empty = 0;
-    bool all_full = true;
-    for (const auto& l : lists) {
-      if (l.empty()) continue;
-      ++non_empty;
-      if (l.size() != prims.size()) all_full = false;
-    }
-    if (non_empty >= 2 && all_full) {
-      make_leaf(tree, index, prims);
-      return false;
-    }
-    const auto first = static_cast<std::int32_t>(tree.nodes.size());
-    tree.nodes[static_cast<std::size_t>(index)].kind = OCT_NODE_INTERNAL;
-    tree.nodes[static_cast<std::size_t>(index)].first_child = first;
-    for (int o = 0; o < 8; ++o) {
-      BuildNode child;
-      child.centre = centres[o];
-      child.half = child_half;
-      child.level = node.level + 1;
-      child.key = morton_child_key(node.key, static_cast<std::uint32_t>(o));
-      tree.nodes.push_back(child);
-    }
-    return true;
   }
+};
 
-  // Builds the whole subtree below node `index` on the calling thread, depth first.
-  void build(BuildTree& tree, std::int32_t index, const PrimList& prims, Scratch& scratch) const {
-    const int level = tree.nodes[static_cast<std::size_t>(index)].level;
-    ChildLists& lists = scratch[static_cast<std::size_t>(level)];
-    if (!split(tree, index, prims, lists)) return;
-    const std::int32_t first = tree.nodes[static_cast<std::size_t>(index)].first_child;
-    // The children's lists live in this level's scratch, which deeper levels do not touch.
-    for (int o = 0; o < 8; ++o) build(tree, first + o, lists[o], scratch);
+bool at_most_one(unsigned set) { return (set & (set - 1)) == 0; }
+
+// The child whose closed float cube holds the point, as a one-bit set, or 0 for a point outside
+// the node. A point on a plane between two children is given to the upper one only: callers
+// need one child that holds it, not all. No branches: the answers are close to random for the
+// straddling primitives this is asked about, and branches on them mispredict.
+unsigned child_holding(const ChildFrame& f, Float4 x) {
+  const Int4 upper = x >= f.vface_lo[1];
+  const Int4 inside = (x >= f.vface_lo[0]) & (x <= f.vface_hi[1]) & (upper | (x <= f.vface_hi[0]));
+  const Int4 octant = upper & Int4{1, 2, 4, 0};
+  return static_cast<unsigned>(inside[0] & inside[1] & inside[2] & 1)
+         << (octant[0] | octant[1] | octant[2]);
+}
+
+// A primitive as the levels' lists carry it: its id and its geometry, copied from the scene, so
+// that classifying a list reads it in order instead of the scene at random (the lists hold
+// ascending but scattered ids, and a cache miss per primitive cost more than the tests).
+// Triangles keep their three corners, spheres their centre in v[0] and radius in v[1].x.
+struct PrimRef {
+  glm::vec3 v[3];
+  std::uint32_t id;
+};
+static_assert(std::is_trivially_default_constructible_v<PrimRef>);
+
+// An array for the build's large lists, whose elements are written before they are read: sizing
+// it does not zero them (zeroing the levels' lists showed in the profile), and it takes its
+// memory straight from a HugePageResource, which returns it to the system when the array grows
+// or goes. Its first capacity is generous, since memory that is reserved but never touched costs
+// nothing; regrowth doubles it.
+template <class T>
+class ScratchArray {
+  static_assert(std::is_trivially_copyable_v<T>);
+
+ public:
+  ScratchArray(std::pmr::memory_resource* memory, std::size_t first_capacity)
+      : memory_(memory), first_capacity_(std::max<std::size_t>(first_capacity, 1)) {}
+  ScratchArray(const ScratchArray&) = delete;
+  ScratchArray& operator=(const ScratchArray&) = delete;
+  ~ScratchArray() { release(); }
+
+  // Sizes the array to n elements, without keeping the old ones if it has to grow.
+  void reset(std::size_t n) {
+    if (n > capacity_) {
+      release();
+      allocate(n);
+    }
+    size_ = n;
   }
-
-  Scratch make_scratch() const { return Scratch(static_cast<std::size_t>(params_.max_depth) + 1); }
+  // Adds n elements at the end, keeping the old ones, and returns the first new one.
+  T* extend(std::size_t n) {
+    if (size_ + n > capacity_) {
+      T* old = data_;
+      const std::size_t old_capacity = capacity_;
+      allocate(size_ + n);
+      if (old != nullptr) {
+        std::memcpy(data_, old, size_ * sizeof(T));
+        memory_->deallocate(old, old_capacity * sizeof(T), alignof(T));
+      }
+    }
+    size_ += n;
+    return data_ + size_ - n;
+  }
+  std::size_t size() const { return size_; }
+  T* data() { return data_; }
+  const T* data() const { return data_; }
+  T& operator[](std::size_t i) { return data_[i]; }
+  const T& operator[](std::size_t i) const { return data_[i]; }
+  void swap(ScratchArray& other) noexcept {
+    std::swap(memory_, other.memory_);
+    std::swap(data_, other.data_);
+    std::swap(size_, other.size_);
+    std::swap(capacity_, other.capacity_);
+    std::swap(first_capacity_, other.first_capacity_);
+  }
 
  private:
-  bool overlaps(std::uint32_t id, const glm::vec3& centre, float half) const {
-    const std::size_t tris = scene_.triangles.size();
-    if (id < tris) {
-      const Triangle& t = scene_.triangles[id];
-      return triangle_box_overlap(centre, half, scene_.vertices[t.v[0]], scene_.vertices[t.v[1]],
-                                  scene_.vertices[t.v[2]]);
-    }
-    const Sphere& s = scene_.spheres[id - tris];
-    return sphere_box_overlap(centre, half, s.centre, s.radius);
+  void allocate(std::size_t n) {
+    capacity_ = std::max({n, 2 * capacity_, first_capacity_});
+    data_ = static_cast<T*>(memory_->allocate(capacity_ * sizeof(T), alignof(T)));
+  }
+  void release() {
+    if (data_ != nullptr) memory_->deallocate(data_, capacity_ * sizeof(T), alignof(T));
+    data_ = nullptr;
+    capacity_ = 0;
   }
 
-  static void make_leaf(BuildTree& tree, std::int32_t index, const PrimList& prims) {
-    BuildNode& n = tree.nodes[static_cast<std::size_t>(index)];
-    n.kind = OCT_NODE_LEAF;
-    n.first_prim = static_cast<std::uint32_t>(tree.prims.size());
-    n.prim_count = static_cast<std::uint32_t>(prims.size());
-    tree.prims.insert(tree.prims.end(), prims.begin(), prims.end());
-  }
-
-  const Scene& scene_;
-  const OctreeParams& params_;
-  std::vector<DBox> boxes_;
+  std::pmr::memory_resource* memory_;
+  T* data_ = nullptr;
+  std::size_t size_ = 0, capacity_ = 0, first_capacity_;
 };
+
+// Decides which children of a node list each primitive.
+class Classifier {
+ public:
+  explicit Classifier(std::size_t triangles) : triangles_(triangles) {}
+
+  // The children (bit o for octant o) that list the primitive. A box that reaches one child only
+  // needs no exact test: whatever part of the primitive lies in the parent lies in that child, so
+  // listing it is conservative either way. Otherwise each candidate child is tested exactly.
+  unsigned children(const ChildFrame& f, const PrimRef& p) const {
+    return p.id < triangles_ ? triangle_children(f, p) : sphere_children(f, p.v[0], p.v[1].x);
+  }
+
+ private:
+  static unsigned triangle_children(const ChildFrame& f, const PrimRef& p) {
+    const Float4 v0 = load_corner(p.v[0]), v1 = load_corner(p.v[1]), v2 = load_corner(p.v[2]);
+    // The triangle's bounds are exact (minimum and maximum of floats), so comparing them with the
+    // float thresholds decides what the double comparison would. No branches, as above.
+    const Float4 lo = min4(min4(v0, v1), v2), hi = max4(max4(v0, v1), v2);
+    const Int4 lower = (lo <= f.vside_hi[0]) & (hi >= f.vside_lo[0]);
+    const Int4 upper = (lo <= f.vside_hi[1]) & (hi >= f.vside_lo[1]);
+    const Int4 bits = (lower & Int4{1, 2, 4, 0}) | (upper & Int4{8, 16, 32, 0});
+    const unsigned candidates = kReachedOctants[static_cast<unsigned>(bits[0] | bits[1] | bits[2])];
+    if (at_most_one(candidates)) return candidates;
+    // A child that holds a corner of the triangle in its float cube overlaps it by at least the
+    // margin, far more than the exact test's rounding, so that test would say yes: no need to run
+    // it.
+    const unsigned holding = child_holding(f, v0) | child_holding(f, v1) | child_holding(f, v2);
+    unsigned result = candidates & holding;
+    for (unsigned rest = candidates & ~holding; rest != 0; rest &= rest - 1) {
+      const int o = std::countr_zero(rest);
+      if (triangle_cube(f.centres[o], f.half, p.v[0], p.v[1], p.v[2])) result |= 1u << o;
+    }
+    return result;
+  }
+
+  static unsigned sphere_children(const ChildFrame& f, const glm::vec3& centre, float radius) {
+    const glm::dvec3 c = to_d(centre);
+    const double r = std::fabs(static_cast<double>(radius));
+    unsigned candidates = 0xff;
+    for (int a = 0; a < 3; ++a) {
+      const double lo = c[a] - r, hi = c[a] + r;
+      const unsigned s = (lo <= f.side_hi[a][0] && hi >= f.side_lo[a][0] ? 1u : 0u) |
+                         (lo <= f.side_hi[a][1] && hi >= f.side_lo[a][1] ? 2u : 0u);
+      candidates &= kSideOctants[a][s];
+    }
+    if (at_most_one(candidates)) return candidates;
+    unsigned result = 0;
+    for (unsigned rest = candidates; rest != 0; rest &= rest - 1) {
+      const int o = std::countr_zero(rest);
+      if (sphere_cube(f.centres[o], f.half, centre, radius)) result |= 1u << o;
+    }
+    return result;
+  }
+
+  std::size_t triangles_;
+};
+
+// Runs f(i) for i in [0, n), on TBB's threads or on this one.
+template <class F>
+void for_each_index(bool parallel, std::size_t n, const F& f) {
+  if (parallel && n > 1) {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
+                        for (std::size_t i = r.begin(); i != r.end(); ++i) f(i);
+                      });
+  } else {
+    for (std::size_t i = 0; i < n; ++i) f(i);
+  }
+}
+
+// Fills `refs` (one per primitive, in id order) and returns the bounds of every primitive
+// together. Minimum and maximum are exact, so the order in which a parallel reduction combines
+// them does not matter. Vertex indices are checked here, once.
+template <class Refs>
+DBox make_refs(const Scene& scene, bool parallel, Refs& refs) {
+  const auto join = [](DBox a, const DBox& b) {
+    a.lo = glm::min(a.lo, b.lo);
+    a.hi = glm::max(a.hi, b.hi);
+    return a;
+  };
+  const DBox none{glm::dvec3(INFINITY), glm::dvec3(-INFINITY)};
+  const auto triangles = [&](std::size_t begin, std::size_t end, DBox b) {
+    for (std::size_t i = begin; i < end; ++i) {
+      const Triangle& t = scene.triangles[i];
+      PrimRef& r = refs[i];
+      r.id = static_cast<std::uint32_t>(i);
+      for (int k = 0; k < 3; ++k) {
+        r.v[k] = scene.vertices.at(t.v[k]);
+        b.lo = glm::min(b.lo, to_d(r.v[k]));
+        b.hi = glm::max(b.hi, to_d(r.v[k]));
+      }
+    }
+    return b;
+  };
+  const std::size_t n = scene.triangles.size();
+  DBox all = parallel ? tbb::parallel_reduce(
+                            tbb::blocked_range<std::size_t>(0, n), none,
+                            [&](const tbb::blocked_range<std::size_t>& r, DBox b) {
+                              return triangles(r.begin(), r.end(), b);
+                            },
+                            join)
+                      : triangles(0, n, none);
+  for (std::size_t i = 0; i < scene.spheres.size(); ++i) {
+    const Sphere& s = scene.spheres[i];
+    const glm::dvec3 c = to_d(s.centre);
+    const double r = std::fabs(static_cast<double>(s.radius));
+    all = join(all, DBox{c - r, c + r});
+    PrimRef& ref = refs[n + i];
+    ref.id = static_cast<std::uint32_t>(n + i);
+    ref.v[0] = s.centre;
+    ref.v[1] = glm::vec3(s.radius, 0.0f, 0.0f);
+    ref.v[2] = glm::vec3(0.0f);
+  }
+  return all;
+}
 
 // The root cube: centred on the primitives' bounds, half the largest extent, grown so that every
 // primitive lies strictly inside it, and placed on a dyadic grid so that every node's float cube is
@@ -318,12 +481,7 @@ bool anchored_root_cube(const DBox& all, int max_depth, glm::vec3& centre, float
   return true;
 }
 
-void root_cube(const std::vector<DBox>& boxes, int max_depth, glm::vec3& centre, float& half) {
-  DBox all{glm::dvec3(INFINITY), glm::dvec3(-INFINITY)};
-  for (const DBox& b : boxes) {
-    all.lo = glm::min(all.lo, b.lo);
-    all.hi = glm::max(all.hi, b.hi);
-  }
+void root_cube(const DBox& all, int max_depth, glm::vec3& centre, float& half) {
   for (int a = 0; a < 3; ++a)
     if (!std::isfinite(all.lo[a]) || !std::isfinite(all.hi[a]))
       throw Error(
@@ -368,113 +526,238 @@ void root_cube(const std::vector<DBox>& boxes, int max_depth, glm::vec3& centre,
   }
 }
 
-// Builds the top levels on the calling thread, then the subtrees below them on all hardware
-// threads, each into a task tree of its own that the top tree's node points at (subtree). Each
-// subtree depends only on its node and primitives, so the result is the same whatever the
-// scheduling.
-void build_parallel(const Builder& builder, BuildTree& top, std::vector<BuildTree>& tasks,
-                    PrimList prims) {
-  struct Pending {
-    std::int32_t index;
-    PrimList prims;
-  };
-  std::vector<Pending> frontier;
-  frontier.push_back(Pending{0, std::move(prims)});
-  // Two levels give up to 64 subtrees, enough to balance uneven ones over a few cores.
-  for (int round = 0; round < 2; ++round) {
-    std::vector<Pending> next;
-    for (Pending& p : frontier) {
-      ChildLists lists;
-      if (!builder.split(top, p.index, p.prims, lists)) continue;
-      const std::int32_t first = top.nodes[static_cast<std::size_t>(p.index)].first_child;
-      for (int o = 0; o < 8; ++o) next.push_back(Pending{first + o, std::move(lists[o])});
-    }
-    frontier = std::move(next);
+// A node while the tree is built: its cube and key, its range of its level's primitive list,
+// and, once its level is classified, what it becomes.
+struct LevelNode {
+  glm::vec3 centre{0.0f};
+  float half = 0.0f;
+  std::uint32_t key = 1;
+  std::uint32_t begin = 0, count = 0;
+  std::int32_t kind = OCT_NODE_EMPTY_LEAF;
+  std::uint32_t first_child = 0;  // internal nodes: index of child 0 in the next level
+  // The node cannot be split (it is at the depth limit or small enough), so its level keeps its
+  // list as bare ids, not as PrimRefs: begin indexes the level's ids.
+  bool by_id = false;
+};
+
+// A run of one node's primitives, classified as one piece of work.
+struct Chunk {
+  std::uint32_t node = 0, begin = 0, end = 0;
+  std::uint32_t counts[8] = {};  // how many of the run's primitives each child lists
+  std::uint32_t out[8] = {};     // where the run's first primitive for each child goes
+  unsigned by_id = 0;            // the children (bit o) whose lists are bare ids
+};
+
+// A chunk counts its primitives per child in 16-bit fields, four to a word, by adding
+// kCountFields[set] for each primitive listed by `set`: no loop over the set's bits, whose exit
+// mispredicts.
+static_assert(kChunkPrims < 65536);
+constexpr std::array<std::array<std::uint64_t, 2>, 256> kCountFields = [] {
+  std::array<std::array<std::uint64_t, 2>, 256> t{};
+  for (unsigned s = 0; s < 256; ++s)
+    for (unsigned o = 0; o < 8; ++o)
+      if (s >> o & 1u) t[s][o / 4] |= std::uint64_t{1} << (16 * (o % 4));
+  return t;
+}();
+
+// A split is futile when every child that receives primitives receives all of them and at least
+// two do: coincident or overlapping primitives that straddle a plane stay together at every depth,
+// and splitting them further would only copy the same list into ever more cells (1000 identical
+// triangles would fill every cell along their surface down to max_depth). Such a node stays a
+// leaf with more than max_prims_per_leaf primitives. One non-empty child holding everything is
+// not futile: a tight cluster descends into a smaller cube until it separates, and the depth cap
+// bounds that chain.
+bool futile_split(const std::array<std::uint32_t, 8>& child_counts, std::uint32_t count) {
+  int non_empty = 0;
+  for (std::uint32_t c : child_counts) {
+    if (c == 0) continue;
+    ++non_empty;
+    if (c != count) return false;
   }
-  tasks.resize(frontier.size());
-  for (std::size_t i = 0; i < frontier.size(); ++i) {
-    top.nodes[static_cast<std::size_t>(frontier[i].index)].subtree = static_cast<std::int32_t>(i);
-    tasks[i].nodes.push_back(top.nodes[static_cast<std::size_t>(frontier[i].index)]);
-    tasks[i].nodes[0].subtree = -1;
-  }
-  const unsigned threads =
-      std::min<unsigned>(std::max(1u, std::thread::hardware_concurrency()),
-                         static_cast<unsigned>(std::max<std::size_t>(1, frontier.size())));
-  std::atomic<std::size_t> next_task{0};
-  std::exception_ptr failure;
-  std::mutex failure_mutex;
-  auto worker = [&] {
-    Scratch scratch = builder.make_scratch();
-    for (;;) {
-      const std::size_t i = next_task.fetch_add(1);
-      if (i >= frontier.size()) return;
-      try {
-        builder.build(tasks[i], 0, frontier[i].prims, scratch);
-        PrimList().swap(frontier[i].prims);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(failure_mutex);
-        if (!failure) failure = std::current_exception();
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
-  if (failure) std::rethrow_exception(failure);
+  return non_empty >= 2;
 }
 
-// Breadth-first flattening: parents before children, the eight children of a node contiguous and
-// in octant order, leaf lists concatenated in node order.
-void flatten(const BuildTree& top, const std::vector<BuildTree>& tasks, CanonicalOctree& tree) {
-  struct Ref {
-    const BuildTree* tree;
-    std::int32_t index;
-  };
-  auto resolve = [&](Ref r) {
-    const BuildNode& n = r.tree->nodes[static_cast<std::size_t>(r.index)];
-    return n.subtree >= 0 ? Ref{&tasks[static_cast<std::size_t>(n.subtree)], 0} : r;
-  };
-  std::size_t total_nodes = top.nodes.size(), total_prims = top.prims.size();
-  for (const BuildTree& t : tasks) {
-    total_nodes += t.nodes.size();
-    total_prims += t.prims.size();
-  }
-  std::vector<Ref> order;
-  order.reserve(total_nodes);
-  order.push_back(resolve(Ref{&top, 0}));
-  tree.nodes.clear();
-  tree.nodes.reserve(total_nodes);
-  tree.leaf_prims.clear();
-  tree.leaf_prims.reserve(total_prims);
-  for (std::size_t i = 0; i < order.size(); ++i) {
-    const Ref r = order[i];
-    const BuildNode& b = r.tree->nodes[static_cast<std::size_t>(r.index)];
-    OctreeNode n;
-    n.centre = b.centre;
-    n.half = b.half;
-    n.kind = b.kind;
-    n.level = b.level;
-    n.key = b.key;
-    tree.depth = std::max(tree.depth, b.level);
-    if (b.kind == OCT_NODE_INTERNAL) {
-      ++tree.internal;
-      for (int o = 0; o < 8; ++o) {
-        n.children[o] = static_cast<std::int32_t>(order.size());
-        order.push_back(resolve(Ref{r.tree, b.first_child + o}));
-      }
-    } else if (b.kind == OCT_NODE_LEAF) {
-      ++tree.leaves;
-      n.first_prim = static_cast<std::uint32_t>(tree.leaf_prims.size());
-      n.prim_count = b.prim_count;
-      const auto src = r.tree->prims.begin() + b.first_prim;
-      tree.leaf_prims.insert(tree.leaf_prims.end(), src, src + b.prim_count);
-      tree.max_leaf_prims = std::max(tree.max_leaf_prims, n.prim_count);
-    } else {
-      ++tree.empty_leaves;
+// The tree as build_levels leaves it: the nodes of each level in breadth-first order, and the
+// leaf lists in the same order (each level's leaves after the levels above).
+struct Levels {
+  Levels(std::pmr::memory_resource* memory, std::size_t prims) : leaf_prims(memory, 4 * prims) {}
+  std::vector<std::pmr::vector<LevelNode>> nodes;
+  ScratchArray<std::uint32_t> leaf_prims;
+};
+
+// Builds the tree below the root, given as the one node of the first level and `refs`, its list.
+// Each level is classified in chunks (in parallel or not), decided node by node in order, and
+// scattered into the next level's list in chunk order, so every list keeps the ascending order of
+// the one above it and the result is the same on any number of threads.
+// `pages` backs the large lists, `arena` the levels' nodes.
+void build_levels(const Classifier& classifier, const OctreeParams& params, bool parallel,
+                  std::pmr::memory_resource* pages, std::pmr::memory_resource* arena,
+                  ScratchArray<PrimRef>& refs, Levels& out) {
+  const std::size_t guess = 4 * refs.size();  // a level's entries, rarely exceeded
+  ScratchArray<PrimRef> next_refs(pages, guess);
+  ScratchArray<std::uint32_t> ids(pages, guess), next_ids(pages, guess);  // by_id nodes' lists
+  ScratchArray<std::uint8_t> sets(pages, guess);  // per entry of refs: the children that list it
+  ScratchArray<Chunk> chunks(pages, refs.size() / 64);
+  ScratchArray<std::array<std::uint32_t, 8>> child_counts(pages, refs.size() / 4);
+  const auto leaf_limit = static_cast<std::uint32_t>(params.max_prims_per_leaf);
+  for (int depth = 0;; ++depth) {
+    std::pmr::vector<LevelNode>& level = out.nodes.back();
+    std::size_t chunk_count = 0;
+    for (const LevelNode& n : level)
+      if (depth < params.max_depth && n.count > leaf_limit)
+        chunk_count += (n.count + kChunkPrims - 1) / kChunkPrims;
+    chunks.reset(chunk_count);
+    chunk_count = 0;
+    for (std::uint32_t i = 0; depth < params.max_depth && i < level.size(); ++i) {
+      const LevelNode& n = level[i];
+      if (n.count <= leaf_limit) continue;
+      for (std::uint32_t b = n.begin, end = n.begin + n.count; b < end; b += kChunkPrims)
+        chunks[chunk_count++] = Chunk{i, b, std::min(b + kChunkPrims, end)};
     }
-    tree.nodes.push_back(n);
+    sets.reset(refs.size());
+    for_each_index(parallel, chunks.size(), [&](std::size_t c) {
+      Chunk& ch = chunks[c];
+      const LevelNode& n = level[ch.node];
+      const ChildFrame frame(n.centre, n.half);
+      std::uint64_t fields[2] = {0, 0};
+      for (std::uint32_t r = ch.begin; r < ch.end; ++r) {
+        const unsigned s = classifier.children(frame, refs[r]);
+        sets[r] = static_cast<std::uint8_t>(s);
+        fields[0] += kCountFields[s][0];
+        fields[1] += kCountFields[s][1];
+      }
+      for (int o = 0; o < 8; ++o)
+        ch.counts[o] = static_cast<std::uint32_t>(fields[o / 4] >> (16 * (o % 4)) & 0xffffu);
+    });
+    child_counts.reset(level.size());
+    std::memset(child_counts.data(), 0, level.size() * sizeof(child_counts[0]));
+    for (std::size_t c = 0; c < chunks.size(); ++c)
+      for (int o = 0; o < 8; ++o) child_counts[chunks[c].node][o] += chunks[c].counts[o];
+
+    // What each node becomes; the leaves' lists go to the output now, in node order.
+    std::uint32_t internal = 0;
+    for (std::uint32_t i = 0; i < level.size(); ++i) {
+      LevelNode& n = level[i];
+      if (n.count == 0) continue;
+      if (depth < params.max_depth && n.count > leaf_limit &&
+          !futile_split(child_counts[i], n.count)) {
+        n.kind = OCT_NODE_INTERNAL;
+        n.first_child = 8 * internal++;
+        continue;
+      }
+      n.kind = OCT_NODE_LEAF;
+      std::uint32_t* out_ids = out.leaf_prims.extend(n.count);
+      if (n.by_id) {
+        std::memcpy(out_ids, &ids[n.begin], n.count * sizeof(std::uint32_t));
+      } else {
+        for (std::uint32_t r = 0; r < n.count; ++r) out_ids[r] = refs[n.begin + r].id;
+      }
+    }
+    if (internal == 0) return;
+
+    // The next level's nodes, and where their lists go: children that will be split get PrimRefs,
+    // the others (most of them, near the depth limit) only ids.
+    std::pmr::vector<LevelNode> next(arena);
+    next.reserve(8 * static_cast<std::size_t>(internal));
+    std::uint64_t ref_total = 0, id_total = 0;
+    const bool next_is_last = depth + 1 >= params.max_depth;
+    for (std::uint32_t i = 0; i < level.size(); ++i) {
+      const LevelNode& n = level[i];
+      if (n.kind != OCT_NODE_INTERNAL) continue;
+      for (int o = 0; o < 8; ++o) {
+        LevelNode c;
+        c.centre = octree_child_centre(n.centre, n.half, o);
+        c.half = n.half * 0.5f;
+        c.key = morton_child_key(n.key, static_cast<std::uint32_t>(o));
+        c.count = child_counts[i][static_cast<std::size_t>(o)];
+        c.kind = c.count == 0 ? OCT_NODE_EMPTY_LEAF : OCT_NODE_LEAF;
+        c.by_id = next_is_last || c.count <= leaf_limit;
+        std::uint64_t& total = c.by_id ? id_total : ref_total;
+        c.begin = static_cast<std::uint32_t>(total);
+        total += c.count;
+        next.push_back(c);
+      }
+    }
+    if (std::max(ref_total, id_total) > UINT32_MAX)
+      throw Error(fmt::format("octree build: level {} would list {} primitives, more than 2^32",
+                              depth + 1, ref_total + id_total));
+
+    // Each chunk's place in the next level: its node's children's ranges, after the chunks of the
+    // same node before it.
+    std::uint32_t cursor[8] = {};
+    for (std::size_t c = 0; c < chunks.size(); ++c) {
+      Chunk& ch = chunks[c];
+      const LevelNode& n = level[ch.node];
+      if (n.kind != OCT_NODE_INTERNAL) continue;
+      if (c == 0 || chunks[c - 1].node != ch.node)
+        for (int o = 0; o < 8; ++o) cursor[o] = next[n.first_child + o].begin;
+      ch.by_id = 0;
+      for (int o = 0; o < 8; ++o) {
+        ch.out[o] = cursor[o];
+        cursor[o] += ch.counts[o];
+        ch.by_id |= unsigned{next[n.first_child + o].by_id} << o;
+      }
+    }
+    next_refs.reset(ref_total);
+    next_ids.reset(id_total);
+    for_each_index(parallel, chunks.size(), [&](std::size_t c) {
+      Chunk& ch = chunks[c];
+      if (level[ch.node].kind != OCT_NODE_INTERNAL) return;
+      for (std::uint32_t r = ch.begin; r < ch.end; ++r) {
+        const unsigned s = sets[r];
+        for (unsigned rest = s & ~ch.by_id; rest != 0; rest &= rest - 1)
+          next_refs[ch.out[std::countr_zero(rest)]++] = refs[r];
+        for (unsigned rest = s & ch.by_id; rest != 0; rest &= rest - 1)
+          next_ids[ch.out[std::countr_zero(rest)]++] = refs[r].id;
+      }
+    });
+    out.nodes.push_back(std::move(next));
+    refs.swap(next_refs);
+    ids.swap(next_ids);
   }
+}
+
+// Writes the levels into `tree` breadth first: each level's nodes in order, after all of the
+// levels above, and the leaf lists concatenated in the same order.
+void emit(const Levels& levels, CanonicalOctree& tree) {
+  std::size_t total = 0;
+  for (const auto& l : levels.nodes) total += l.size();
+  tree.nodes.clear();
+  tree.nodes.reserve(total);
+  prepare_for_writing(tree.nodes.data(), total * sizeof(OctreeNode));
+  tree.leaf_prims.clear();
+  tree.leaf_prims.reserve(levels.leaf_prims.size());
+  prepare_for_writing(tree.leaf_prims.data(), levels.leaf_prims.size() * sizeof(std::uint32_t));
+  tree.leaf_prims.assign(levels.leaf_prims.data(),
+                         levels.leaf_prims.data() + levels.leaf_prims.size());
+  std::uint32_t first_prim = 0;
+  for (std::size_t d = 0; d < levels.nodes.size(); ++d) {
+    const auto& l = levels.nodes[d];
+    const std::size_t next_base = tree.nodes.size() + l.size();
+    for (const LevelNode& n : l) {
+      OctreeNode out;
+      out.centre = n.centre;
+      out.half = n.half;
+      out.kind = n.kind;
+      out.level = static_cast<std::int32_t>(d);
+      out.key = n.key;
+      if (n.kind == OCT_NODE_INTERNAL) {
+        ++tree.internal;
+        for (int o = 0; o < 8; ++o)
+          out.children[o] = static_cast<std::int32_t>(next_base + n.first_child + o);
+      } else if (n.kind == OCT_NODE_LEAF) {
+        ++tree.leaves;
+        out.first_prim = first_prim;
+        out.prim_count = n.count;
+        first_prim += n.count;
+        tree.max_leaf_prims = std::max(tree.max_leaf_prims, n.count);
+      } else {
+        ++tree.empty_leaves;
+      }
+      tree.nodes.push_back(out);
+    }
+  }
+  tree.depth = static_cast<int>(levels.nodes.size()) - 1;
 }
 
 }  // namespace
@@ -497,8 +780,7 @@ glm::vec3 octree_child_centre(const glm::vec3& centre, float half, int octant) {
 
 bool triangle_box_overlap(const glm::vec3& centre, float half, const glm::vec3& a,
                           const glm::vec3& b, const glm::vec3& c) {
-  const glm::dvec3 bc = to_d(centre);
-  return sat_triangle_cube(to_d(a) - bc, to_d(b) - bc, to_d(c) - bc, enlarged_half(centre, half));
+  return triangle_cube(centre, half, a, b, c);
 }
 
 // Spheres are tested exactly and strictly (squared distance < r^2, no margin). A sphere that only
@@ -508,11 +790,11 @@ bool triangle_box_overlap(const glm::vec3& centre, float half, const glm::vec3& 
 // what lets the thesis's cloud (radius 0.5 in unit cells, touching its neighbours' faces) end in
 // leaves of exactly one cell, as its section 3.2 says, instead of splitting to the depth limit.
 bool sphere_box_overlap(const glm::vec3& centre, float half, const glm::vec3& sc, float r) {
-  return arvo_sphere_cube_strict(to_d(sc), std::fabs(static_cast<double>(r)), to_d(centre),
-                                 static_cast<double>(half));
+  return sphere_cube(centre, half, sc, r);
 }
 
-CanonicalOctree build_octree(const Scene& scene, const OctreeParams& params) {
+CanonicalOctree build_octree(const Scene& scene, const OctreeParams& params,
+                             const OctreeBuildOptions& options) {
   validate_octree_params(params);
   CanonicalOctree tree;
   tree.params = params;
@@ -525,24 +807,28 @@ CanonicalOctree build_octree(const Scene& scene, const OctreeParams& params) {
     tree.empty_leaves = 1;
     return tree;
   }
-  const Builder builder(scene, params);
-  root_cube(builder.boxes(), params.max_depth, tree.centre, tree.half);
-
-  BuildTree top;
-  BuildNode root;
+  if (scene.prim_count() > UINT32_MAX)
+    throw Error("octree build: more than 2^32 primitives (ids are 32-bit)");
+  const int threads = tbb::this_task_arena::max_concurrency();
+  const bool parallel = options.mode == OctreeBuildMode::Parallel ||
+                        (options.mode == OctreeBuildMode::Auto &&
+                         scene.prim_count() >= kParallelMinPrims && threads > 1);
+  // The large lists come from `pages` directly; the levels' nodes, which live until the end, from
+  // an arena over it.
+  HugePageResource pages;
+  std::pmr::monotonic_buffer_resource arena(std::size_t{1} << 20, &pages);
+  ScratchArray<PrimRef> refs(&pages, scene.prim_count());
+  refs.reset(scene.prim_count());
+  root_cube(make_refs(scene, parallel, refs), params.max_depth, tree.centre, tree.half);
+  Levels levels(&pages, scene.prim_count());
+  LevelNode root;
   root.centre = tree.centre;
   root.half = tree.half;
-  top.nodes.push_back(root);
-  std::vector<BuildTree> tasks;
-  PrimList all(scene.prim_count());
-  for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<std::uint32_t>(i);
-  if (all.size() >= kParallelMinPrims && std::thread::hardware_concurrency() > 1) {
-    build_parallel(builder, top, tasks, std::move(all));
-  } else {
-    Scratch scratch = builder.make_scratch();
-    builder.build(top, 0, all, scratch);
-  }
-  flatten(top, tasks, tree);
+  root.count = static_cast<std::uint32_t>(scene.prim_count());
+  levels.nodes.emplace_back(1, root, &arena);
+  build_levels(Classifier(scene.triangles.size()), params, parallel, &pages, &arena, refs, levels);
+  emit(levels, tree);
+  tree.build_threads = parallel ? threads : 1;
   return tree;
 }
 
