@@ -4,7 +4,6 @@
 // configurations measured in this same run (against the first backend, same scene and layout; and
 // against the exhaustive layout, same scene and backend).
 #include <fmt/format.h>
-#include <tbb/parallel_for.h>
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
@@ -14,6 +13,7 @@
 #include <vector>
 
 #include "bench_main.h"
+#include "bench_validate.h"
 #include "octrace/error.h"
 #include "octrace/frame_timing.h"
 #include "octrace/image_io.h"
@@ -72,14 +72,8 @@ int run(int argc, char** argv) {
     const FrameParams frame = make_frame(cam, scene.lights, scene.background, width, height);
     const auto all_rays = camera_rays(frame);
     // An even sample across the image, judged against the brute-force reference.
-    std::vector<std::size_t> sample;
-    const std::size_t stride =
-        std::max<std::size_t>(1, all_rays.size() / std::max<std::size_t>(1, validate_rays));
-    for (std::size_t i = stride / 2; i < all_rays.size(); i += stride) sample.push_back(i);
     const ReferenceTracer ref(scene);
-    std::vector<RefHit> exact(sample.size());
-    tbb::parallel_for(std::size_t{0}, sample.size(),
-                      [&](std::size_t k) { exact[k] = ref.closest(all_rays[sample[k]]); });
+    const bench::ReferenceSample sample = bench::reference_sample(ref, all_rays, validate_rays);
 
     for (const auto& bname : backends) {
       const std::unique_ptr<Backend> backend = bench::backend_or_skip(bname);
@@ -109,16 +103,11 @@ int run(int argc, char** argv) {
         backend->render(*ds, frame, pixels);  // warm-up, and the image validated below
         Row r{spec, bname, lname, scene.prim_count(), prun.build_ms};
         r.layout_bytes = prun.prepared.layout_stats.bytes;
-        for (std::size_t k = 0; k < sample.size(); ++k) {
-          const HitVerdict v = judge_hit(ref, all_rays[sample[k]], pixels[sample[k]].hit, exact[k]);
-          if (v == HitVerdict::Mismatch)
-            throw Error(fmt::format(
-                "validation failed: {} {} {}: pixel {} hits prim {} t {}, reference {} t {}", spec,
-                bname, lname, sample[k], pixels[sample[k]].hit.prim, pixels[sample[k]].hit.t,
-                exact[k].prim, exact[k].t));
-          r.ties += v == HitVerdict::Tie;
-        }
-        r.validated = sample.size();
+        const bench::SampleVerdicts v =
+            bench::require_sample(fmt::format("{} {} {}", spec, bname, lname), ref, all_rays,
+                                  sample, [&](std::size_t i) { return pixels[i].hit; });
+        r.ties = v.ties;
+        r.validated = v.judged;
         const TimeSummary s =
             summarize_times(time_frames(*backend, *ds, frame, frames, pixels).frame_ms);
         r.min = s.min;
