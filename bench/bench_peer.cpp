@@ -148,6 +148,7 @@ int run(int argc, char** argv) {
   std::size_t validate_rays = 2048;
   double max_layout_mb = 4096;
   bool quick = false;
+  std::string timing = "interleaved";
   std::string csv_path, md_path, embree_config;
   app.add_option("--scenes", scenes,
                  "scene specs (default: the shared meshes found, and builtin:points:16000)")
@@ -159,6 +160,10 @@ int run(int argc, char** argv) {
   app.add_option("--height", height);
   app.add_option("--frames", frames, "timed frames per tracer, after one warm-up");
   app.add_option("--build-repeats", build_repeats, "builds timed per configuration (median)");
+  app.add_option("--timing", timing,
+                 "interleaved: frames of all tracers in rounds (robust to a changing load); "
+                 "blocks: each tracer's frames back to back")
+      ->check(CLI::IsMember({"interleaved", "blocks"}));
   app.add_option("--threads", threads, "threads for both (0: all hardware threads)");
   app.add_option("--max-depth", max_depth);
   app.add_option("--max-prims-per-leaf", max_prims, "for meshes");
@@ -188,6 +193,7 @@ int run(int argc, char** argv) {
   for (const auto& l : layouts)
     for (const auto& t : traversals) configs.emplace_back(parse_layout(l), parse_traversal(t));
 
+  const bool interleaved = timing == "interleaved";
   const int nthreads = threads > 0 ? threads : tbb::info::default_concurrency();
   // Both tracers run their parallel loops (and Embree its builds) on TBB: one limit for both.
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
@@ -305,31 +311,40 @@ int run(int argc, char** argv) {
         octs.push_back(std::move(c));
       }
 
-    // Timing, after every validation of the scene passed: warm-up, then --frames frames each.
-    for (int m = 0; m < 2; ++m) {
-      const embree::Mode mode = m == 0 ? embree::Mode::Single : embree::Mode::Packet8;
-      embree::trace_frame(es.get(), mode, rays, width, height, scene.triangles.size(), peer[m]);
-      std::vector<double> ms;
-      for (int f = 0; f < frames; ++f) {
+    // Timing, after every validation of the scene passed. Tracer k < 2 is Embree's mode k, the
+    // rest are octrace's configurations. Interleaved: one warm-up frame of each, then --frames
+    // rounds of one frame of each, so that a change of load on a shared machine reaches every
+    // tracer alike. Blocks: each tracer's warm-up and frames back to back.
+    const std::size_t tracers = 2 + octs.size();
+    std::vector<std::vector<double>> ms(tracers);
+    std::vector<OctPixel> pixels;
+    auto one_frame = [&](std::size_t k) {
+      if (k < 2) {
         const auto t0 = std::chrono::steady_clock::now();
-        embree::trace_frame(es.get(), mode, rays, width, height, scene.triangles.size(), peer[m]);
-        ms.push_back(ms_since(t0));
+        embree::trace_frame(es.get(), k == 0 ? embree::Mode::Single : embree::Mode::Packet8, rays,
+                            width, height, scene.triangles.size(), peer[k]);
+        return ms_since(t0);
       }
-      erow[m].frame = summarize_times(ms);
-      std::fprintf(stderr, "%s Embree %s: median %.2f ms (min %.2f, max %.2f); build %.1f ms\n",
-                   spec.c_str(), embree::mode_name(mode), erow[m].frame.median, erow[m].frame.min,
-                   erow[m].frame.max, embree_build.median);
-      rows.push_back(erow[m]);
+      OctConfig& c = octs[k - 2];
+      return time_frames(*c.backend, *c.ds, frame, 1, pixels).frame_ms.front();
+    };
+    if (interleaved) {
+      for (std::size_t k = 0; k < tracers; ++k) one_frame(k);
+      for (int f = 0; f < frames; ++f)
+        for (std::size_t k = 0; k < tracers; ++k) ms[k].push_back(one_frame(k));
+    } else {
+      for (std::size_t k = 0; k < tracers; ++k) {
+        one_frame(k);
+        for (int f = 0; f < frames; ++f) ms[k].push_back(one_frame(k));
+      }
     }
-    for (auto& c : octs) {
-      std::vector<OctPixel> pixels;
-      c.backend->render(*c.ds, frame, pixels);  // warm-up
-      c.row.frame = summarize_times(time_frames(*c.backend, *c.ds, frame, frames, pixels).frame_ms);
+    for (std::size_t k = 0; k < tracers; ++k) {
+      Row& r = k < 2 ? erow[k] : octs[k - 2].row;
+      r.frame = summarize_times(ms[k]);
       std::fprintf(stderr, "%s %s: median %.2f ms (min %.2f, max %.2f); build %.1f ms\n",
-                   spec.c_str(), c.row.tracer().c_str(), c.row.frame.median, c.row.frame.min,
-                   c.row.frame.max, c.row.build.median);
-      rows.push_back(c.row);
-      c.ds.reset();
+                   spec.c_str(), r.tracer().c_str(), r.frame.median, r.frame.min, r.frame.max,
+                   r.build.median);
+      rows.push_back(r);
     }
   }
 
@@ -346,12 +361,15 @@ int run(int argc, char** argv) {
       "(Embree's defaults), default intersect context; triangles as RTC_GEOMETRY_TYPE_TRIANGLE, "
       "points as RTC_GEOMETRY_TYPE_SPHERE_POINT; rtcIntersect1 per ray and rtcIntersect8 per 8 "
       "pixels of a row, over 8x8 tiles. {}x{} primary rays (octrace's camera_rays), {} threads, "
-      "{} timed frames after a warm-up, builds: median of {}. Scenes as primary visibility (no "
+      "{} timed frames after a warm-up ({}), builds: median of {}. Scenes as primary visibility "
+      "(no "
       "lights, mirrors or glass): octrace frames trace one ray per pixel and shade it (ambient); "
       "Embree frames only intersect. time = octrace / Embree median ms "
       "(above 1: Embree is faster); speed = octrace / Embree Mrays/s = 1 / time. Build: octrace's "
       "octree build plus layout packing, Embree's rtcCommitScene.",
-      version, embree_config, width, height, nthreads, frames, build_repeats);
+      version, embree_config, width, height, nthreads, frames,
+      interleaved ? "interleaved: one frame of each tracer per round" : "each tracer in a block",
+      build_repeats);
   std::string csv =
       "scene,primitives,tracer,backend,layout,traversal,width,height,threads,frames,median_ms,"
       "min_ms,max_ms,mrays_per_s,time_vs_embree1,speed_vs_embree1,time_vs_embree8,speed_vs_"
