@@ -1,9 +1,12 @@
 // Invalid input of every kind must be an InputError naming the file and the line (text formats)
 // or the byte offset (binary PLY), never a crash or a silently wrong scene.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <bit>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "octrace/error.h"
@@ -329,7 +332,7 @@ TEST(ObjErrors, MtlBadValuesNameTheMtlFileAndLine) {
   expect_mtl_line("newmtl m\n\nKa 0.5 0.5\n", 3, "Ka needs 1 or 3 values");
   expect_mtl_line("newmtl m\nKs -1 0 0\n", 2, "components must be >= 0");
   expect_mtl_line("newmtl m\nKd spectral wood.rfl 1\n", 2, "not supported");
-  expect_mtl_line("newmtl m\nNs -3\n", 2, "Ns (shininess) must be >= 0");
+  expect_mtl_line("newmtl m\nNs -3\n", 2, "Ns (shininess) must be in [0, 1000000]");
   expect_mtl_line("newmtl m\nNs 1 2\n", 2, "Ns needs 1 value, got 2");
   expect_mtl_line("newmtl m\nNi 0\n", 2, "Ni (index of refraction) must be in [0.001, 10]");
   expect_mtl_line("newmtl m\nd 1.5\n", 2, "d must be in [0, 1]");
@@ -371,4 +374,97 @@ TEST(SceneSpecErrors, BadBuiltinNamesTheSpec) {
     const std::string msg = input_error_of([&] { load_scene(spec); });
     EXPECT_EQ(msg.rfind(std::string(spec) + ": ", 0), 0u) << msg;
   }
+}
+
+// Issue 11: input that used to be accepted silently or reported without its file.
+
+TEST(PlyErrors, PropertyDeclaredTwice) {
+  const auto p = write_scratch("twice.ply", "").string();
+  expect_line(ply_error("twice.ply",
+                        "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float "
+                        "y\nproperty float x\nproperty float z\nend_header\n0 0 0 0\n"),
+              p, 6, "property 'x' of element 'vertex' is declared twice");
+}
+
+TEST(PlyErrors, AsciiValueOutsideItsType) {
+  const auto p = write_scratch("uchar.ply", "").string();
+  std::string body = "0 0 0\n1 0 0\n0 1 0\n259";
+  for (int i = 0; i < 259; ++i) body += " 0";
+  expect_line(ply_error("uchar.ply", kAsciiHeader + body + "\n"), p, 13,
+              "list count '259' is outside the range of its type uchar");
+  const auto q = write_scratch("int.ply", "").string();
+  expect_line(ply_error("int.ply", kAsciiHeader + "0 0 0\n1 0 0\n0 1 0\n3 0 1 4294967296\n"), q, 13,
+              "outside the range of its type int");
+}
+
+TEST(PlyErrors, OverflowingByteCountIsNamed) {
+  std::string text = binary_header("little", 1, 1);
+  text.replace(text.find("vertex 1"), 8, "vertex 18446744073709551615");
+  const auto p = write_scratch("overflow.ply", "").string();
+  const std::string msg = ply_error("overflow.ply", text);
+  EXPECT_NE(msg.find("declares at least 2.21e+20 bytes"), std::string::npos) << msg;
+}
+
+TEST(ObjErrors, TextureIndicesAndExtraCornerParts) {
+  const std::string tri = "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\n";
+  const auto a = write_scratch("vt_range.obj", "").string();
+  expect_line(obj_error("vt_range.obj", tri + "f 1/1 2/2 3/1\n"), a, 5,
+              "texture coordinate index 2 out of range: the file has 1 texture coordinates");
+  const auto b = write_scratch("vt_rel.obj", "").string();
+  expect_line(obj_error("vt_rel.obj", tri + "f 1/-2 2/1 3/1\n"), b, 5,
+              "relative texture coordinate index -2 out of range");
+  const auto c = write_scratch("vt_four.obj", "").string();
+  expect_line(obj_error("vt_four.obj", tri + "f 1/1/1/1 2 3\n"), c, 5, "more than v/vt/vn");
+  // In range, both are fine.
+  const auto d = write_scratch("vt_ok.obj", tri + "vn 0 0 1\nf 1/1/1 2/1/1 3/-1/-1\n");
+  EXPECT_NO_THROW(load_obj(d.string()));
+}
+
+TEST(ObjErrors, MtlValuesOutOfTheJsonRange) {
+  expect_mtl_line("newmtl m\nNs 1e7\n", 2, "Ns (shininess) must be in [0, 1000000]");
+  expect_mtl_line("newmtl m\nNi inf\n", 2, "not a finite float");
+  expect_mtl_line("newmtl m\nKd 1 -nan 1\n", 2, "not a finite float");
+  // Values the renderer does not use may not be NaN or infinite either.
+  expect_mtl_line("newmtl m\nTf nan nan nan\n", 2, "Tf value 'nan' is not a finite float");
+  expect_mtl_line("newmtl m\nKe inf 0 0\n", 2, "Ke value 'inf' is not a finite float");
+  expect_mtl_line("newmtl m\nPr 0.5\nPm nan\n", 3, "Pm value 'nan'");
+}
+
+namespace {
+std::string json_error(const std::string& name, const std::string& text) {
+  const std::string path = write_scratch(name, text).string();
+  return input_error_of([&] { load_json_scene(path); });
+}
+}  // namespace
+
+TEST(JsonErrors, DuplicateKeysNameTheirLine) {
+  const auto p = write_scratch("dup.json", "").string();
+  expect_line(json_error("dup.json",
+                         "{\n  \"objects\": [{\"type\": \"box\"}],\n  \"camera\": {\"eye\": [0, 0, "
+                         "5],\n    \"target\": [0, 0, 0],\n    \"eye\": [0, 0, 9]}\n}\n"),
+              p, 5, "duplicate key \"eye\"");
+  // The same key in different objects is fine.
+  const auto q = write_scratch(
+      "nodup.json",
+      R"({"objects": [{"type": "box", "comment": "a"}, {"type": "box", "comment": "b"}]})");
+  EXPECT_NO_THROW(load_json_scene(q.string()));
+}
+
+TEST(JsonErrors, NumberOverflowNamesFileAndLine) {
+  const auto p = write_scratch("big.json", "").string();
+  expect_line(
+      json_error("big.json", "{\n\"objects\": [{\"type\": \"box\",\n\"max\": [1e999, 1, 1]}]}"), p,
+      3, "number overflow");
+}
+
+TEST(InputFiles, FifoAndOversizedFilesAreRefusedBeforeReading) {
+  const auto fifo = octrace::test::scratch_dir() / "pipe.obj";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const std::string fifo_msg = input_error_of([&] { load_obj(fifo.string()); });
+  EXPECT_EQ(fifo_msg.rfind(fifo.string() + ": is a FIFO", 0), 0u) << fifo_msg;
+  const auto big = octrace::test::scratch_dir() / "big.json";
+  { std::ofstream(big) << "{"; }
+  std::filesystem::resize_file(big, std::uintmax_t{65} << 20);
+  const std::string msg = input_error_of([&] { load_json_scene(big.string()); });
+  EXPECT_NE(msg.find("more than the 64.0 MiB that a JSON scene may be"), std::string::npos) << msg;
 }

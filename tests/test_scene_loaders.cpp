@@ -399,6 +399,7 @@ TEST(ObjLoader, QuadsNegativeIndicesGroupsAndMaterials) {
                                   "g first\nusemtl red\n"
                                   "f 1 2 3 4\n"
                                   "v 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\nv 0.5 1.5 1\n"
+                                  "vt 0.5 0.5\n"
                                   "g second\nusemtl blue\n"
                                   "f -5/1 -4/1 -3/1 -1/1 -2/1\n"
                                   "vn 0 0 2\n"

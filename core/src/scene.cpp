@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "octrace/error.h"
@@ -20,6 +21,7 @@ std::uint32_t Scene::add_material(const Material& m) {
 
 void Scene::append(const Scene& other, const glm::mat4& xf,
                    std::optional<std::uint32_t> material_override) {
+  input_files.insert(input_files.end(), other.input_files.begin(), other.input_files.end());
   std::vector<std::uint32_t> remap(other.materials.size());
   for (std::size_t i = 0; i < other.materials.size(); ++i)
     remap[i] = material_override ? *material_override : add_material(other.materials[i]);
@@ -217,11 +219,26 @@ void apply_normal_mode(Scene& scene, NormalMode mode) {
   }
 }
 
+namespace {
+// Half the diagonal of the bounds, computed in double so that a tiny extent does not underflow
+// when squared. A scene is framed at its own size however small: a floor of 1e-6 here once made
+// a box scaled by 1e-8 a speck of a few pixels at most (issue 11). Only a scene without extent (a
+// single point) gets a stand-in, relative to its distance from the origin so that the eye stays
+// distinct from the target in float.
+float framing_radius(const Bounds& b) {
+  const glm::dvec3 d = glm::dvec3(b.hi) - glm::dvec3(b.lo);
+  const auto r = static_cast<float>(0.5 * std::sqrt(d.x * d.x + d.y * d.y + d.z * d.z));
+  if (r >= std::numeric_limits<float>::min()) return r;
+  const glm::vec3 c = 0.5f * (b.lo + b.hi);
+  return std::max({1e-6f, 1e-3f * std::fabs(c.x), 1e-3f * std::fabs(c.y), 1e-3f * std::fabs(c.z)});
+}
+}  // namespace
+
 Camera default_camera_for(const Bounds& b) {
   Camera c;
   if (b.empty()) return c;
   const glm::vec3 centre = 0.5f * (b.lo + b.hi);
-  const float radius = std::max(0.5f * glm::length(b.hi - b.lo), 1e-6f);
+  const float radius = framing_radius(b);
   c.fov_deg = 40.0f;
   const float dist = radius / std::tan(glm::radians(0.5f * c.fov_deg)) * 1.1f;
   c.target = centre;
@@ -234,7 +251,7 @@ PointLight default_light_for(const Bounds& b) {
   PointLight l;
   if (b.empty()) return l;
   const glm::vec3 centre = 0.5f * (b.lo + b.hi);
-  const float radius = std::max(0.5f * glm::length(b.hi - b.lo), 1e-6f);
+  const float radius = framing_radius(b);
   l.position = centre + radius * glm::vec3(1.5f, 2.5f, 3.0f);
   l.color = glm::vec3(1.0f);
   return l;

@@ -3,14 +3,17 @@
 // checked strictly, because a misspelt key silently ignored would render a different scene than
 // the one the user wrote.
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <glm/gtc/matrix_transform.hpp>
 #include <initializer_list>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <string>
 
 #include "octrace/error.h"
+#include "octrace/file_io.h"
 #include "octrace/scenes.h"
 #include "read_file.h"
 
@@ -30,6 +33,7 @@ class JsonSceneReader {
                 {"materials", "objects", "lights", "background", "camera", "comment"});
     Scene scene;
     scene.source = path_;
+    scene.input_files.push_back(path_);
     if (doc.contains("materials")) read_materials(doc["materials"], scene);
     if (!doc.contains("objects")) fail("the scene", "has no \"objects\" array");
     const json& objects = doc["objects"];
@@ -60,9 +64,60 @@ class JsonSceneReader {
     throw InputError(path_, 0, where + ": " + msg);
   }
 
+  // Where the text's `ordinal`-th object key (1-based) starts, as a line number: the parse that
+  // found it as a duplicate does not tell. A key is a string followed by ':'.
+  static std::int64_t line_of_key(const std::string& text, std::size_t ordinal) {
+    std::int64_t line = 1;
+    std::size_t seen = 0;
+    for (std::size_t i = 0; i < text.size(); ++i) {
+      if (text[i] == '\n') ++line;
+      if (text[i] != '"') continue;
+      const std::int64_t start_line = line;
+      for (++i; i < text.size() && text[i] != '"'; ++i) {
+        if (text[i] == '\\')
+          ++i;
+        else if (text[i] == '\n')
+          ++line;
+      }
+      std::size_t j = i + 1;
+      while (j < text.size() && std::isspace(static_cast<unsigned char>(text[j]))) ++j;
+      if (j < text.size() && text[j] == ':' && ++seen == ordinal) return start_line;
+    }
+    return 0;
+  }
+
+  static std::int64_t line_at(const std::string& text, std::size_t byte) {
+    return 1 + std::count(text.begin(), text.begin() + std::min(byte, text.size()), '\n');
+  }
+
   json parse(const std::string& text) const {
+    // nlohmann keeps the last of two equal keys, silently; the callback sees every key and
+    // refuses a repeat within one object.
+    struct DuplicateKey {
+      std::size_t ordinal;
+      std::string key;
+    };
+    std::vector<std::set<std::string>> open_objects;
+    std::size_t keys_seen = 0;
+    const json::parser_callback_t refuse_duplicates = [&](int, json::parse_event_t event,
+                                                          json& parsed) {
+      if (event == json::parse_event_t::object_start) open_objects.emplace_back();
+      if (event == json::parse_event_t::object_end && !open_objects.empty())
+        open_objects.pop_back();
+      if (event == json::parse_event_t::key) {
+        ++keys_seen;
+        const std::string key = parsed.get<std::string>();
+        if (!open_objects.empty() && !open_objects.back().insert(key).second)
+          throw DuplicateKey{keys_seen, key};
+      }
+      return true;
+    };
     try {
-      return json::parse(text);
+      return json::parse(text, refuse_duplicates);
+    } catch (const DuplicateKey& d) {
+      throw InputError(path_, line_of_key(text, d.ordinal),
+                       "duplicate key \"" + d.key +
+                           "\": an object may give each key once (JSON readers keep only one)");
     } catch (const json::parse_error& e) {
       // nlohmann reports a byte position; a line and column are what an editor can jump to.
       const std::size_t byte = std::min<std::size_t>(e.byte, text.size());
@@ -83,6 +138,19 @@ class JsonSceneReader {
       throw InputError(path_, line,
                        "column " + std::to_string(column) + " (byte " + std::to_string(e.byte) +
                            "): JSON parse error: " + what);
+    } catch (const json::exception& e) {
+      // A number too large for a double ("number overflow parsing '1e999'") has no position;
+      // its text does, the first time it occurs.
+      std::string what = e.what();
+      const std::size_t bracket = what.find("] ");
+      if (bracket != std::string::npos) what = what.substr(bracket + 2);
+      std::int64_t line = 0;
+      const std::size_t q = what.find('\''), q2 = what.rfind('\'');
+      if (q != std::string::npos && q2 > q + 1) {
+        const std::size_t at = text.find(what.substr(q + 1, q2 - q - 1));
+        if (at != std::string::npos) line = line_at(text, at);
+      }
+      throw InputError(path_, line, "JSON error: " + what);
     }
   }
 
@@ -251,6 +319,9 @@ class JsonSceneReader {
       if (count < 1 || count > max_thesis_points)
         fail(tw + ".count", "must be in 1.." + std::to_string(max_thesis_points));
       const std::uint64_t seed = o.contains("seed") ? unsigned_integer(o["seed"], tw + ".seed") : 1;
+      // The spheres, and the generator's table of taken cells (about 4 bytes per point).
+      require_memory(path_ + ": " + tw + " of " + std::to_string(count) + " points",
+                     count * (sizeof(Sphere) + 4));
       part = make_thesis_points(static_cast<std::uint32_t>(count), seed);
     } else if (type == "sphere") {
       expect_keys(o, tw, {"type", "subdivisions", "material", "transform", "normals", "comment"});
@@ -332,7 +403,8 @@ class JsonSceneReader {
 }  // namespace
 
 Scene load_json_scene(const std::string& path) {
-  const std::string text = scenes_detail::read_file(path);
+  const std::string text =
+      scenes_detail::read_file(path, scenes_detail::kMaxSceneTextBytes, "a JSON scene");
   return JsonSceneReader(path).read(text);
 }
 

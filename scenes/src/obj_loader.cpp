@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "octrace/error.h"
+#include "octrace/file_io.h"
 #include "octrace/scenes.h"
 #include "read_file.h"
 
@@ -75,16 +76,19 @@ Number parse_float(std::string_view w, float& out) {
   return Number::ok;
 }
 
-// Checks every vertex, normal and face line; returns the number of faces, which must match what
-// tinyobjloader produces.
+// Checks every vertex, texture coordinate, normal and face line; returns the number of faces,
+// which must match what tinyobjloader produces.
 std::size_t validate_obj_text(const std::string& path, const std::string& text) {
   struct ForwardRef {
     std::int64_t line;
     long long index;
   };
-  // The largest 1-based vertex and normal index of each face, checked once the counts are known.
-  std::vector<ForwardRef> vertex_max, normal_max;
-  long long vertex_count = 0, normal_count = 0;
+  // Per kind of index (0 vertex, 1 texture coordinate, 2 normal): how many are defined so far,
+  // and the largest 1-based index of each face, checked once the counts are known.
+  static constexpr const char* kWhat[3] = {"vertex", "texture coordinate", "normal"};
+  static constexpr const char* kWhats[3] = {"vertices", "texture coordinates", "normals"};
+  std::vector<ForwardRef> largest_of[3];
+  long long count[3] = {0, 0, 0};
   std::size_t faces = 0;
   LineReader lines{text};
   std::string_view rest;
@@ -108,20 +112,23 @@ std::size_t validate_obj_text(const std::string& path, const std::string& text) 
       }
       if (key == "v") {
         if (n < 3) fail("vertex has " + std::to_string(n) + " coordinates, expected 3");
-        ++vertex_count;
+        ++count[0];
       } else {
         if (n < 3) fail("normal has " + std::to_string(n) + " components, expected 3");
         if (!(glm::length(xyz) > 0.0)) fail("normal has zero length");
-        ++normal_count;
+        ++count[2];
       }
+    } else if (key == "vt") {
+      // Texture coordinates are not used; they are counted so that face indices can be checked.
+      ++count[1];
     } else if (key == "f") {
       int corners = 0;
-      long long largest_v = 0, largest_vn = 0;
+      long long largest[3] = {0, 0, 0};
       for (std::string_view w = next_word(rest); !w.empty(); w = next_word(rest), ++corners) {
-        // v, v/vt, v//vn or v/vt/vn. Texture indices are not used, so only their syntax is
-        // checked (tinyobjloader rejects a zero anywhere); vertex and normal indices must exist.
+        // v, v/vt, v//vn or v/vt/vn; every index given must exist.
         std::string_view part = w;
-        for (int k = 0; k < 3 && !part.empty(); ++k) {
+        int k = 0;
+        for (; k < 3 && !part.empty(); ++k) {
           const std::size_t slash = part.find('/');
           const std::string_view num = part.substr(0, slash);
           part = slash == std::string_view::npos ? std::string_view() : part.substr(slash + 1);
@@ -130,39 +137,31 @@ std::size_t validate_obj_text(const std::string& path, const std::string& text) 
           if (!parse_int(num, idx)) fail("cannot parse face corner '" + std::string(w) + "'");
           if (idx == 0)
             fail("face corner '" + std::string(w) + "' has index 0; OBJ indices start at 1");
-          if (k == 1) continue;
-          const bool normal = k == 2;
-          const long long count = normal ? normal_count : vertex_count;
-          long long& largest = normal ? largest_vn : largest_v;
           if (idx < 0) {
-            // Relative indices count back from the last vertex (or normal) defined so far.
-            if (count + idx < 0)
-              fail(std::string("relative ") + (normal ? "normal" : "vertex") + " index " +
-                   std::to_string(idx) + " out of range: only " + std::to_string(count) +
-                   (normal ? " normals" : " vertices") + " precede this face");
-          } else if (idx > largest) {
-            largest = idx;
+            // Relative indices count back from the last one defined so far.
+            if (count[k] + idx < 0)
+              fail(std::string("relative ") + kWhat[k] + " index " + std::to_string(idx) +
+                   " out of range: only " + std::to_string(count[k]) + " " + kWhats[k] +
+                   " precede this face");
+          } else if (idx > largest[k]) {
+            largest[k] = idx;
           }
         }
+        if (!part.empty()) fail("face corner '" + std::string(w) + "' has more than v/vt/vn");
       }
       if (corners < 3) fail("face has " + std::to_string(corners) + " corners, fewer than 3");
-      if (largest_v > 0) vertex_max.push_back({line_no, largest_v});
-      if (largest_vn > 0) normal_max.push_back({line_no, largest_vn});
+      for (int k = 0; k < 3; ++k)
+        if (largest[k] > 0) largest_of[k].push_back({line_no, largest[k]});
       ++faces;
     }
   }
-  for (const auto& ref : vertex_max)
-    if (ref.index > vertex_count)
-      throw InputError(path, ref.line,
-                       "vertex index " + std::to_string(ref.index) +
-                           " out of range: the file has " + std::to_string(vertex_count) +
-                           " vertices");
-  for (const auto& ref : normal_max)
-    if (ref.index > normal_count)
-      throw InputError(path, ref.line,
-                       "normal index " + std::to_string(ref.index) +
-                           " out of range: the file has " + std::to_string(normal_count) +
-                           " normals");
+  for (int k : {0, 2, 1})
+    for (const auto& ref : largest_of[k])
+      if (ref.index > count[k])
+        throw InputError(path, ref.line,
+                         std::string(kWhat[k]) + " index " + std::to_string(ref.index) +
+                             " out of range: the file has " + std::to_string(count[k]) + " " +
+                             kWhats[k]);
   return faces;
 }
 
@@ -240,6 +239,20 @@ std::vector<MtlValues> parse_mtl(const std::string& path, const std::string& tex
       out.emplace_back().name = std::string(rest.substr(b, e - b));
       continue;
     }
+    // Statements with numbers that the renderer does not use (emission, transmission filter, PBR
+    // extensions): not mapped, but a NaN or an infinity in them is refused all the same, as it
+    // would be in a used value, since it says the file is broken.
+    static constexpr std::string_view kUnusedNumeric[] = {"Ke", "Tf",  "Pr",    "Pm",    "Ps",
+                                                          "Pc", "Pcr", "aniso", "anisor"};
+    if (std::find(std::begin(kUnusedNumeric), std::end(kUnusedNumeric), key) !=
+        std::end(kUnusedNumeric)) {
+      for (std::string_view w = next_word(rest); !w.empty() && w[0] != '#'; w = next_word(rest)) {
+        float f = 0.0f;
+        if (parse_float(w, f) == Number::not_finite)
+          fail(std::string(key) + " value '" + std::string(w) + "' is not a finite float");
+      }
+      continue;
+    }
     const bool colour = key == "Ka" || key == "Kd" || key == "Ks";
     const bool scalar = key == "Ns" || key == "Ni" || key == "d" || key == "Tr" || key == "illum";
     if (!colour && !scalar) continue;
@@ -280,7 +293,8 @@ std::vector<MtlValues> parse_mtl(const std::string& path, const std::string& tex
       fail(std::string(key) + " needs 1 value, got " + std::to_string(values.size()));
     const float x = values[0];
     if (key == "Ns") {
-      if (x < 0.0f) fail("Ns (shininess) must be >= 0");
+      // The bound of JSON materials' "shininess" (docs/scene-format.md).
+      if (x < 0.0f || x > 1.0e6f) fail("Ns (shininess) must be in [0, 1000000]");
       m.ns = x;
     } else if (key == "Ni") {
       // The MTL specification's range for the optical density.
@@ -302,19 +316,23 @@ std::vector<MtlValues> parse_mtl(const std::string& path, const std::string& tex
 // collected in `out` at the same indices.
 class MtlReader : public tinyobj::MaterialReader {
  public:
-  MtlReader(std::filesystem::path dir, std::vector<Material>& out)
-      : dir_(std::move(dir)), out_(out) {}
+  MtlReader(std::filesystem::path dir, std::vector<Material>& out, std::vector<std::string>& files)
+      : dir_(std::move(dir)), out_(out), files_(files) {}
 
   bool operator()(const std::string& id, std::vector<tinyobj::material_t>* materials,
                   std::map<std::string, int>* names, std::string* warn, std::string*) override {
     const std::string path = (dir_ / id).string();
-    std::error_code ec;
-    // A missing MTL file is not an error: its faces get the material `default`.
-    if (!std::filesystem::is_regular_file(path, ec)) {
+    // A missing MTL file is not an error: its faces get the material `default`. Anything else
+    // that is not a regular file (a device, a FIFO, a directory) is refused before it is opened.
+    const std::string reason = not_regular_file_reason(path);
+    if (reason == "file not found") {
       if (warn) *warn += "material file " + path + " not found\n";
       return false;
     }
-    for (const MtlValues& v : parse_mtl(path, scenes_detail::read_file(path))) {
+    const std::string text =
+        scenes_detail::read_file(path, scenes_detail::kMaxSceneTextBytes, "an MTL file");
+    files_.push_back(path);
+    for (const MtlValues& v : parse_mtl(path, text)) {
       // The first material of a name wins, as in tinyobjloader and Scene::add_material.
       names->emplace(v.name, static_cast<int>(materials->size()));
       tinyobj::material_t named{};
@@ -328,12 +346,16 @@ class MtlReader : public tinyobj::MaterialReader {
  private:
   std::filesystem::path dir_;
   std::vector<Material>& out_;
+  std::vector<std::string>& files_;
 };
 
 }  // namespace
 
 Scene load_obj(const std::string& path) {
-  const std::string text = scenes_detail::read_file(path);
+  const std::string text = scenes_detail::read_file(path, UINT64_MAX, "an OBJ file");
+  // tinyobjloader reads from a copy of the text and its attributes and indices take about as much
+  // again as the text, so loading holds about three times the file at once.
+  require_memory("loading " + path, 3 * static_cast<std::uint64_t>(text.size()));
   const std::size_t expected_faces = validate_obj_text(path, text);
 
   tinyobj::attrib_t attrib;
@@ -342,7 +364,8 @@ Scene load_obj(const std::string& path) {
   std::vector<Material> mapped;  // the Material of each entry of `materials`
   std::string warn, err;
   // MTL paths are relative to the OBJ's folder (the working directory for a bare file name).
-  MtlReader mtl_reader(std::filesystem::path(path).parent_path(), mapped);
+  std::vector<std::string> files{path};
+  MtlReader mtl_reader(std::filesystem::path(path).parent_path(), mapped, files);
   std::istringstream in(text);
   // triangulate = false: tinyobjloader may split a quad along either diagonal, but primitive ids
   // must follow the documented fan order, so the fans are made here.
@@ -353,6 +376,7 @@ Scene load_obj(const std::string& path) {
 
   Scene scene;
   scene.source = path;
+  scene.input_files = std::move(files);
   scene.vertices.reserve(attrib.vertices.size() / 3);
   for (std::size_t i = 0; i + 2 < attrib.vertices.size(); i += 3)
     scene.vertices.emplace_back(attrib.vertices[i], attrib.vertices[i + 1], attrib.vertices[i + 2]);

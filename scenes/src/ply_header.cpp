@@ -130,6 +130,11 @@ Header parse_header(const std::string& path, const std::string& bytes) {
           fail("unknown property type '" + std::string(words[1]) + "'");
         p.name = std::string(words[2]);
       }
+      // A second x (or vertex_indices) would make which one is used an accident of the reader.
+      for (const auto& other : header.elements.back().props)
+        if (other.name == p.name)
+          fail("property '" + p.name + "' of element '" + header.elements.back().name +
+               "' is declared twice");
       header.elements.back().props.push_back(std::move(p));
     } else if (key == "end_header") {
       ended = true;

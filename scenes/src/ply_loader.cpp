@@ -10,6 +10,7 @@
 #include <bit>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <limits>
@@ -28,6 +29,51 @@ namespace octrace {
 namespace {
 
 using namespace ply_detail;
+
+// Whether v fits the declared integer type. Floating-point values always fit: a float32 value too
+// large for it becomes infinite, which the callers refuse where the value is used.
+bool in_type_range(PlyType t, double v) {
+  switch (t) {
+    case PlyType::int8:
+      return v >= -128.0 && v <= 127.0;
+    case PlyType::uint8:
+      return v >= 0.0 && v <= 255.0;
+    case PlyType::int16:
+      return v >= -32768.0 && v <= 32767.0;
+    case PlyType::uint16:
+      return v >= 0.0 && v <= 65535.0;
+    case PlyType::int32:
+      return v >= -2147483648.0 && v <= 2147483647.0;
+    case PlyType::uint32:
+      return v >= 0.0 && v <= 4294967295.0;
+    case PlyType::float32:
+    case PlyType::float64:
+      return true;
+  }
+  return true;
+}
+
+const char* type_name(PlyType t) {
+  switch (t) {
+    case PlyType::int8:
+      return "char";
+    case PlyType::uint8:
+      return "uchar";
+    case PlyType::int16:
+      return "short";
+    case PlyType::uint16:
+      return "ushort";
+    case PlyType::int32:
+      return "int";
+    case PlyType::uint32:
+      return "uint";
+    case PlyType::float32:
+      return "float";
+    case PlyType::float64:
+      return "double";
+  }
+  return "?";
+}
 
 // Values of an ascii body: one element instance per line, separated by blanks.
 class AsciiReader {
@@ -74,6 +120,10 @@ class AsciiReader {
     if (!is_float(t) && v != std::floor(v))
       fail(std::string(what) + " '" + std::string(tok) +
            "' is not an integer as its type requires");
+    // A binary file cannot hold a value outside its type; an ascii one must not either.
+    if (!in_type_range(t, v))
+      fail(std::string(what) + " '" + std::string(tok) + "' is outside the range of its type " +
+           type_name(t));
     return v;
   }
 
@@ -81,7 +131,12 @@ class AsciiReader {
     const std::string_view tok = token(what);
     std::int64_t v = 0;
     const auto [p, ec] = std::from_chars(tok.data(), tok.data() + tok.size(), v);
-    if (ec == std::errc() && p == tok.data() + tok.size()) return v;
+    if (ec == std::errc() && p == tok.data() + tok.size()) {
+      if (!in_type_range(t, static_cast<double>(v)))
+        fail(std::string(what) + " '" + std::string(tok) + "' is outside the range of its type " +
+             type_name(t));
+      return v;
+    }
     // Some writers print integer-valued floats ("3.0"); accept them when they are exact.
     const double d = real(PlyType::float64, what);
     if (!is_float(t) || d != std::floor(d) || std::abs(d) > 9.0e15)
@@ -217,6 +272,15 @@ class BinaryReader {
   const Element* element_ = nullptr;
 };
 
+// A byte count computed in double: exact below 2^53, in scientific notation above (a count
+// beyond 2^64 cannot be converted to an integer at all).
+std::string byte_count(double n) {
+  if (n < 9007199254740992.0) return std::to_string(static_cast<std::uint64_t>(n));
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", n);
+  return buf;
+}
+
 // The smallest body the header implies, to refuse a header that promises more data than the file
 // holds before anything is allocated for it.
 void check_binary_size(const std::string& path, const Header& h, std::size_t file_size) {
@@ -230,8 +294,7 @@ void check_binary_size(const std::string& path, const Header& h, std::size_t fil
   }
   if (need > static_cast<double>(available))
     throw InputError::at_byte(path, static_cast<std::int64_t>(h.body_offset),
-                              "header declares at least " +
-                                  std::to_string(static_cast<std::uint64_t>(need)) +
+                              "header declares at least " + byte_count(need) +
                                   " bytes of element data but the file holds only " +
                                   std::to_string(available) + " after the header");
 }
@@ -359,7 +422,7 @@ Scene load_ply(const std::string& path, const PlyOptions& opts) {
   if (!(opts.point_radius >= 0.0f) || !std::isfinite(opts.point_radius))
     throw Error("PLY point radius must be a finite value >= 0, got " +
                 std::to_string(opts.point_radius));
-  const std::string bytes = scenes_detail::read_file(path);
+  const std::string bytes = scenes_detail::read_file(path, UINT64_MAX, "a PLY file");
   const Header header = parse_header(path, bytes);
   MeshData mesh;
   const std::size_t body_bytes = bytes.size() - header.body_offset;
@@ -376,6 +439,7 @@ Scene load_ply(const std::string& path, const PlyOptions& opts) {
 
   Scene scene;
   scene.source = path;
+  scene.input_files.push_back(path);
   const std::uint32_t material = scene.add_material(Material{});
   if (!mesh.triangles.empty()) {
     scene.vertices = std::move(mesh.vertices);

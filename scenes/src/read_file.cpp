@@ -1,30 +1,14 @@
 #include "read_file.h"
 
 #include <cctype>
-#include <cerrno>
-#include <cstring>
 #include <filesystem>
-#include <fstream>
 
-#include "octrace/error.h"
+#include "octrace/file_io.h"
 
 namespace octrace::scenes_detail {
 
-std::string read_file(const std::string& path) {
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw InputError(path, 0, "file not found");
-  if (std::filesystem::is_directory(path, ec))
-    throw InputError(path, 0, "is a directory, not a file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, 0, std::string("cannot open file: ") + std::strerror(errno));
-  in.seekg(0, std::ios::end);
-  const std::streamoff size = in.tellg();
-  if (size < 0) throw InputError(path, 0, "cannot determine the file size");
-  std::string bytes(static_cast<std::size_t>(size), '\0');
-  in.seekg(0, std::ios::beg);
-  in.read(bytes.data(), size);
-  if (in.gcount() != size) throw InputError(path, 0, "cannot read the whole file");
-  return bytes;
+std::string read_file(const std::string& path, std::uint64_t max_bytes, const char* what) {
+  return read_input_file(path, max_bytes, what);
 }
 
 FileKind file_kind(const std::string& path) {

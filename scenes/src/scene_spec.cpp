@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "octrace/error.h"
+#include "octrace/file_io.h"
 #include "octrace/scenes.h"
 #include "read_file.h"
 
@@ -48,6 +49,7 @@ Scene load_builtin(const std::string& spec) {
            std::string(parts[2]) + "'");
     if (parts.size() == 4 && !parse_decimal(parts[3], seed))
       fail("seed must be a non-negative 64-bit integer, got '" + std::string(parts[3]) + "'");
+    require_memory(spec, n * (sizeof(Sphere) + 4));
     return make_thesis_points(static_cast<std::uint32_t>(n), seed);
   }
   if (name == "sphere") {

@@ -39,6 +39,13 @@ class OptionError : public Error {
   OptionError(const std::string& option, const std::string& what) : Error(option + ": " + what) {}
 };
 
+// A resource limit a run would exceed (the memory budget of --max-memory-mb, a file larger than
+// its format allows): names what was needed and the limit, before anything large is allocated.
+class ResourceError : public Error {
+ public:
+  using Error::Error;
+};
+
 // A backend that is not compiled in or has no usable device.
 class BackendUnavailable : public Error {
  public:

@@ -73,6 +73,9 @@ struct Bounds {
 class Scene {
  public:
   std::string source = "<scene>";  // file or generator name, for messages
+  // Every file read to make the scene (the scene file, the meshes it names, their MTL files), so
+  // that a command can refuse to write an output over one of them.
+  std::vector<std::string> input_files;
   std::vector<glm::vec3> vertices;
   std::vector<glm::vec3> normals;  // shading normals, unit length, indexed by Triangle::n
   std::vector<Triangle> triangles;
