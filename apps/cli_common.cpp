@@ -7,6 +7,7 @@
 
 #include "octrace/error.h"
 #include "octrace/feature_mask.h"
+#include "octrace/file_io.h"
 #include "octrace/scenes.h"
 #include "progress.h"
 
@@ -24,6 +25,9 @@ void add_scene_options(CLI::App& app, SceneOptions& o, bool with_backend) {
       ->capture_default_str();
   app.add_option("--max-layout-mb", o.max_layout_mb, "refuse layouts larger than this")
       ->capture_default_str();
+  app.add_option("--max-memory-mb", o.max_memory_mb,
+                 "memory budget checked before large allocations (scenes, images, rays); "
+                 "default: half the physical memory");
   app.add_option("--normals", o.normals,
                  "shading normals: file (the scene's own, else flat) | computed (area-weighted "
                  "vertex normals) | flat (geometric normals only)")
@@ -53,6 +57,46 @@ void add_view_options(CLI::App& app, ViewOptions& o) {
       ->capture_default_str();
 }
 
+namespace {
+// A size in MiB as bytes; OptionError unless it is positive and at most 2^30 MiB (1 PiB), so that
+// the product cannot wrap around.
+std::uint64_t megabytes(const char* option, double mb) {
+  constexpr double kMaxMb = 1073741824.0;
+  if (!(mb > 0.0)) throw OptionError(option, fmt::format("{} is not a positive size", mb));
+  if (!(mb <= kMaxMb))
+    throw OptionError(
+        option, fmt::format("{} is above the largest size accepted, {:.0f} (1 PiB)", mb, kMaxMb));
+  return std::max<std::uint64_t>(1, static_cast<std::uint64_t>(mb * 1024.0 * 1024.0));
+}
+}  // namespace
+
+void apply_memory_budget(const SceneOptions& o) {
+  set_memory_budget(o.max_memory_mb ? megabytes("--max-memory-mb", *o.max_memory_mb)
+                                    : default_memory_budget());
+}
+
+std::vector<std::string> scene_input_paths(const SceneOptions& o) {
+  if (o.scene.rfind("builtin:", 0) == 0) return {};
+  return {o.scene};
+}
+
+void check_device_option(const SceneOptions& o, const std::string& backend) {
+  if (!o.device.empty() && backend == "tbb")
+    throw OptionError("--device", fmt::format("'{}' selects a device, but the tbb backend runs on "
+                                              "the host CPU and has none; --device applies to "
+                                              "--backend opencl and cuda",
+                                              o.device));
+}
+
+void require_image_memory(const ViewOptions& v, std::uint64_t bytes_per_pixel) {
+  // The size limits of make_frame first, so that an impossible size is named as an option.
+  if (v.width == 0 || v.height == 0) return;  // make_frame reports it
+  const std::uint64_t pixels = static_cast<std::uint64_t>(v.width) * v.height;
+  require_memory(fmt::format("a {}x{} image ({} pixels at {} bytes each)", v.width, v.height,
+                             pixels, bytes_per_pixel),
+                 pixels * bytes_per_pixel);
+}
+
 Scene load_scene_with_progress(const SceneOptions& o) {
   const std::optional<NormalMode> normals = parse_normal_mode(o.normals);
   if (!normals)
@@ -70,9 +114,7 @@ PipelineOptions pipeline_options(const SceneOptions& o, const Scene& scene) {
   p.traversal = parse_traversal(o.traversal);
   p.octree.max_depth = o.max_depth;
   p.octree.max_prims_per_leaf = o.max_prims_per_leaf;
-  if (!(o.max_layout_mb > 0.0))
-    throw OptionError("--max-layout-mb", fmt::format("{} is not a positive size", o.max_layout_mb));
-  p.limits.max_bytes = static_cast<std::uint64_t>(o.max_layout_mb * 1024.0 * 1024.0);
+  p.limits.max_bytes = megabytes("--max-layout-mb", o.max_layout_mb);
   return p;
 }
 
@@ -109,6 +151,19 @@ glm::vec3 parse_vec3(const std::string& option, const std::string& text) {
 
 Camera resolve_camera(const Scene& scene, const ViewOptions& v) {
   Camera c = scene.camera ? *scene.camera : default_camera_for(scene.bounds());
+  // A camera framed from the scene's bounds overflows for coordinates near the float limit; that
+  // is the scene's fault, not of the --eye, --target and --up the user may never have given.
+  auto finite = [](const glm::vec3& x) {
+    return std::isfinite(x.x) && std::isfinite(x.y) && std::isfinite(x.z);
+  };
+  if ((v.eye.empty() && !finite(c.eye)) || (v.target.empty() && !finite(c.target))) {
+    const Bounds b = scene.bounds();
+    throw InputError(scene.source, 0,
+                     fmt::format("the scene's extent ({}, {}, {}) to ({}, {}, {}) is too large "
+                                 "for a float camera to frame; give --eye and --target, or scale "
+                                 "the scene down",
+                                 b.lo.x, b.lo.y, b.lo.z, b.hi.x, b.hi.y, b.hi.z));
+  }
   if (!v.eye.empty()) c.eye = parse_vec3("--eye", v.eye);
   if (!v.target.empty()) c.target = parse_vec3("--target", v.target);
   if (!v.up.empty()) c.up = parse_vec3("--up", v.up);

@@ -19,6 +19,7 @@ struct SceneOptions {
   int max_depth = 7;
   int max_prims_per_leaf = 8;
   double max_layout_mb = 2048.0;
+  std::optional<double> max_memory_mb;  // unset: octrace::default_memory_budget()
   std::string backend = "tbb";
   std::string device;
   std::vector<unsigned> block{8, 8};
@@ -35,6 +36,16 @@ struct ViewOptions {
 
 void add_scene_options(CLI::App& app, SceneOptions& o, bool with_backend);
 void add_view_options(CLI::App& app, ViewOptions& o);
+
+// Sets the process's memory budget from --max-memory-mb (OptionError for a bad value).
+void apply_memory_budget(const SceneOptions& o);
+// The files named on the command line that a command reads: the scene unless it is a builtin.
+std::vector<std::string> scene_input_paths(const SceneOptions& o);
+// OptionError("--device") when a device was asked for but `backend` has none to choose (TBB).
+void check_device_option(const SceneOptions& o, const std::string& backend);
+// Checks the memory budget for an image of the view's size at `bytes_per_pixel` (the pixels
+// and everything a command keeps per pixel), before any of it is allocated.
+void require_image_memory(const ViewOptions& v, std::uint64_t bytes_per_pixel);
 
 // Loads o.scene and applies --normals (OptionError for a bad value, before anything is read).
 Scene load_scene_with_progress(const SceneOptions& o);

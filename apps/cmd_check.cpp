@@ -12,6 +12,7 @@
 #include "cli_commands.h"
 #include "cli_common.h"
 #include "octrace/error.h"
+#include "octrace/file_io.h"
 #include "octrace/frame_timing.h"
 #include "octrace/image_io.h"
 #include "octrace/reference.h"
@@ -27,6 +28,7 @@ struct CheckArgs {
   int frames = 3;
   double max_tie_fraction = 1e-3;
   double min_psnr = 40.0;
+  bool layout_given = false;
 };
 
 struct Row {
@@ -38,6 +40,26 @@ struct Row {
 
 int run_check(CheckArgs a) {
   if (a.frames < 1) throw OptionError("--frames", "must be at least 1");
+  apply_memory_budget(a.scene);
+  // --layout given: that layout only (an unknown name is an error); otherwise every layout.
+  std::vector<Layout> layouts = all_layouts();
+  if (a.layout_given) layouts = {parse_layout(a.scene.layout)};
+  const BackendOptions bopts = backend_options(a.scene);
+  std::vector<BackendStatus> statuses = backend_statuses(bopts);
+  // A --device that no backend can take would otherwise check TBB alone and pass.
+  if (!a.scene.device.empty() &&
+      std::none_of(statuses.begin(), statuses.end(),
+                   [](const BackendStatus& s) { return s.usable && s.name != "tbb"; })) {
+    std::string why;
+    for (const auto& s : statuses)
+      if (s.name != "tbb") why += fmt::format("; {}: {}", s.name, s.detail);
+    throw OptionError("--device",
+                      fmt::format("'{}' selects no usable device{}", a.scene.device, why));
+  }
+  // Per pixel: the ray, the reference hit, the verdict, the image of the row being checked and
+  // the TBB image of each layout.
+  require_image_memory(a.view, sizeof(OctRay) + sizeof(RefHit) + sizeof(HitVerdict) +
+                                   sizeof(OctPixel) * (1 + layouts.size()));
   const Scene scene = load_scene_with_progress(a.scene);
   const FrameParams frame = make_view_frame(scene, a.view);
   const std::vector<OctRay> rays = camera_rays(frame);
@@ -52,7 +74,7 @@ int run_check(CheckArgs a) {
 
   // One build per layout, shared by every backend.
   std::map<Layout, PreparedRun> runs;
-  for (Layout layout : all_layouts()) {
+  for (Layout layout : layouts) {
     SceneOptions so = a.scene;
     so.layout = layout_name(layout);
     runs[layout] = prepare_run(scene, pipeline_options(so, scene));
@@ -60,9 +82,7 @@ int run_check(CheckArgs a) {
 
   std::vector<Row> rows;
   std::map<std::string, std::vector<OctPixel>> tbb_images;  // by layout
-  const BackendOptions bopts = backend_options(a.scene);
   // TBB first: it is the image baseline of every other row.
-  std::vector<BackendStatus> statuses = backend_statuses(bopts);
   std::stable_partition(statuses.begin(), statuses.end(),
                         [](const BackendStatus& s) { return s.name == "tbb"; });
   for (const auto& status : statuses) {
@@ -71,7 +91,7 @@ int run_check(CheckArgs a) {
       continue;
     }
     auto backend = create_backend(status.name, bopts);
-    for (Layout layout : all_layouts()) {
+    for (Layout layout : layouts) {
       auto ds = backend->upload(runs.at(layout).prepared);
       std::vector<OctPixel> pixels;
       backend->render(*ds, frame, pixels);  // warm-up
@@ -134,7 +154,11 @@ std::function<int()> register_check(CLI::App& app) {
   sub->add_option("--device", args->scene.device, "OpenCL/CUDA device: index or name substring");
   add_view_options(*sub, args->view);
   sub->add_option("--frames", args->frames, "timed frames per row")->capture_default_str();
-  return [sub, args]() { return sub->parsed() ? run_check(*args) : -1; };
+  return [sub, args]() {
+    if (!sub->parsed()) return -1;
+    args->layout_given = sub->get_option("--layout")->count() > 0;
+    return run_check(*args);
+  };
 }
 
 }  // namespace octrace::cli

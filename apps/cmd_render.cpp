@@ -12,6 +12,7 @@
 #include "octrace/feature_mask.h"
 #include "octrace/frame_timing.h"
 #include "octrace/image_io.h"
+#include "output_files.h"
 #include "progress.h"
 
 namespace octrace::cli {
@@ -34,10 +35,23 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
 int run_render(const RenderArgs& a) {
   if (a.frames && *a.frames < 1)
     throw OptionError("--frames", fmt::format("{} is not a positive count", *a.frames));
+  apply_memory_budget(a.scene);
+  // Every output is checked before any work, against the others and the inputs named here, and
+  // again against the files the scene turns out to read (the meshes and MTL files of a JSON
+  // scene) once it is loaded, before anything is rendered.
+  OutputFiles outputs;
+  outputs.add("-o", a.output);
+  if (!a.stats_json.empty()) outputs.add("--stats-json", a.stats_json);
+  if (!a.hits.empty()) outputs.add("--hits", a.hits);
+  outputs.check_not_inputs(scene_input_paths(a.scene));
+  // The pixels, the PNG being encoded (3 bytes a pixel at most) and the hits file's copy.
+  require_image_memory(a.view, sizeof(OctPixel) + 3 + (a.hits.empty() ? 0 : 2 * sizeof(OctHit)));
   const Scene scene = load_scene_with_progress(a.scene);
+  outputs.check_not_inputs(scene.input_files);
   const PipelineOptions popts = pipeline_options(a.scene, scene);
   const FrameParams frame = make_view_frame(scene, a.view);
   auto backend = create_backend(a.scene.backend, backend_options(a.scene));
+  check_device_option(a.scene, backend->name());
 
   PreparedRun run;
   {
@@ -70,11 +84,11 @@ int run_render(const RenderArgs& a) {
                  "warning: %llu rays overflowed the bfs queue; their hits may be incomplete\n",
                  static_cast<unsigned long long>(overflows));
 
-  write_png(a.output, pixels, a.view.width, a.view.height);
+  outputs.stage("-o", encode_png(a.output, pixels, a.view.width, a.view.height));
   if (!a.hits.empty()) {
     std::vector<OctHit> hits(pixels.size());
     for (std::size_t i = 0; i < pixels.size(); ++i) hits[i] = pixels[i].hit;
-    write_hits(a.hits, hits, a.view.width, a.view.height);
+    outputs.stage("--hits", encode_hits(a.hits, hits, a.view.width, a.view.height));
   }
 
   const TimeSummary fs = summarize_times(times.frame_ms), ks = summarize_times(times.kernel_ms);
@@ -114,8 +128,9 @@ int run_render(const RenderArgs& a) {
     j["queue_overflows"] = overflows;
     j["nodes_visited_per_ray"] =
         pixels.empty() ? 0.0 : static_cast<double>(nodes_visited) / pixels.size();
-    write_file_atomic(a.stats_json, j.dump(2) + "\n");
+    outputs.stage("--stats-json", j.dump(2) + "\n");
   }
+  outputs.commit();
   std::printf("%s: %ux%u, %s/%s/%s, %zu primitives, build %.1f ms, upload %.1f ms\n",
               scene.source.c_str(), a.view.width, a.view.height, backend->name().c_str(),
               layout_name(popts.layout), traversal_name(popts.traversal), scene.prim_count(),

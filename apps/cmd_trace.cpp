@@ -1,9 +1,13 @@
+#include <fmt/format.h>
+
 #include <cstdio>
 #include <memory>
 
 #include "cli_commands.h"
 #include "cli_common.h"
+#include "octrace/file_io.h"
 #include "octrace/image_io.h"
+#include "output_files.h"
 
 namespace octrace::cli {
 
@@ -14,14 +18,26 @@ struct TraceArgs {
 };
 
 int run_trace(const TraceArgs& a) {
+  apply_memory_budget(a.scene);
+  OutputFiles outputs;
+  outputs.add("--hits", a.hits);
+  std::vector<std::string> inputs = scene_input_paths(a.scene);
+  inputs.push_back(a.rays);
+  outputs.check_not_inputs(inputs);
   const std::vector<OctRay> rays = read_rays(a.rays);
+  // The hits, and the hits file's copy of them.
+  require_memory(fmt::format("the hits of {} rays", rays.size()),
+                 rays.size() * (sizeof(OctHit) + 8));
   const Scene scene = load_scene_with_progress(a.scene);
+  outputs.check_not_inputs(scene.input_files);
   auto backend = create_backend(a.scene.backend, backend_options(a.scene));
+  check_device_option(a.scene, backend->name());
   const PreparedRun run = prepare_run(scene, pipeline_options(a.scene, scene));
   auto ds = backend->upload(run.prepared);
   std::vector<OctHit> hits;
   backend->trace(*ds, rays, hits);
-  write_hits(a.hits, hits, static_cast<std::uint32_t>(hits.size()), 1);
+  outputs.stage("--hits", encode_hits(a.hits, hits, static_cast<std::uint32_t>(hits.size()), 1));
+  outputs.commit();
   std::size_t hit_count = 0;
   for (const auto& h : hits) hit_count += h.prim >= 0;
   std::printf("%zu rays, %zu hits, wrote %s\n", rays.size(), hit_count, a.hits.c_str());

@@ -16,28 +16,8 @@
 namespace octrace {
 namespace {
 
-std::string exe() {
-  const char* e = std::getenv("OCTRACE_EXE");
-  return e ? e : std::string(OCTRACE_BINARY_DIR) + "/apps/octrace";
-}
-
-struct Result {
-  int code;
-  std::string out;  // stdout and stderr together
-};
-
-Result run(const std::string& args) {
-  const std::string cmd = exe() + " " + args + " 2>&1";
-  Result r{-1, {}};
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf{};
-  std::size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using Result = test::CommandResult;
+Result run(const std::string& args) { return test::run_octrace(args); }
 
 TEST(Cli, RendersDefaultSceneWithStatsAndHits) {
   const auto dir = test::scratch_dir();

@@ -15,6 +15,7 @@
 #include <sstream>
 
 #include "octrace/error.h"
+#include "octrace/file_io.h"
 
 namespace octrace {
 
@@ -75,18 +76,10 @@ float get_f32(const unsigned char* p) {
   return f;
 }
 
-std::string read_all(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw InputError(path, 0, fmt::format("cannot open: {}", std::strerror(errno)));
-  std::ostringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
-
 }  // namespace
 
-void write_png(const std::string& path, const std::vector<OctPixel>& pixels, std::uint32_t width,
-               std::uint32_t height) {
+std::string encode_png(const std::string& path, const std::vector<OctPixel>& pixels,
+                       std::uint32_t width, std::uint32_t height) {
   if (pixels.size() != static_cast<std::size_t>(width) * height)
     throw Error(
         fmt::format("{}: image has {} pixels, expected {}x{}", path, pixels.size(), width, height));
@@ -114,11 +107,16 @@ void write_png(const std::string& path, const std::vector<OctPixel>& pixels, std
   }
   png_write_end(png, nullptr);
   png_destroy_write_struct(&png, &info);
-  write_file_atomic(path, out);
+  return out;
 }
 
-void write_hits(const std::string& path, const std::vector<OctHit>& hits, std::uint32_t width,
-                std::uint32_t height) {
+void write_png(const std::string& path, const std::vector<OctPixel>& pixels, std::uint32_t width,
+               std::uint32_t height) {
+  write_file_atomic(path, encode_png(path, pixels, width, height));
+}
+
+std::string encode_hits(const std::string& path, const std::vector<OctHit>& hits,
+                        std::uint32_t width, std::uint32_t height) {
   if (hits.size() != static_cast<std::size_t>(width) * height)
     throw Error(fmt::format("{}: {} hits, expected {}x{}", path, hits.size(), width, height));
   std::string s = "OCTHITS1";
@@ -129,12 +127,18 @@ void write_hits(const std::string& path, const std::vector<OctHit>& hits, std::u
     put_u32(s, static_cast<std::uint32_t>(h.prim));
     put_f32(s, h.t);
   }
-  write_file_atomic(path, s);
+  return s;
+}
+
+void write_hits(const std::string& path, const std::vector<OctHit>& hits, std::uint32_t width,
+                std::uint32_t height) {
+  write_file_atomic(path, encode_hits(path, hits, width, height));
 }
 
 std::vector<OctHit> read_hits(const std::string& path, std::uint32_t* width,
                               std::uint32_t* height) {
-  const std::string s = read_all(path);
+  // The format allows 2^64 entries; the memory budget bounds what is read.
+  const std::string s = read_input_file(path, UINT64_MAX, "a hits file");
   const auto* p = reinterpret_cast<const unsigned char*>(s.data());
   if (s.size() < 16 || s.compare(0, 8, "OCTHITS1") != 0)
     throw InputError::at_byte(path, 0, "not a hits file (expected the magic OCTHITS1)");
@@ -144,6 +148,7 @@ std::vector<OctHit> read_hits(const std::string& path, std::uint32_t* width,
     throw InputError::at_byte(path, 16,
                               fmt::format("header claims {}x{} hits ({} bytes) but {} bytes follow",
                                           w, h, n * 8, s.size() - 16));
+  require_memory(fmt::format("reading the {} hits of {}", n, path), n * sizeof(OctHit));
   std::vector<OctHit> hits(n);
   for (std::uint64_t i = 0; i < n; ++i) {
     hits[i].prim = static_cast<std::int32_t>(get_u32(p + 16 + 8 * i));
@@ -155,7 +160,8 @@ std::vector<OctHit> read_hits(const std::string& path, std::uint32_t* width,
 }
 
 std::vector<OctRay> read_rays(const std::string& path) {
-  const std::string s = read_all(path);
+  // A uint32 count of 32-byte rays after the 16-byte header is the most the format allows.
+  const std::string s = read_input_file(path, 16 + (std::uint64_t{UINT32_MAX} * 32), "a rays file");
   const auto* p = reinterpret_cast<const unsigned char*>(s.data());
   if (s.size() < 16 || s.compare(0, 8, "OCTRAYS1") != 0)
     throw InputError::at_byte(path, 0, "not a rays file (expected the magic OCTRAYS1)");
@@ -165,6 +171,8 @@ std::vector<OctRay> read_rays(const std::string& path) {
     throw InputError::at_byte(path, 16,
                               fmt::format("header claims {} rays ({} bytes) but {} bytes follow", n,
                                           static_cast<std::uint64_t>(n) * 32, s.size() - 16));
+  require_memory(fmt::format("reading the {} rays of {}", n, path),
+                 static_cast<std::uint64_t>(n) * sizeof(OctRay));
   std::vector<OctRay> rays(n);
   for (std::uint32_t i = 0; i < n; ++i) {
     const unsigned char* r = p + 16 + 32 * static_cast<std::size_t>(i);
@@ -172,9 +180,12 @@ std::vector<OctRay> read_rays(const std::string& path) {
     for (int k = 0; k < 8; ++k) {
       v[k] = get_f32(r + 4 * k);
       // tmax may be +inf (an unbounded ray); everything else must be finite.
+      const std::int64_t at = 16 + 32 * static_cast<std::int64_t>(i) + 4 * k;
       if (std::isnan(v[k]) || (k != 7 && !std::isfinite(v[k])))
-        throw InputError::at_byte(path, 16 + 32 * static_cast<std::int64_t>(i) + 4 * k,
-                                  fmt::format("ray {} has a NaN or infinite value", i));
+        throw InputError::at_byte(path, at, fmt::format("ray {} has a NaN or infinite value", i));
+      if (k == 7 && v[k] == -INFINITY)
+        throw InputError::at_byte(
+            path, at, fmt::format("ray {} has tmax -inf; tmax must be finite or +inf", i));
     }
     rays[i].org_tmin = float4{v[0], v[1], v[2], v[6]};
     rays[i].dir_tmax = float4{v[3], v[4], v[5], v[7]};

@@ -1,6 +1,11 @@
 #include "test_support.h"
 
+#include <sys/wait.h>
+
+#include <array>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <random>
 #include <set>
@@ -39,6 +44,24 @@ std::filesystem::path write_scratch(const std::string& name, const std::string& 
   std::ofstream f(p, std::ios::binary);
   f << contents;
   return p;
+}
+
+std::string octrace_exe() {
+  const char* e = std::getenv("OCTRACE_EXE");
+  return e ? e : std::string(OCTRACE_BINARY_DIR) + "/apps/octrace";
+}
+
+CommandResult run_octrace(const std::string& args, const std::string& prefix) {
+  const std::string cmd = prefix + " " + octrace_exe() + " " + args + " 2>&1";
+  CommandResult r{-1, {}};
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return r;
+  std::array<char, 4096> buf{};
+  std::size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
+  const int status = pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
 }
 
 std::vector<OctRay> probe_rays(const Scene& s, std::size_t n, std::uint32_t seed) {

@@ -25,6 +25,16 @@ std::filesystem::path scratch_dir();
 // Writes text or bytes to a file in scratch_dir() and returns its path.
 std::filesystem::path write_scratch(const std::string& name, const std::string& contents);
 
+// The octrace binary ($OCTRACE_EXE, else the build tree's apps/octrace) run with `args` through
+// the shell, after `prefix` (environment assignments, `timeout 20`); its exit code (-1 when it
+// did not exit normally) and stdout and stderr together.
+struct CommandResult {
+  int code;
+  std::string out;
+};
+CommandResult run_octrace(const std::string& args, const std::string& prefix = "");
+std::string octrace_exe();
+
 // n rays from inside and around the scene's bounds (grown by 10% each side) in random directions,
 // a quarter of them with an exact +0 or -0 component (axis-aligned cameras make those every
 // frame); tmin 0, tmax infinity. The same seed gives the same rays.

@@ -17,10 +17,17 @@ void write_file_atomic(const std::string& path, const std::string& bytes);
 void write_png(const std::string& path, const std::vector<OctPixel>& pixels, std::uint32_t width,
                std::uint32_t height);
 
+// The PNG bytes write_png writes; `path` only names the image in messages.
+std::string encode_png(const std::string& path, const std::vector<OctPixel>& pixels,
+                       std::uint32_t width, std::uint32_t height);
+
 // Hits file (docs/file-formats.md): "OCTHITS1", uint32 width, uint32 height, then per entry int32
 // prim and float32 t, little endian.
 void write_hits(const std::string& path, const std::vector<OctHit>& hits, std::uint32_t width,
                 std::uint32_t height);
+// The bytes write_hits writes.
+std::string encode_hits(const std::string& path, const std::vector<OctHit>& hits,
+                        std::uint32_t width, std::uint32_t height);
 std::vector<OctHit> read_hits(const std::string& path, std::uint32_t* width, std::uint32_t* height);
 
 // Rays file: "OCTRAYS1", uint32 count, uint32 0, then per ray float32 ox oy oz dx dy dz tmin tmax.
