@@ -161,7 +161,9 @@ class JsonSceneReader {
   void expect_keys(const json& v, const std::string& where,
                    std::initializer_list<const char*> allowed) const {
     expect_object(v, where);
-    for (const auto& [key, value] : v.items()) {
+    for (const auto& item : v.items()) {
+      // Not a structured binding: clang 14 cannot capture one in the lambda below.
+      const std::string& key = item.key();
       if (std::none_of(allowed.begin(), allowed.end(), [&](const char* a) { return key == a; })) {
         std::string list;
         for (const char* a : allowed) list += std::string(list.empty() ? "" : ", ") + a;
