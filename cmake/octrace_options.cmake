@@ -4,6 +4,7 @@ set(OCTRACE_WITH_OPENCL "AUTO" CACHE STRING "Build the OpenCL backend: ON, OFF o
 set(OCTRACE_WITH_CUDA "AUTO" CACHE STRING "Build the CUDA backend: ON, OFF or AUTO (when nvcc is found)")
 option(OCTRACE_BUILD_TESTS "Build the test suite" ON)
 option(OCTRACE_BUILD_BENCH "Build the benchmarks" ON)
+option(OCTRACE_FUZZ "Build the libFuzzer harnesses of tests/fuzz (needs clang with libFuzzer)" OFF)
 option(OCTRACE_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
 
 if(NOT OCTRACE_WITH_TBB)
