@@ -240,3 +240,30 @@ TEST(CliReliability, TinySceneIsFramedAtItsOwnSize) {
 
 }  // namespace
 }  // namespace octrace
+
+namespace octrace {
+namespace {
+
+TEST(CliReliability, OpenClBuildFailureWritesNothing) {
+  // The kernel source as OCTRACE_KERNEL_SOURCE_DIR reads it, with one header broken: the program
+  // build fails, which must give the build log, a non-zero exit and no output.
+  const auto info = run_octrace("info");
+  if (info.out.find("opencl  usable") == std::string::npos)
+    GTEST_SKIP() << "no usable OpenCL device";
+  const fs::path src(OCTRACE_SOURCE_DIR), root = scratch_dir() / "src";
+  for (const char* dir : {"core/kernel", "backends/opencl/kernel"}) {
+    fs::create_directories(root / dir);
+    fs::copy(src / dir, root / dir, fs::copy_options::recursive);
+  }
+  std::ofstream(root / "core/kernel/geom/triangle.h", std::ios::app) << "\nthis is not OpenCL C;\n";
+  const auto png = scratch_dir() / "a.png";
+  const auto r =
+      run_octrace("render builtin:room --backend opencl --width 8 --height 8 -o " + png.string(),
+                  "OCTRACE_KERNEL_SOURCE_DIR=" + root.string());
+  EXPECT_NE(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("triangle.h"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(png));
+}
+
+}  // namespace
+}  // namespace octrace
