@@ -10,6 +10,7 @@
 #include <string>
 
 #include "octrace/error.h"
+#include "octrace/file_io.h"
 #include "octrace/scenes.h"
 #include "test_support.h"
 
@@ -467,4 +468,24 @@ TEST(InputFiles, FifoAndOversizedFilesAreRefusedBeforeReading) {
   std::filesystem::resize_file(big, std::uintmax_t{65} << 20);
   const std::string msg = input_error_of([&] { load_json_scene(big.string()); });
   EXPECT_NE(msg.find("more than the 64.0 MiB that a JSON scene may be"), std::string::npos) << msg;
+}
+
+TEST(InputFiles, PlyElementsMustFitTheMemoryBudget) {
+  // 1000 vertices declared and present: what the reader reserves for them is checked first.
+  std::string text =
+      "ply\nformat ascii 1.0\nelement vertex 1000\nproperty float x\nproperty float y\nproperty "
+      "float z\nend_header\n";
+  for (int i = 0; i < 1000; ++i) text += std::to_string(i) + " 0 0\n";
+  const auto path = write_scratch("budget.ply", text).string();
+  octrace::set_memory_budget(8 << 10);
+  std::string msg;
+  try {
+    load_ply(path);
+  } catch (const ResourceError& e) {
+    msg = e.what();
+  }
+  octrace::set_memory_budget(octrace::default_memory_budget());
+  EXPECT_NE(msg.find(path + ": the 1000 instances of element 'vertex' needs"), std::string::npos)
+      << msg;
+  EXPECT_NO_THROW(load_ply(path));
 }

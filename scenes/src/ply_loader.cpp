@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "octrace/error.h"
+#include "octrace/file_io.h"
 #include "octrace/scenes.h"
 #include "ply_header.h"
 #include "read_file.h"
@@ -144,6 +145,7 @@ class AsciiReader {
     return static_cast<std::int64_t>(d);
   }
 
+  const std::string& path() const { return path_; }
   [[noreturn]] void fail(const std::string& msg) const { throw InputError(path_, line_, msg); }
   // A problem with the instance as a whole: its line.
   [[noreturn]] void fail_instance(const std::string& msg) const { fail(msg); }
@@ -229,6 +231,7 @@ class BinaryReader {
   }
 
   std::size_t offset() const { return pos_; }
+  const std::string& path() const { return path_; }
   void set_element(const Element* e) { element_ = e; }
 
   // Reports the offset where the offending value starts.
@@ -316,8 +319,20 @@ void read_body(Reader& r, const Header& h, std::size_t body_bytes, MeshData& out
     // An element without properties has no data, not even blank lines.
     if (e.props.empty()) continue;
     if constexpr (std::is_same_v<Reader, BinaryReader>) r.set_element(&e);
-    // Reserve no more than the body could hold, so a lying header cannot force a huge allocation.
-    const std::uint64_t plausible = std::min<std::uint64_t>(e.count, body_bytes / 2 + 1);
+    // Reserve no more than the body could hold, so a lying header cannot force a huge allocation:
+    // an instance takes at least one byte per value in binary (a list at least its count) and two
+    // in ascii (a digit and a blank). What is reserved must fit the memory budget.
+    std::uint64_t min_instance = 0;
+    for (const auto& p : e.props)
+      min_instance +=
+          std::is_same_v<Reader, BinaryReader> ? type_size(p.is_list ? p.count_type : p.type) : 2;
+    const std::uint64_t plausible =
+        std::min<std::uint64_t>(e.count, body_bytes / std::max<std::uint64_t>(min_instance, 1) + 1);
+    if (e.role == Role::vertex || e.role == Role::face)
+      require_memory(
+          r.path() + ": the " + std::to_string(plausible) + " instances of element '" + e.name +
+              "'",
+          plausible * (e.role == Role::vertex ? 2 * sizeof(glm::vec3) : sizeof(Triangle)));
     if (e.role == Role::vertex) out.vertices.reserve(plausible);
     const bool with_normals = e.role == Role::vertex && e.nxyz[0] >= 0;
     if (with_normals) out.normals.reserve(plausible);
