@@ -16,6 +16,10 @@ endif()
 set(OCTRACE_HOST_FP_FLAGS -ffp-contract=off -fno-fast-math)
 
 if(OCTRACE_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
-  add_link_options(-fsanitize=address,undefined)
+  # Host C and C++ only: nvcc does not take these flags, and device code has no sanitizer here.
+  # No recovery from undefined behaviour, so that a report fails its test.
+  add_compile_options($<$<COMPILE_LANGUAGE:C,CXX>:-fsanitize=address,undefined>
+                      $<$<COMPILE_LANGUAGE:C,CXX>:-fno-sanitize-recover=undefined>
+                      $<$<COMPILE_LANGUAGE:C,CXX>:-fno-omit-frame-pointer>)
+  add_link_options($<$<LINK_LANGUAGE:C,CXX>:-fsanitize=address,undefined>)
 endif()
