@@ -4,6 +4,7 @@ set(OCTRACE_WITH_OPENCL "AUTO" CACHE STRING "Build the OpenCL backend: ON, OFF o
 set(OCTRACE_WITH_CUDA "AUTO" CACHE STRING "Build the CUDA backend: ON, OFF or AUTO (when nvcc is found)")
 option(OCTRACE_BUILD_TESTS "Build the test suite" ON)
 option(OCTRACE_BUILD_BENCH "Build the benchmarks" ON)
+option(OCTRACE_FUZZ "Build the libFuzzer harnesses of tests/fuzz (needs clang with libFuzzer)" OFF)
 option(OCTRACE_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
 
 if(NOT OCTRACE_WITH_TBB)
@@ -15,6 +16,10 @@ endif()
 set(OCTRACE_HOST_FP_FLAGS -ffp-contract=off -fno-fast-math)
 
 if(OCTRACE_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
-  add_link_options(-fsanitize=address,undefined)
+  # Host C and C++ only: nvcc does not take these flags, and device code has no sanitizer here.
+  # No recovery from undefined behaviour, so that a report fails its test.
+  add_compile_options($<$<COMPILE_LANGUAGE:C,CXX>:-fsanitize=address,undefined>
+                      $<$<COMPILE_LANGUAGE:C,CXX>:-fno-sanitize-recover=undefined>
+                      $<$<COMPILE_LANGUAGE:C,CXX>:-fno-omit-frame-pointer>)
+  add_link_options($<$<LINK_LANGUAGE:C,CXX>:-fsanitize=address,undefined>)
 endif()
