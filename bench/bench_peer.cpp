@@ -141,7 +141,8 @@ std::string ratio(double a, double b) { return b > 0 ? fmt::format("{:.3f}", a /
 
 int run(int argc, char** argv) {
   CLI::App app{"octrace against Intel Embree 3: same scenes, same primary rays, same threads"};
-  std::vector<std::string> scenes, backends{"tbb"}, layouts{"linear", "hash"}, traversals{"bfs"};
+  std::vector<std::string> scenes, backends{"tbb"}, layouts{"linear", "hash", "sparse"},
+      traversals{"bfs", "ordered"};
   unsigned width = 512, height = 512;
   int frames = 10, build_repeats = 3, max_depth = 7, max_prims = 8, points_max_prims = 1;
   int threads = 0;

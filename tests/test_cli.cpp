@@ -184,3 +184,29 @@ TEST(Cli, MalformedRaysFileNamesTheFileAndOffset) {
 
 }  // namespace
 }  // namespace octrace
+
+namespace octrace {
+namespace {
+
+// A specialised variant chosen because it covers the scene's mask must not switch on an effect
+// the mask leaves off: the lit sphere traces shadow rays by default and none with --features
+// triangles, through the same compiled variant (sparse_ordered_tri, whose mask has shadows).
+TEST(Cli, FeaturesLeftOffStayOffInASpecialisedVariant) {
+  const auto dir = test::scratch_dir();
+  auto stats_of = [&](const std::string& extra) {
+    const auto stats = dir / "s.json";
+    const Result r = run("render builtin:sphere:2 --backend tbb --width 32 --height 32 -o " +
+                         (dir / "s.png").string() + " --stats-json " + stats.string() + extra);
+    EXPECT_EQ(r.code, 0) << r.out;
+    return nlohmann::json::parse(std::ifstream(stats));
+  };
+  const auto lit = stats_of("");
+  const auto plain = stats_of(" --features triangles");
+  EXPECT_GT(lit["rays"]["shadow"].get<int>(), 0);
+  EXPECT_EQ(plain["rays"]["shadow"].get<int>(), 0);
+  EXPECT_EQ(plain["kernel_variant"], lit["kernel_variant"]);
+  EXPECT_EQ(plain["kernel_variant"], "sparse_ordered_tri");
+}
+
+}  // namespace
+}  // namespace octrace

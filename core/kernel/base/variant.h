@@ -11,7 +11,11 @@
 #include "kernel/base/shared_types.h"
 
 #ifdef OCT_FEATURES_FIXED
-#define OCT_HAS_FEATURE(info, bit) (((OCT_FEATURES_FIXED) & (bit)) != 0u)
+/* A bit outside the variant's mask is a compile-time 0 (its code is dropped); a bit inside it is
+ * still the scene's own, so a variant chosen because it covers the scene never turns on an effect
+ * the scene's mask leaves off (--features triangles on a lit mesh traces no shadow rays). */
+#define OCT_HAS_FEATURE(info, bit) \
+  ((((OCT_FEATURES_FIXED) & (bit)) != 0u) && ((((info)->features) & (bit)) != 0u))
 #else
 #define OCT_HAS_FEATURE(info, bit) ((((info)->features) & (bit)) != 0u)
 #endif
