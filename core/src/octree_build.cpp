@@ -598,14 +598,15 @@ void build_levels(const Classifier& classifier, const OctreeParams& params, bool
   ScratchArray<std::uint32_t> ids(pages, guess), next_ids(pages, guess);  // by_id nodes' lists
   ScratchArray<std::uint8_t> sets(pages, guess);  // per entry of refs: the children that list it
   ScratchArray<Chunk> chunks(pages, refs.size() / 64);
-  ScratchArray<std::array<std::uint32_t, 8>> child_counts(pages, refs.size() / 4);
   const auto leaf_limit = static_cast<std::uint32_t>(params.max_prims_per_leaf);
   for (int depth = 0;; ++depth) {
     std::pmr::vector<LevelNode>& level = out.nodes.back();
-    std::size_t chunk_count = 0;
-    for (const LevelNode& n : level)
-      if (depth < params.max_depth && n.count > leaf_limit)
-        chunk_count += (n.count + kChunkPrims - 1) / kChunkPrims;
+    std::size_t chunk_count = 0, split_candidates = 0;
+    for (const LevelNode& n : level) {
+      if (depth >= params.max_depth || n.count <= leaf_limit) continue;
+      chunk_count += (n.count + kChunkPrims - 1) / kChunkPrims;
+      ++split_candidates;
+    }
     chunks.reset(chunk_count);
     chunk_count = 0;
     for (std::uint32_t i = 0; depth < params.max_depth && i < level.size(); ++i) {
@@ -629,20 +630,37 @@ void build_levels(const Classifier& classifier, const OctreeParams& params, bool
       for (int o = 0; o < 8; ++o)
         ch.counts[o] = static_cast<std::uint32_t>(fields[o / 4] >> (16 * (o % 4)) & 0xffffu);
     });
-    child_counts.reset(level.size());
-    std::memset(child_counts.data(), 0, level.size() * sizeof(child_counts[0]));
-    for (std::size_t c = 0; c < chunks.size(); ++c)
-      for (int o = 0; o < 8; ++o) child_counts[chunks[c].node][o] += chunks[c].counts[o];
-
-    // What each node becomes; the leaves' lists go to the output now, in node order.
-    std::uint32_t internal = 0;
-    for (std::uint32_t i = 0; i < level.size(); ++i) {
+    // What each node becomes, in order. A classified node's children's counts are the sums over
+    // its chunks (contiguous, in node order). A leaf's list goes to the output now; an internal
+    // node's children go to the next level, with where their lists will be: children that will
+    // be split get PrimRefs, the others (most of them, near the depth limit) only ids.
+    std::pmr::vector<LevelNode> next(arena);
+    next.reserve(8 * split_candidates);
+    std::uint64_t ref_total = 0, id_total = 0;
+    const bool next_is_last = depth + 1 >= params.max_depth;
+    for (std::size_t i = 0, c = 0; i < level.size(); ++i) {
       LevelNode& n = level[i];
+      std::array<std::uint32_t, 8> counts{};
+      const bool classified = c < chunks.size() && chunks[c].node == i;
+      for (; c < chunks.size() && chunks[c].node == i; ++c)
+        for (int o = 0; o < 8; ++o) counts[o] += chunks[c].counts[o];
       if (n.count == 0) continue;
-      if (depth < params.max_depth && n.count > leaf_limit &&
-          !futile_split(child_counts[i], n.count)) {
+      if (classified && !futile_split(counts, n.count)) {
         n.kind = OCT_NODE_INTERNAL;
-        n.first_child = 8 * internal++;
+        n.first_child = static_cast<std::uint32_t>(next.size());
+        for (int o = 0; o < 8; ++o) {
+          LevelNode child;
+          child.centre = octree_child_centre(n.centre, n.half, o);
+          child.half = n.half * 0.5f;
+          child.key = morton_child_key(n.key, static_cast<std::uint32_t>(o));
+          child.count = counts[static_cast<std::size_t>(o)];
+          child.kind = child.count == 0 ? OCT_NODE_EMPTY_LEAF : OCT_NODE_LEAF;
+          child.by_id = next_is_last || child.count <= leaf_limit;
+          std::uint64_t& total = child.by_id ? id_total : ref_total;
+          child.begin = static_cast<std::uint32_t>(total);
+          total += child.count;
+          next.push_back(child);
+        }
         continue;
       }
       n.kind = OCT_NODE_LEAF;
@@ -653,31 +671,7 @@ void build_levels(const Classifier& classifier, const OctreeParams& params, bool
         for (std::uint32_t r = 0; r < n.count; ++r) out_ids[r] = refs[n.begin + r].id;
       }
     }
-    if (internal == 0) return;
-
-    // The next level's nodes, and where their lists go: children that will be split get PrimRefs,
-    // the others (most of them, near the depth limit) only ids.
-    std::pmr::vector<LevelNode> next(arena);
-    next.reserve(8 * static_cast<std::size_t>(internal));
-    std::uint64_t ref_total = 0, id_total = 0;
-    const bool next_is_last = depth + 1 >= params.max_depth;
-    for (std::uint32_t i = 0; i < level.size(); ++i) {
-      const LevelNode& n = level[i];
-      if (n.kind != OCT_NODE_INTERNAL) continue;
-      for (int o = 0; o < 8; ++o) {
-        LevelNode c;
-        c.centre = octree_child_centre(n.centre, n.half, o);
-        c.half = n.half * 0.5f;
-        c.key = morton_child_key(n.key, static_cast<std::uint32_t>(o));
-        c.count = child_counts[i][static_cast<std::size_t>(o)];
-        c.kind = c.count == 0 ? OCT_NODE_EMPTY_LEAF : OCT_NODE_LEAF;
-        c.by_id = next_is_last || c.count <= leaf_limit;
-        std::uint64_t& total = c.by_id ? id_total : ref_total;
-        c.begin = static_cast<std::uint32_t>(total);
-        total += c.count;
-        next.push_back(c);
-      }
-    }
+    if (next.empty()) return;
     if (std::max(ref_total, id_total) > UINT32_MAX)
       throw Error(fmt::format("octree build: level {} would list {} primitives, more than 2^32",
                               depth + 1, ref_total + id_total));
