@@ -4,10 +4,13 @@
 // be the serial one before anything is timed.
 #include <fmt/format.h>
 #include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <ctime>
 #include <memory>
@@ -53,6 +56,23 @@ bool same_tree(const CanonicalOctree& a, const CanonicalOctree& b) {
   return true;
 }
 
+// How many cores the machine gives this process right now: a fixed amount of independent work
+// spread over TBB's threads, its process CPU time divided by its wall time. On a machine shared
+// with other jobs this is what bounds the parallel build's speed-up, so the table reports it.
+double measured_parallelism() {
+  const double c0 = cpu_ms();
+  const auto t0 = std::chrono::steady_clock::now();
+  std::atomic<double> sink{0.0};
+  tbb::parallel_for(0, 64, [&](int i) {
+    double s = 0.0;
+    for (int k = 0; k < 400000; ++k) s += std::sqrt(static_cast<double>(k + i));
+    if (s < 0.0) sink = s;
+  });
+  const double wall =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return (cpu_ms() - c0) / wall;
+}
+
 struct Summary {
   double min = 0, median = 0, max = 0;
 };
@@ -82,11 +102,12 @@ int run(int argc, char** argv) {
                                                   threads);
   const std::size_t used =
       tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism);
+  std::printf("TBB threads %zu; measured parallelism %.2f cores\n\n", used, measured_parallelism());
   std::printf(
-      "| scene | triangles | depth | per leaf | nodes | refs | serial ms (min..max) | "
-      "parallel ms, %zu threads (min..max) | serial / parallel |\n",
+      "| scene | primitives | depth | per leaf | nodes | refs | serial ms (min..max) | serial CPU "
+      "ms | parallel ms, %zu threads (min..max) | serial / parallel |\n",
       used);
-  std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (const std::string& spec : scenes) {
     const Scene scene = load_scene(spec);
     for (int depth : depths) {
