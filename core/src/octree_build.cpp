@@ -62,6 +62,9 @@ constexpr std::size_t kParallelMinPrims = 20000;
 // (the children's cubes) is noise.
 constexpr std::uint32_t kChunkPrims = 2048;
 
+// A level's nodes are decided in blocks of this many, the unit of parallel work there.
+constexpr std::uint32_t kBlockNodes = 1024;
+
 struct DBox {
   glm::dvec3 lo{0.0};
   glm::dvec3 hi{0.0};
@@ -560,6 +563,14 @@ constexpr std::array<std::array<std::uint64_t, 2>, 256> kCountFields = [] {
   return t;
 }();
 
+// A run of a level's nodes, decided as one piece of work: what it adds to the next level's nodes,
+// PrimRefs and ids and to the leaf lists, and then where that goes.
+struct NodeBlock {
+  std::uint32_t begin = 0, end = 0;
+  std::size_t first_chunk = 0;  // the first chunk of a node in the block, if any
+  std::uint64_t children = 0, refs = 0, ids = 0, leaf_ids = 0;  // counts, then offsets
+};
+
 // A split is futile when every child that receives primitives receives all of them and at least
 // two do: coincident or overlapping primitives that straddle a plane stay together at every depth,
 // and splitting them further would only copy the same list into ever more cells (1000 identical
@@ -598,15 +609,14 @@ void build_levels(const Classifier& classifier, const OctreeParams& params, bool
   ScratchArray<std::uint32_t> ids(pages, guess), next_ids(pages, guess);  // by_id nodes' lists
   ScratchArray<std::uint8_t> sets(pages, guess);  // per entry of refs: the children that list it
   ScratchArray<Chunk> chunks(pages, refs.size() / 64);
+  ScratchArray<NodeBlock> blocks(pages, refs.size() / kBlockNodes + 1);
   const auto leaf_limit = static_cast<std::uint32_t>(params.max_prims_per_leaf);
   for (int depth = 0;; ++depth) {
     std::pmr::vector<LevelNode>& level = out.nodes.back();
-    std::size_t chunk_count = 0, split_candidates = 0;
-    for (const LevelNode& n : level) {
-      if (depth >= params.max_depth || n.count <= leaf_limit) continue;
-      chunk_count += (n.count + kChunkPrims - 1) / kChunkPrims;
-      ++split_candidates;
-    }
+    std::size_t chunk_count = 0;
+    for (const LevelNode& n : level)
+      if (depth < params.max_depth && n.count > leaf_limit)
+        chunk_count += (n.count + kChunkPrims - 1) / kChunkPrims;
     chunks.reset(chunk_count);
     chunk_count = 0;
     for (std::uint32_t i = 0; depth < params.max_depth && i < level.size(); ++i) {
@@ -630,51 +640,94 @@ void build_levels(const Classifier& classifier, const OctreeParams& params, bool
       for (int o = 0; o < 8; ++o)
         ch.counts[o] = static_cast<std::uint32_t>(fields[o / 4] >> (16 * (o % 4)) & 0xffffu);
     });
-    // What each node becomes, in order. A classified node's children's counts are the sums over
-    // its chunks (contiguous, in node order). A leaf's list goes to the output now; an internal
-    // node's children go to the next level, with where their lists will be: children that will
-    // be split get PrimRefs, the others (most of them, near the depth limit) only ids.
-    std::pmr::vector<LevelNode> next(arena);
-    next.reserve(8 * split_candidates);
-    std::uint64_t ref_total = 0, id_total = 0;
+    // What each node becomes. A classified node's children's counts are the sums over its chunks
+    // (contiguous, in node order). A leaf's list goes to the output now; an internal node's
+    // children go to the next level, with where their lists will be: children that will be split
+    // get PrimRefs, the others (most of them, near the depth limit) only ids. Blocks of nodes are
+    // decided independently (pass 1), their offsets summed in order, and their output written
+    // (pass 2).
     const bool next_is_last = depth + 1 >= params.max_depth;
-    for (std::size_t i = 0, c = 0; i < level.size(); ++i) {
-      LevelNode& n = level[i];
+    const auto child_counts = [&](std::size_t i, std::size_t& c) {
       std::array<std::uint32_t, 8> counts{};
-      const bool classified = c < chunks.size() && chunks[c].node == i;
       for (; c < chunks.size() && chunks[c].node == i; ++c)
         for (int o = 0; o < 8; ++o) counts[o] += chunks[c].counts[o];
-      if (n.count == 0) continue;
-      if (classified && !futile_split(counts, n.count)) {
-        n.kind = OCT_NODE_INTERNAL;
-        n.first_child = static_cast<std::uint32_t>(next.size());
-        for (int o = 0; o < 8; ++o) {
-          LevelNode child;
-          child.centre = octree_child_centre(n.centre, n.half, o);
-          child.half = n.half * 0.5f;
-          child.key = morton_child_key(n.key, static_cast<std::uint32_t>(o));
-          child.count = counts[static_cast<std::size_t>(o)];
-          child.kind = child.count == 0 ? OCT_NODE_EMPTY_LEAF : OCT_NODE_LEAF;
-          child.by_id = next_is_last || child.count <= leaf_limit;
-          std::uint64_t& total = child.by_id ? id_total : ref_total;
-          child.begin = static_cast<std::uint32_t>(total);
-          total += child.count;
-          next.push_back(child);
+      return counts;
+    };
+    const auto child_by_id = [&](std::uint32_t count) {
+      return next_is_last || count <= leaf_limit;
+    };
+    blocks.reset((level.size() + kBlockNodes - 1) / kBlockNodes);
+    for_each_index(parallel, blocks.size(), [&](std::size_t b) {
+      NodeBlock& blk = blocks[b];
+      blk = NodeBlock{};
+      blk.begin = static_cast<std::uint32_t>(b * kBlockNodes);
+      blk.end =
+          static_cast<std::uint32_t>(std::min<std::size_t>(blk.begin + kBlockNodes, level.size()));
+      blk.first_chunk = static_cast<std::size_t>(
+          std::lower_bound(chunks.data(), chunks.data() + chunks.size(), blk.begin,
+                           [](const Chunk& ch, std::uint32_t node) { return ch.node < node; }) -
+          chunks.data());
+      for (std::size_t i = blk.begin, c = blk.first_chunk; i < blk.end; ++i) {
+        LevelNode& n = level[i];
+        const bool classified = c < chunks.size() && chunks[c].node == i;
+        const std::array<std::uint32_t, 8> counts = child_counts(i, c);
+        if (n.count == 0) continue;
+        if (classified && !futile_split(counts, n.count)) {
+          n.kind = OCT_NODE_INTERNAL;
+          blk.children += 8;
+          for (std::uint32_t k : counts) (child_by_id(k) ? blk.ids : blk.refs) += k;
+        } else {
+          n.kind = OCT_NODE_LEAF;
+          blk.leaf_ids += n.count;
         }
-        continue;
       }
-      n.kind = OCT_NODE_LEAF;
-      std::uint32_t* out_ids = out.leaf_prims.extend(n.count);
-      if (n.by_id) {
-        std::memcpy(out_ids, &ids[n.begin], n.count * sizeof(std::uint32_t));
-      } else {
-        for (std::uint32_t r = 0; r < n.count; ++r) out_ids[r] = refs[n.begin + r].id;
-      }
+    });
+    std::uint64_t children = 0, ref_total = 0, id_total = 0, leaf_ids = 0;
+    for (std::size_t b = 0; b < blocks.size(); ++b) {
+      NodeBlock& blk = blocks[b];
+      blk.children = std::exchange(children, children + blk.children);
+      blk.refs = std::exchange(ref_total, ref_total + blk.refs);
+      blk.ids = std::exchange(id_total, id_total + blk.ids);
+      blk.leaf_ids = std::exchange(leaf_ids, leaf_ids + blk.leaf_ids);
     }
-    if (next.empty()) return;
     if (std::max(ref_total, id_total) > UINT32_MAX)
       throw Error(fmt::format("octree build: level {} would list {} primitives, more than 2^32",
                               depth + 1, ref_total + id_total));
+    std::pmr::vector<LevelNode> next(children, arena);
+    std::uint32_t* const leaf_out = out.leaf_prims.extend(leaf_ids);
+    for_each_index(parallel, blocks.size(), [&](std::size_t b) {
+      const NodeBlock& blk = blocks[b];
+      std::uint64_t child = blk.children, ref_at = blk.refs, id_at = blk.ids,
+                    leaf_at = blk.leaf_ids;
+      for (std::size_t i = blk.begin, c = blk.first_chunk; i < blk.end; ++i) {
+        LevelNode& n = level[i];
+        const std::array<std::uint32_t, 8> counts = child_counts(i, c);
+        if (n.kind == OCT_NODE_INTERNAL) {
+          n.first_child = static_cast<std::uint32_t>(child);
+          for (int o = 0; o < 8; ++o) {
+            LevelNode& ch = next[child++];
+            ch.centre = octree_child_centre(n.centre, n.half, o);
+            ch.half = n.half * 0.5f;
+            ch.key = morton_child_key(n.key, static_cast<std::uint32_t>(o));
+            ch.count = counts[static_cast<std::size_t>(o)];
+            ch.kind = ch.count == 0 ? OCT_NODE_EMPTY_LEAF : OCT_NODE_LEAF;
+            ch.by_id = child_by_id(ch.count);
+            std::uint64_t& at = ch.by_id ? id_at : ref_at;
+            ch.begin = static_cast<std::uint32_t>(at);
+            at += ch.count;
+          }
+        } else if (n.kind == OCT_NODE_LEAF) {
+          std::uint32_t* to = leaf_out + leaf_at;
+          leaf_at += n.count;
+          if (n.by_id) {
+            std::memcpy(to, &ids[n.begin], n.count * sizeof(std::uint32_t));
+          } else {
+            for (std::uint32_t r = 0; r < n.count; ++r) to[r] = refs[n.begin + r].id;
+          }
+        }
+      }
+    });
+    if (children == 0) return;
 
     // Each chunk's place in the next level: its node's children's ranges, after the chunks of the
     // same node before it.
