@@ -718,12 +718,14 @@ void build_levels(const Classifier& classifier, const OctreeParams& params, bool
           }
         } else if (n.kind == OCT_NODE_LEAF) {
           std::uint32_t* to = leaf_out + leaf_at;
-          leaf_at += n.count;
           if (n.by_id) {
             std::memcpy(to, &ids[n.begin], n.count * sizeof(std::uint32_t));
           } else {
             for (std::uint32_t r = 0; r < n.count; ++r) to[r] = refs[n.begin + r].id;
           }
+          // From here on a leaf's begin is its list's place in the output.
+          n.begin = static_cast<std::uint32_t>(to - out.leaf_prims.data());
+          leaf_at += n.count;
         }
       }
     });
@@ -765,44 +767,48 @@ void build_levels(const Classifier& classifier, const OctreeParams& params, bool
 }
 
 // Writes the levels into `tree` breadth first: each level's nodes in order, after all of the
-// levels above, and the leaf lists concatenated in the same order.
-void emit(const Levels& levels, CanonicalOctree& tree) {
-  std::size_t total = 0;
-  for (const auto& l : levels.nodes) total += l.size();
+// levels above, and the leaf lists as build_levels concatenated them.
+void emit(const Levels& levels, bool parallel, CanonicalOctree& tree) {
+  std::vector<std::size_t> level_base(levels.nodes.size() + 1, 0);
+  for (std::size_t d = 0; d < levels.nodes.size(); ++d)
+    level_base[d + 1] = level_base[d] + levels.nodes[d].size();
+  const std::size_t total = level_base.back();
   tree.nodes.clear();
   tree.nodes.reserve(total);
   prepare_for_writing(tree.nodes.data(), total * sizeof(OctreeNode));
+  tree.nodes.resize(total);
   tree.leaf_prims.clear();
   tree.leaf_prims.reserve(levels.leaf_prims.size());
   prepare_for_writing(tree.leaf_prims.data(), levels.leaf_prims.size() * sizeof(std::uint32_t));
   tree.leaf_prims.assign(levels.leaf_prims.data(),
                          levels.leaf_prims.data() + levels.leaf_prims.size());
-  std::uint32_t first_prim = 0;
   for (std::size_t d = 0; d < levels.nodes.size(); ++d) {
     const auto& l = levels.nodes[d];
-    const std::size_t next_base = tree.nodes.size() + l.size();
     for (const LevelNode& n : l) {
-      OctreeNode out;
-      out.centre = n.centre;
-      out.half = n.half;
-      out.kind = n.kind;
-      out.level = static_cast<std::int32_t>(d);
-      out.key = n.key;
-      if (n.kind == OCT_NODE_INTERNAL) {
-        ++tree.internal;
-        for (int o = 0; o < 8; ++o)
-          out.children[o] = static_cast<std::int32_t>(next_base + n.first_child + o);
-      } else if (n.kind == OCT_NODE_LEAF) {
-        ++tree.leaves;
-        out.first_prim = first_prim;
-        out.prim_count = n.count;
-        first_prim += n.count;
-        tree.max_leaf_prims = std::max(tree.max_leaf_prims, n.count);
-      } else {
-        ++tree.empty_leaves;
-      }
-      tree.nodes.push_back(out);
+      tree.internal += n.kind == OCT_NODE_INTERNAL;
+      tree.leaves += n.kind == OCT_NODE_LEAF;
+      tree.empty_leaves += n.kind == OCT_NODE_EMPTY_LEAF;
+      if (n.kind == OCT_NODE_LEAF) tree.max_leaf_prims = std::max(tree.max_leaf_prims, n.count);
     }
+    for_each_index(parallel, (l.size() + kBlockNodes - 1) / kBlockNodes, [&](std::size_t b) {
+      const std::size_t end = std::min<std::size_t>((b + 1) * kBlockNodes, l.size());
+      for (std::size_t i = b * kBlockNodes; i < end; ++i) {
+        const LevelNode& n = l[i];
+        OctreeNode& out = tree.nodes[level_base[d] + i];
+        out.centre = n.centre;
+        out.half = n.half;
+        out.kind = n.kind;
+        out.level = static_cast<std::int32_t>(d);
+        out.key = n.key;
+        if (n.kind == OCT_NODE_INTERNAL) {
+          for (int o = 0; o < 8; ++o)
+            out.children[o] = static_cast<std::int32_t>(level_base[d + 1] + n.first_child + o);
+        } else if (n.kind == OCT_NODE_LEAF) {
+          out.first_prim = n.begin;
+          out.prim_count = n.count;
+        }
+      }
+    });
   }
   tree.depth = static_cast<int>(levels.nodes.size()) - 1;
 }
@@ -874,7 +880,7 @@ CanonicalOctree build_octree(const Scene& scene, const OctreeParams& params,
   root.count = static_cast<std::uint32_t>(scene.prim_count());
   levels.nodes.emplace_back(1, root, &arena);
   build_levels(Classifier(scene.triangles.size()), params, parallel, &pages, &arena, refs, levels);
-  emit(levels, tree);
+  emit(levels, parallel, tree);
   tree.build_threads = parallel ? threads : 1;
   return tree;
 }
