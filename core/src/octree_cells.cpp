@@ -1,0 +1,212 @@
+#include "octree_cells.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "octrace/error.h"
+#include "octrace/octree.h"
+
+namespace octrace {
+
+namespace cells {
+
+namespace {
+
+// The root cube is the bounds' cube grown by this relative amount, so that primitives on the
+// scene's boundary lie strictly inside it and no ray test at the root ever grazes them.
+constexpr double kRootRelativeMargin = 1e-4;
+
+// Overlap tests use the node's cube grown by this fraction of (half + |centre|), some sixteen
+// times the float rounding of a coordinate of that size (6e-8 relative). The cubes themselves are
+// exact; the margin absorbs rounding in the kernel's ray-primitive tests, whose hit points may lie
+// a few ulps off the primitive, and keeps this file correct should a cube ever not be exact.
+constexpr double kOverlapRelativeMargin = 1e-6;
+
+double max_abs(const glm::vec3& v) {
+  return std::max({std::fabs(static_cast<double>(v.x)), std::fabs(static_cast<double>(v.y)),
+                   std::fabs(static_cast<double>(v.z))});
+}
+
+// Separating-axis test (Akenine-Moller 2001) of a triangle against a cube at the origin with
+// half-size h: the three box normals, the triangle's plane, and the nine cross products of box
+// axes and triangle edges. The cross products with a unit axis are written out (x cross e is
+// (0, -e.z, e.y)), and "the least projection exceeds r" as "every projection does"; each
+// projection and radius is the same floating-point expression as the general cross and dot
+// products give, without their multiplications by zero, so the answers are those of the general
+// form bit for bit. A degenerate triangle keeps the axes that are non-zero, so a segment or a
+// point is tested as such and never rejected wrongly.
+bool sat_triangle_cube(const glm::dvec3& v0, const glm::dvec3& v1, const glm::dvec3& v2, double h) {
+  // Whether the projections p0..p2 lie all beyond r or all beyond -r. Bitwise operators, so that
+  // the test is branch-free; the caller branches once on its result.
+  const auto separated = [](double p0, double p1, double p2, double r) {
+    return ((p0 > r) & (p1 > r) & (p2 > r)) | ((p0 < -r) & (p1 < -r) & (p2 < -r));
+  };
+  for (int a = 0; a < 3; ++a)
+    if (separated(v0[a], v1[a], v2[a], h)) return false;
+  const glm::dvec3 edges[3] = {v1 - v0, v2 - v1, v0 - v2};
+  const glm::dvec3 n = glm::cross(edges[0], edges[1]);
+  if (!(std::fabs(glm::dot(n, v0)) <= h * (std::fabs(n.x) + std::fabs(n.y) + std::fabs(n.z))))
+    return false;
+  for (const glm::dvec3& e : edges) {
+    if (separated(e.y * v0.z - e.z * v0.y, e.y * v1.z - e.z * v1.y, e.y * v2.z - e.z * v2.y,
+                  h * (std::fabs(e.z) + std::fabs(e.y))))
+      return false;
+    if (separated(e.z * v0.x - e.x * v0.z, e.z * v1.x - e.x * v1.z, e.z * v2.x - e.x * v2.z,
+                  h * (std::fabs(e.z) + std::fabs(e.x))))
+      return false;
+    if (separated(e.x * v0.y - e.y * v0.x, e.x * v1.y - e.y * v1.x, e.x * v2.y - e.y * v2.x,
+                  h * (std::fabs(e.y) + std::fabs(e.x))))
+      return false;
+  }
+  return true;
+}
+
+// Arvo's test: the squared distance from the sphere's centre to the cube against r squared,
+// strict (see sphere_box_overlap).
+bool arvo_sphere_cube_strict(const glm::dvec3& c, double r, const glm::dvec3& bc, double h) {
+  double d2 = 0.0;
+  for (int a = 0; a < 3; ++a) {
+    const double lo = bc[a] - h, hi = bc[a] + h;
+    if (c[a] < lo)
+      d2 += (lo - c[a]) * (lo - c[a]);
+    else if (c[a] > hi)
+      d2 += (c[a] - hi) * (c[a] - hi);
+  }
+  return d2 < r * r;
+}
+
+bool triangle_cube(const glm::vec3& centre, float half, const glm::vec3& a, const glm::vec3& b,
+                   const glm::vec3& c) {
+  const glm::dvec3 bc = to_d(centre);
+  return sat_triangle_cube(to_d(a) - bc, to_d(b) - bc, to_d(c) - bc, enlarged_half(centre, half));
+}
+
+bool sphere_cube(const glm::vec3& centre, float half, const glm::vec3& sc, float r) {
+  return arvo_sphere_cube_strict(to_d(sc), std::fabs(static_cast<double>(r)), to_d(centre),
+                                 static_cast<double>(half));
+}
+
+}  // namespace
+
+// The cube a conservative test uses: the float cube, in double, grown by the margin above.
+double enlarged_half(const glm::vec3& centre, float half) {
+  const double h = static_cast<double>(half);
+  return h + kOverlapRelativeMargin * (h + max_abs(centre));
+}
+
+// The root cube: centred on the primitives' bounds, half the largest extent, grown so that every
+// primitive lies strictly inside it, and placed on a dyadic grid so that every node's float cube is
+// exact.
+//
+// Why the grid: a node's faces are centre +- half in float. With arbitrary values each face is
+// rounded on its own, so the upper face of one cell and the lower face of its neighbour can differ
+// by an ulp, leaving a crack between them (or an overlap). A ray lying in that plane, such as an
+// axis-aligned ray through the middle of the scene, then misses both cells' box tests and the
+// primitives behind the crack. Instead, every centre and face of every level down to max_depth is
+// made an integer multiple of one power of two u, small enough in magnitude (below 2^24 u) to be a
+// float: then octree_child_centre's additions and the kernel's centre +- half are exact, siblings
+// share their faces bit for bit, and children tile their parent. The cost is a cube up to
+// (2^max_depth + 1) u larger than the tight one, where u is about (|centre| + half) / 2^24: a
+// relative 2^-13 at depth 10 for a scene around the origin, more for a scene far from it, where
+// float could not resolve finer cells anyway.
+// The cube for a grid-aligned scene, when it exists: anchored at the bounds' low corner, with the
+// smallest power-of-two side that covers them, and exact in float down to max_depth (the low
+// corner a multiple of the finest half-size, every coordinate below 2^24 of those units). The
+// thesis's cloud (integer bounds, unit cells) then has the scene's own grid cells as the octree's
+// cells at one level, so each non-empty leaf is one cell holding one point (thesis section 3.2).
+// A centred cube would cut every grid cell and push the tree to the depth limit.
+namespace {
+
+bool anchored_root_cube(const DBox& all, int max_depth, glm::vec3& centre, float& half) {
+  const glm::dvec3 ext = all.hi - all.lo;
+  const double emax = std::max({ext.x, ext.y, ext.z});
+  if (!(emax > 0.0)) return false;
+  double side = std::ldexp(1.0, std::ilogb(emax));
+  if (side < emax) side *= 2.0;
+  const double unit = std::ldexp(side, -(max_depth + 1));
+  const double limit = std::ldexp(1.0, 24);
+  for (int a = 0; a < 3; ++a) {
+    const double k = all.lo[a] / unit;
+    if (k != std::nearbyint(k) || (std::fabs(all.lo[a]) + side) / unit >= limit) return false;
+  }
+  centre = glm::vec3(static_cast<float>(all.lo.x + 0.5 * side),
+                     static_cast<float>(all.lo.y + 0.5 * side),
+                     static_cast<float>(all.lo.z + 0.5 * side));
+  half = static_cast<float>(0.5 * side);
+  return true;
+}
+
+}  // namespace
+
+void root_cube(const DBox& all, int max_depth, glm::vec3& centre, float& half) {
+  for (int a = 0; a < 3; ++a)
+    if (!std::isfinite(all.lo[a]) || !std::isfinite(all.hi[a]))
+      throw Error(
+          "octree build: the scene has a non-finite coordinate (Scene::validate rejects it)");
+  if (anchored_root_cube(all, max_depth, centre, half)) return;
+  const glm::dvec3 c = 0.5 * (all.lo + all.hi);
+  const glm::dvec3 ext = all.hi - all.lo;
+  const double cmax = std::max({std::fabs(c.x), std::fabs(c.y), std::fabs(c.z)});
+  // The absolute floor keeps a scene that is a single point (or coincident primitives) from
+  // getting a zero-sized cube.
+  const double need =
+      0.5 * std::max({ext.x, ext.y, ext.z}) * (1.0 + kRootRelativeMargin) + 1e-6 * (1.0 + cmax);
+  const double cells = std::ldexp(1.0, max_depth);  // finest cells per half-side
+  const double limit = std::ldexp(1.0, 24);         // integers below this are exact floats
+  double u = std::ldexp(1.0, std::ilogb(cmax + need) - 24);
+  for (;;) {
+    glm::dvec3 grid_centre;
+    double shift = 0.0, cmax_units = 0.0;
+    for (int a = 0; a < 3; ++a) {
+      grid_centre[a] = std::nearbyint(c[a] / u);
+      shift = std::max(shift, std::fabs(grid_centre[a] * u - c[a]));
+      cmax_units = std::max(cmax_units, std::fabs(grid_centre[a]));
+    }
+    // Half-size in units of u: enough to cover the bounds after the centre moved onto the grid,
+    // and a multiple of 2^max_depth so that the finest half-size is a whole number of units.
+    const double n = std::ceil(std::ceil((need + shift) / u) / cells) * cells;
+    if (cmax_units + n < limit) {
+      centre =
+          glm::vec3(static_cast<float>(grid_centre.x * u), static_cast<float>(grid_centre.y * u),
+                    static_cast<float>(grid_centre.z * u));
+      half = static_cast<float>(n * u);
+      break;
+    }
+    u *= 2.0;
+  }
+  for (int a = 0; a < 3; ++a) {
+    // Both hold by construction (all values involved are exact floats); checked because the whole
+    // build relies on them.
+    const float lo = centre[a] - half, hi = centre[a] + half;
+    if (!(static_cast<double>(lo) < all.lo[a] && static_cast<double>(hi) > all.hi[a]))
+      throw Error("octree build: internal error placing the root cube");
+  }
+}
+
+}  // namespace cells
+
+using cells::to_d;
+
+glm::vec3 octree_child_centre(const glm::vec3& centre, float half, int octant) {
+  const float q = half * 0.5f;
+  return glm::vec3((octant & 1) ? centre.x + q : centre.x - q,
+                   (octant & 2) ? centre.y + q : centre.y - q,
+                   (octant & 4) ? centre.z + q : centre.z - q);
+}
+
+bool triangle_box_overlap(const glm::vec3& centre, float half, const glm::vec3& a,
+                          const glm::vec3& b, const glm::vec3& c) {
+  return cells::triangle_cube(centre, half, a, b, c);
+}
+
+// Spheres are tested exactly and strictly (squared distance < r^2, no margin). A sphere that only
+// touches a cube at one point need not be listed there: a ray reaching that point also touches the
+// cube on the sphere's side of the tangent plane, which the sphere's interior reaches and which
+// therefore lists it, and the kernel's widened box test visits every cube a ray touches. This is
+// what lets the thesis's cloud (radius 0.5 in unit cells, touching its neighbours' faces) end in
+// leaves of exactly one cell, as its section 3.2 says, instead of splitting to the depth limit.
+bool sphere_box_overlap(const glm::vec3& centre, float half, const glm::vec3& sc, float r) {
+  return cells::sphere_cube(centre, half, sc, r);
+}
+
+}  // namespace octrace
