@@ -60,7 +60,8 @@ void HugePageResource::do_deallocate(void* p, std::size_t bytes, std::size_t ali
     return;
   }
 #endif
-  ::operator delete(p, bytes, std::align_val_t(alignment));
+  // Unsized: clang does not declare the sized form without -fsized-deallocation.
+  ::operator delete(p, std::align_val_t(alignment));
 }
 
 void prepare_for_writing(void* data, std::size_t bytes) {
