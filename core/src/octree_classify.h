@@ -1,0 +1,196 @@
+// Classifying a node's primitives into its children for the octree builder (octree_build.cpp):
+// float thresholds that decide exactly as the double tests would, four-lane box tests, and the
+// exact tests of octree_cells.cpp only where a primitive straddles children. Every shortcut gives
+// the exact tests' answer, so the tree is theirs. Private to core/src.
+#pragma once
+
+#include <array>
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <glm/glm.hpp>
+#include <type_traits>
+
+#include "octrace/octree.h"
+#include "octree_cells.h"
+
+namespace octrace::cells {
+
+// The largest float not above d, and the smallest not below it. For a float x, x <= d exactly
+// when x <= float_at_or_below(d), so the candidate tests below can compare float bounds against
+// float thresholds and decide exactly what the double comparison would.
+inline float float_at_or_below(double d) {
+  float f = static_cast<float>(d);
+  if (static_cast<double>(f) > d) f = std::nextafter(f, -INFINITY);
+  return f;
+}
+
+inline float float_at_or_above(double d) {
+  float f = static_cast<float>(d);
+  if (static_cast<double>(f) < d) f = std::nextafter(f, INFINITY);
+  return f;
+}
+
+// Octant o lies on side (o >> a) & 1 of axis a. kSideOctants[a][s] is the set of octants (bit o)
+// on the sides in s (bit 0: the lower side, bit 1: the upper one).
+inline constexpr std::uint8_t kSideOctants[3][4] = {
+    {0x00, 0x55, 0xaa, 0xff}, {0x00, 0x33, 0xcc, 0xff}, {0x00, 0x0f, 0xf0, 0xff}};
+
+// Four floats in one vector register, through the GCC and Clang vector extension (SSE on x86,
+// NEON on ARM): the classification compares every primitive's box with twelve thresholds, and
+// doing that one float at a time was, after the exact tests, the largest cost of the build. Lane
+// a holds axis a; lane 3 is unused and masked out wherever it could matter.
+using Float4 = float __attribute__((vector_size(16)));
+using Int4 = std::int32_t __attribute__((vector_size(16)));
+
+inline Float4 float4(const float (&axes)[3][2], int side) {
+  return Float4{axes[0][side], axes[1][side], axes[2][side], 0.0f};
+}
+
+// Loads 16 bytes from a corner of a PrimRef: its three coordinates and whatever follows (the next
+// corner, or the id), which lands in lane 3.
+inline Float4 load_corner(const glm::vec3& v) {
+  Float4 out;
+  std::memcpy(&out, &v, sizeof out);
+  return out;
+}
+
+inline Float4 min4(Float4 a, Float4 b) { return a < b ? a : b; }
+inline Float4 max4(Float4 a, Float4 b) { return a > b ? a : b; }
+
+// The children (bit o) on the sides that a box reaches, indexed by six bits: bit a for the lower
+// side of axis a, bit 3 + a for the upper one.
+inline constexpr std::array<std::uint8_t, 64> kReachedOctants = [] {
+  std::array<std::uint8_t, 64> t{};
+  for (unsigned i = 0; i < 64; ++i) {
+    unsigned set = 0xff;
+    for (unsigned a = 0; a < 3; ++a) {
+      const unsigned sides = ((i >> a) & 1u) | ((i >> (a + 3)) & 1u) << 1;
+      set &= (sides & 1u ? kSideOctants[a][1] : 0u) | (sides & 2u ? kSideOctants[a][2] : 0u);
+    }
+    t[i] = static_cast<std::uint8_t>(set);
+  }
+  return t;
+}();
+
+// What classifying a node's primitives needs to know about its eight children.
+struct ChildFrame {
+  glm::vec3 centres[8];
+  float half = 0.0f;
+  // The children's enlarged cubes along each axis, per side (siblings on the same side of an axis
+  // share that axis's float interval, since octree_child_centre computes it the same way for
+  // each): in double for spheres, and as the equivalent float thresholds for triangles.
+  double side_lo[3][2], side_hi[3][2];
+  float fside_lo[3][2], fside_hi[3][2];
+  // The children's float cubes themselves, per axis and side.
+  float face_lo[3][2], face_hi[3][2];
+  // fside_* and face_* per side, one axis per lane.
+  Float4 vside_lo[2], vside_hi[2], vface_lo[2], vface_hi[2];
+
+  ChildFrame(const glm::vec3& centre, float parent_half) {
+    for (int o = 0; o < 8; ++o) centres[o] = octree_child_centre(centre, parent_half, o);
+    half = parent_half * 0.5f;
+    for (int a = 0; a < 3; ++a) {
+      for (int s = 0; s < 2; ++s) {
+        const glm::vec3& c = centres[s << a];
+        const double h = enlarged_half(c, half);
+        side_lo[a][s] = static_cast<double>(c[a]) - h;
+        side_hi[a][s] = static_cast<double>(c[a]) + h;
+        fside_lo[a][s] = float_at_or_above(side_lo[a][s]);
+        fside_hi[a][s] = float_at_or_below(side_hi[a][s]);
+        face_lo[a][s] = c[a] - half;
+        face_hi[a][s] = c[a] + half;
+      }
+    }
+    for (int s = 0; s < 2; ++s) {
+      vside_lo[s] = float4(fside_lo, s);
+      vside_hi[s] = float4(fside_hi, s);
+      vface_lo[s] = float4(face_lo, s);
+      vface_hi[s] = float4(face_hi, s);
+    }
+  }
+};
+
+inline bool at_most_one(unsigned set) { return (set & (set - 1)) == 0; }
+
+// The child whose closed float cube holds the point, as a one-bit set, or 0 for a point outside
+// the node. A point on a plane between two children is given to the upper one only: callers
+// need one child that holds it, not all. No branches: the answers are close to random for the
+// straddling primitives this is asked about, and branches on them mispredict.
+inline unsigned child_holding(const ChildFrame& f, Float4 x) {
+  const Int4 upper = x >= f.vface_lo[1];
+  const Int4 inside = (x >= f.vface_lo[0]) & (x <= f.vface_hi[1]) & (upper | (x <= f.vface_hi[0]));
+  const Int4 octant = upper & Int4{1, 2, 4, 0};
+  return static_cast<unsigned>(inside[0] & inside[1] & inside[2] & 1)
+         << (octant[0] | octant[1] | octant[2]);
+}
+
+// A primitive as the levels' lists carry it: its id and its geometry, copied from the scene, so
+// that classifying a list reads it in order instead of the scene at random (the lists hold
+// ascending but scattered ids, and a cache miss per primitive cost more than the tests).
+// Triangles keep their three corners, spheres their centre in v[0] and radius in v[1].x.
+struct PrimRef {
+  glm::vec3 v[3];
+  std::uint32_t id;
+};
+static_assert(std::is_trivially_default_constructible_v<PrimRef>);
+
+// Decides which children of a node list each primitive.
+class Classifier {
+ public:
+  explicit Classifier(std::size_t triangles) : triangles_(triangles) {}
+
+  // The children (bit o for octant o) that list the primitive. A box that reaches one child only
+  // needs no exact test: whatever part of the primitive lies in the parent lies in that child, so
+  // listing it is conservative either way. Otherwise each candidate child is tested exactly.
+  unsigned children(const ChildFrame& f, const PrimRef& p) const {
+    return p.id < triangles_ ? triangle_children(f, p) : sphere_children(f, p.v[0], p.v[1].x);
+  }
+
+ private:
+  static unsigned triangle_children(const ChildFrame& f, const PrimRef& p) {
+    const Float4 v0 = load_corner(p.v[0]), v1 = load_corner(p.v[1]), v2 = load_corner(p.v[2]);
+    // The triangle's bounds are exact (minimum and maximum of floats), so comparing them with the
+    // float thresholds decides what the double comparison would. No branches, as above.
+    const Float4 lo = min4(min4(v0, v1), v2), hi = max4(max4(v0, v1), v2);
+    const Int4 lower = (lo <= f.vside_hi[0]) & (hi >= f.vside_lo[0]);
+    const Int4 upper = (lo <= f.vside_hi[1]) & (hi >= f.vside_lo[1]);
+    const Int4 bits = (lower & Int4{1, 2, 4, 0}) | (upper & Int4{8, 16, 32, 0});
+    const unsigned candidates = kReachedOctants[static_cast<unsigned>(bits[0] | bits[1] | bits[2])];
+    if (at_most_one(candidates)) return candidates;
+    // A child that holds a corner of the triangle in its float cube overlaps it by at least the
+    // margin, far more than the exact test's rounding, so that test would say yes: no need to run
+    // it.
+    const unsigned holding = child_holding(f, v0) | child_holding(f, v1) | child_holding(f, v2);
+    unsigned result = candidates & holding;
+    for (unsigned rest = candidates & ~holding; rest != 0; rest &= rest - 1) {
+      const int o = std::countr_zero(rest);
+      if (triangle_box_overlap(f.centres[o], f.half, p.v[0], p.v[1], p.v[2])) result |= 1u << o;
+    }
+    return result;
+  }
+
+  static unsigned sphere_children(const ChildFrame& f, const glm::vec3& centre, float radius) {
+    const glm::dvec3 c = to_d(centre);
+    const double r = std::fabs(static_cast<double>(radius));
+    unsigned candidates = 0xff;
+    for (int a = 0; a < 3; ++a) {
+      const double lo = c[a] - r, hi = c[a] + r;
+      const unsigned s = (lo <= f.side_hi[a][0] && hi >= f.side_lo[a][0] ? 1u : 0u) |
+                         (lo <= f.side_hi[a][1] && hi >= f.side_lo[a][1] ? 2u : 0u);
+      candidates &= kSideOctants[a][s];
+    }
+    if (at_most_one(candidates)) return candidates;
+    unsigned result = 0;
+    for (unsigned rest = candidates; rest != 0; rest &= rest - 1) {
+      const int o = std::countr_zero(rest);
+      if (sphere_box_overlap(f.centres[o], f.half, centre, radius)) result |= 1u << o;
+    }
+    return result;
+  }
+
+  std::size_t triangles_;
+};
+
+}  // namespace octrace::cells
