@@ -134,9 +134,7 @@ int run(int argc, char** argv) {
                    spec.c_str(), bname.c_str(), s.t.median, g.t.median, c.t.median);
     }
   }
-  std::fputs(md.c_str(), stdout);
-  if (!csv_path.empty()) write_file_atomic(csv_path, csv);
-  if (!md_path.empty()) write_file_atomic(md_path, md);
+  bench::write_tables(csv_path, csv, md_path, md);
   return 0;
 }
 

@@ -200,9 +200,7 @@ int run(int argc, char** argv) {
         r.prims_per_ray, rb, rc, re, static_cast<double>(r.layout_bytes) / (1024.0 * 1024.0),
         r.build_ms);
   }
-  if (!csv_path.empty()) write_file_atomic(csv_path, csv);
-  if (!md_path.empty()) write_file_atomic(md_path, md);
-  std::fputs(md.c_str(), stdout);
+  bench::write_tables(csv_path, csv, md_path, md);
   return 0;
 }
 

@@ -1,6 +1,6 @@
 // What the benchmark programs share: their main, which turns an exception (a validation failure,
 // a bad option, a missing file) into a message naming the program and exit status 2, and the
-// skipping of a backend that cannot run here.
+// skipping of a backend that cannot run here, and the writing of their result tables.
 #pragma once
 
 #include <cstdio>
@@ -9,6 +9,7 @@
 #include <string>
 
 #include "octrace/error.h"
+#include "octrace/image_io.h"
 #include "octrace/registry.h"
 
 namespace octrace::bench {
@@ -30,6 +31,14 @@ inline std::unique_ptr<Backend> backend_or_skip(const std::string& name) {
     std::fprintf(stderr, "skipping backend %s: %s\n", name.c_str(), e.what());
     return nullptr;
   }
+}
+
+// The Markdown table to stdout, and both tables to the files asked for (empty: not asked).
+inline void write_tables(const std::string& csv_path, const std::string& csv,
+                         const std::string& md_path, const std::string& md) {
+  std::fputs(md.c_str(), stdout);
+  if (!csv_path.empty()) write_file_atomic(csv_path, csv);
+  if (!md_path.empty()) write_file_atomic(md_path, md);
 }
 
 }  // namespace octrace::bench

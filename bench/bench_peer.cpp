@@ -408,9 +408,7 @@ int run(int argc, char** argv) {
         r.frame.min, r.frame.max, mrays(r), t1, s1, t8, s8, r.build.median, bt, r.ref.ties,
         r.ref.mismatches, vs1, vs8);
   }
-  if (!csv_path.empty()) write_file_atomic(csv_path, csv);
-  if (!md_path.empty()) write_file_atomic(md_path, md);
-  std::fputs(md.c_str(), stdout);
+  bench::write_tables(csv_path, csv, md_path, md);
   return 0;
 }
 
