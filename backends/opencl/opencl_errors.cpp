@@ -18,8 +18,8 @@ const char* status_meaning(cl_int status) {
     case CL_OUT_OF_HOST_MEMORY:
       return "; the host is out of memory";
     case CL_OUT_OF_RESOURCES:
-      return "; the device ran out of resources or failed while running (a lost or reset device "
-             "reports this)";
+      return "; the device ran out of resources or failed while running (a device lost or reset "
+             "may report this)";
     case CL_DEVICE_NOT_AVAILABLE:
       return "; the device is not available (in use, lost or reset)";
     default:
