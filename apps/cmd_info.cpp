@@ -17,7 +17,14 @@ std::function<int()> register_info(CLI::App& app) {
                   s.detail.c_str());
     std::printf("\ndevices:\n");
     for (const auto& l : backend_info_lines()) std::printf("  %s\n", l.c_str());
-    std::printf("\nlayouts: exhaustive linear hash\ntraversals: bfs\n");
+    std::printf("\nlayouts:");
+    for (Layout l : all_layouts()) std::printf(" %s", layout_name(l));
+    std::printf("\ntraversals:");
+    for (Traversal t : all_traversals()) std::printf(" %s", traversal_name(t));
+    std::printf("\npairings (layout:traversal):");
+    for (const auto& [l, t] : layout_traversal_pairs())
+      std::printf(" %s:%s", layout_name(l), traversal_name(t));
+    std::printf("\n");
     return 0;
   };
 }

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "octrace/image_io.h"
+#include "octrace/octree_layout.h"
 #include "test_support.h"
 
 namespace octrace {
@@ -202,6 +203,16 @@ TEST(Cli, MissingBackendIsReportedNotCrashed) {
   EXPECT_NE(r.code, 0);
   EXPECT_NE(r.out.find("cuda"), std::string::npos) << r.out;
   EXPECT_FALSE(std::filesystem::exists(dir / "x.png"));
+}
+
+TEST(Cli, InfoListsEveryLayoutAndTraversal) {
+  const Result info = run("info");
+  ASSERT_EQ(info.code, 0) << info.out;
+  for (Layout l : all_layouts())
+    EXPECT_NE(info.out.find(std::string(" ") + layout_name(l)), std::string::npos) << info.out;
+  for (Traversal t : all_traversals())
+    EXPECT_NE(info.out.find(std::string(" ") + traversal_name(t)), std::string::npos) << info.out;
+  EXPECT_NE(info.out.find(" sparse:ordered"), std::string::npos) << info.out;
 }
 
 TEST(Cli, SceneWithoutPrimitivesIsAnError) {
