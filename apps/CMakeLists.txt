@@ -1,9 +1,15 @@
 # The commands as a library, so that the fuzz harness of the command-line parser
 # (tests/fuzz/fuzz_cli.cpp) parses with exactly the app the tool builds.
-add_library(octrace_cli STATIC cli_common.cpp cmd_render.cpp cmd_info.cpp cmd_trace.cpp cmd_check.cpp output_files.cpp)
-target_include_directories(octrace_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+add_subdirectory(viewer)
+add_library(octrace_cli STATIC cli_common.cpp cmd_render.cpp cmd_info.cpp cmd_trace.cpp cmd_check.cpp output_files.cpp
+  viewer/cmd_view.cpp viewer/orbit_camera.cpp viewer/view_session.cpp)
+target_include_directories(octrace_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/viewer)
 target_link_libraries(octrace_cli PUBLIC octrace_scenes octrace_backends CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt TBB::tbb)
-target_compile_definitions(octrace_cli PRIVATE OCTRACE_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(octrace_cli PRIVATE OCTRACE_VERSION="${PROJECT_VERSION}" OCTRACE_HAVE_VIEWER_WINDOW=${OCTRACE_HAVE_VIEWER_WINDOW})
+target_link_libraries(octrace_cli PUBLIC glm::glm)
+if(OCTRACE_HAVE_VIEWER_WINDOW)
+  target_link_libraries(octrace_cli PUBLIC octrace_view_window)
+endif()
 target_compile_options(octrace_cli PRIVATE ${OCTRACE_HOST_FP_FLAGS} -Wall -Wextra)
 
 add_executable(octrace octrace_main.cpp)

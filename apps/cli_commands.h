@@ -13,5 +13,6 @@ std::function<int()> register_render(CLI::App& app);
 std::function<int()> register_info(CLI::App& app);
 std::function<int()> register_trace(CLI::App& app);
 std::function<int()> register_check(CLI::App& app);
+std::function<int()> register_view(CLI::App& app);
 
 }  // namespace octrace::cli

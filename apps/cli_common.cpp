@@ -199,17 +199,21 @@ Camera resolve_camera(const Scene& scene, const ViewOptions& v) {
   return c;
 }
 
-FrameParams make_view_frame(const Scene& scene, const ViewOptions& v) {
+FrameParams make_camera_frame(const Scene& scene, const Camera& camera,
+                              const std::vector<PointLight>& lights, const ViewOptions& v) {
   if (v.max_bounces > OCT_MAX_BOUNCES_LIMIT)
     throw OptionError("--max-bounces", fmt::format("{} is above the kernel's limit of {}",
                                                    v.max_bounces, OCT_MAX_BOUNCES_LIMIT));
   check_spp(v.spp);
   const OffsetOptions offset = parse_offset(v.offset);
-  FrameParams f =
-      make_frame(resolve_camera(scene, v), scene.lights, scene.background, v.width, v.height);
+  FrameParams f = make_frame(camera, lights, scene.background, v.width, v.height);
   f.frame.max_bounces = v.max_bounces;
   apply_frame_accuracy(f.frame, offset, v.spp);
   return f;
+}
+
+FrameParams make_view_frame(const Scene& scene, const ViewOptions& v) {
+  return make_camera_frame(scene, resolve_camera(scene, v), scene.lights, v);
 }
 
 }  // namespace octrace::cli

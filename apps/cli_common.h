@@ -64,5 +64,9 @@ Camera resolve_camera(const Scene& scene, const ViewOptions& v);
 // The frame of the resolved camera with the path limits, samples and offset mode of v;
 // OptionError("--max-bounces") past OCT_MAX_BOUNCES_LIMIT, "--spp" or "--offset" for a bad value.
 FrameParams make_view_frame(const Scene& scene, const ViewOptions& v);
+// The same for a given camera and lights (the viewer's, which the user moves); v's eye, target,
+// up and fov are not read.
+FrameParams make_camera_frame(const Scene& scene, const Camera& camera,
+                              const std::vector<PointLight>& lights, const ViewOptions& v);
 
 }  // namespace octrace::cli

@@ -13,7 +13,8 @@ int main(int argc, char** argv) {
   CLI::App app{"octrace: octree ray tracing on TBB, OpenCL and CUDA from one kernel source"};
   app.require_subcommand(1);
   const auto actions = {octrace::cli::register_render(app), octrace::cli::register_info(app),
-                        octrace::cli::register_trace(app), octrace::cli::register_check(app)};
+                        octrace::cli::register_trace(app), octrace::cli::register_check(app),
+                        octrace::cli::register_view(app)};
   // CLI11 reports a mistyped command only as an unexpected argument, without naming it as one.
   const CLI::App& const_app = app;
   const auto all = [](const CLI::App*) { return true; };

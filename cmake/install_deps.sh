@@ -10,6 +10,7 @@ packages=(
   ocl-icd-opencl-dev opencl-headers pocl-opencl-icd clinfo
   gnuplot-nox clang-format
   clang-14 libclang-rt-14-dev
+  libglfw3-dev libimgui-dev libgl-dev libgl1-mesa-dri xvfb xauth
 )
 
 missing=()

@@ -42,13 +42,13 @@ void write_file_atomic(const std::string& path, const std::string& bytes) {
   }
 }
 
-namespace {
-
 std::uint8_t to_srgb8(float linear) {
   float v = std::isfinite(linear) ? std::clamp(linear, 0.0f, 1.0f) : 0.0f;
   float s = v <= 0.0031308f ? 12.92f * v : 1.055f * std::pow(v, 1.0f / 2.4f) - 0.055f;
   return static_cast<std::uint8_t>(std::lround(s * 255.0f));
 }
+
+namespace {
 
 void png_write_to_string(png_structp png, png_bytep data, png_size_t len) {
   auto* out = static_cast<std::string*>(png_get_io_ptr(png));

@@ -13,6 +13,10 @@ namespace octrace {
 // Writes `bytes` to `path` atomically; throws Error naming the path on failure.
 void write_file_atomic(const std::string& path, const std::string& bytes);
 
+// One linear colour channel as the 8-bit sRGB value the PNG stores (clamped to [0, 1]; NaN and
+// infinities give 0). The viewer shows the same bytes.
+std::uint8_t to_srgb8(float linear);
+
 // 8-bit sRGB PNG from linear rgb pixels (clamped).
 void write_png(const std::string& path, const std::vector<OctPixel>& pixels, std::uint32_t width,
                std::uint32_t height);

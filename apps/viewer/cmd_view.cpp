@@ -1,0 +1,77 @@
+// `octrace view`: the interactive viewer's command. Its options are render's (scene, backend,
+// layout, traversal, knobs, camera, size), plus --frames and --screenshot for runs without a
+// person at the window (the CI test under xvfb-run). Without the window parts at build time, or
+// without a display, it says so and exits non-zero.
+#include <fmt/format.h>
+
+#include <memory>
+#include <optional>
+
+#include "cli_commands.h"
+#include "cli_common.h"
+#include "octrace/error.h"
+#include "octrace/image_io.h"
+#include "output_files.h"
+#include "view_session.h"
+#if OCTRACE_HAVE_VIEWER_WINDOW
+#include "view_window.h"
+#endif
+
+namespace octrace::cli {
+
+namespace {
+
+struct ViewArgs {
+  SceneOptions scene;
+  ViewOptions view;
+  std::optional<int> frames;
+  std::string screenshot;
+};
+
+int run_view(const ViewArgs& a) {
+  if (a.frames && *a.frames < 1)
+    throw OptionError("--frames", fmt::format("{} is not a positive count", *a.frames));
+#if !OCTRACE_HAVE_VIEWER_WINDOW
+  throw Error(
+      "view: this octrace was built without the viewer (GLFW 3.3, OpenGL or Dear ImGui was not "
+      "found at configure time; cmake/install_deps.sh installs libglfw3-dev and libimgui-dev)");
+#else
+  apply_memory_budget(a.scene);
+  OutputFiles outputs;
+  if (!a.screenshot.empty()) {
+    outputs.add("--screenshot", a.screenshot);
+    outputs.check_not_inputs(scene_input_paths(a.scene));
+  }
+  require_image_memory(a.view, sizeof(OctPixel) * 2 + 8);  // the frame, its copy, RGBA bytes
+  view::ViewSession session(a.scene, a.view);
+  view::WindowOptions w;
+  w.width = a.view.width;
+  w.height = a.view.height;
+  w.frames = a.frames.value_or(0);
+  const view::ShownFrame shown = view::run_view_window(session, w);
+  if (!a.screenshot.empty()) {
+    if (shown.pixels.empty())
+      throw Error(fmt::format("{}: no frame was displayed to write", a.screenshot));
+    outputs.stage("--screenshot",
+                  encode_png(a.screenshot, shown.pixels, shown.width, shown.height));
+    outputs.commit();
+  }
+  return 0;
+#endif
+}
+
+}  // namespace
+
+std::function<int()> register_view(CLI::App& app) {
+  auto args = std::make_shared<ViewArgs>();
+  CLI::App* sub = app.add_subcommand(
+      "view", "open a window that renders the scene continuously (docs/viewer.md)");
+  add_scene_options(*sub, args->scene, true);
+  add_view_options(*sub, args->view);
+  sub->add_option("--frames", args->frames, "close after N displayed frames");
+  sub->add_option("--screenshot", args->screenshot,
+                  "on close, write the last displayed frame as PNG");
+  return [sub, args]() { return sub->parsed() ? run_view(*args) : -1; };
+}
+
+}  // namespace octrace::cli

@@ -1,0 +1,439 @@
+// The viewer's display loop, after the thesis's system (section 4.1): the scene stays resident on
+// the backend, each frame sends only the camera, lights and settings, and the image reaches the
+// screen through an OpenGL pixel buffer object. A render thread owns the ViewSession, so the
+// window stays responsive while a slow frame renders; the panel (Dear ImGui) edits the settings.
+#define GL_GLEXT_PROTOTYPES 1
+#include "view_window.h"
+
+#include <GL/gl.h>
+#include <GL/glext.h>
+#include <GLFW/glfw3.h>
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <array>
+#include <condition_variable>
+#include <cstdio>
+#include <mutex>
+#include <thread>
+
+#include "backends/imgui_impl_glfw.h"
+#include "backends/imgui_impl_opengl2.h"
+#include "imgui.h"
+#include "octrace/error.h"
+#include "octrace/feature_mask.h"
+#include "octrace/image_io.h"
+#include "octrace/octree_layout.h"
+#include "octrace/registry.h"
+#include "orbit_camera.h"
+
+namespace octrace::view {
+
+namespace {
+
+// What the window asks the render thread for; gen counts the changes.
+struct Request {
+  Camera camera;
+  std::vector<PointLight> lights;
+  cli::SceneOptions so;
+  cli::ViewOptions vo;
+  std::uint32_t width = 0, height = 0;
+  std::uint64_t gen = 0;
+};
+
+// What the render thread last finished.
+struct Result {
+  std::vector<OctPixel> pixels;
+  std::vector<std::uint8_t> rgba;
+  std::uint32_t width = 0, height = 0;
+  FrameReport report;
+  std::string backend, device, variant, error;
+  std::uint64_t octree_bytes = 0, octree_nodes = 0, frames = 0;
+  double build_ms = 0.0;
+  cli::SceneOptions so;  // the settings in force (the last good ones after an error)
+  cli::ViewOptions vo;
+};
+
+class RenderThread {
+ public:
+  RenderThread(ViewSession& s, Request first) : session_(s), request_(std::move(first)) {
+    thread_ = std::thread([this] { loop(); });
+  }
+  ~RenderThread() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stop_ = true;
+    }
+    thread_.join();
+  }
+  void submit(const Request& r) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const std::uint64_t gen = request_.gen + 1;
+    request_ = r;
+    request_.gen = gen;
+  }
+  // Copies the newest finished frame into out when it is newer than out.frames.
+  bool fetch(Result& out) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (result_.frames == out.frames) return false;
+    out = result_;
+    return true;
+  }
+
+ private:
+  void loop() {
+    Result r;
+    std::uint64_t applied = ~0ull;
+    for (;;) {
+      Request q;
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (stop_) return;
+        q = request_;
+      }
+      session_.camera = q.camera;
+      session_.lights = q.lights;
+      if (q.gen != applied) {
+        applied = q.gen;
+        try {
+          session_.configure(q.so, q.vo);
+          r.error.clear();
+        } catch (const std::exception& e) {
+          r.error = e.what();
+        }
+      }
+      try {
+        r.report = session_.render(q.width, q.height, r.pixels);
+      } catch (const std::exception& e) {
+        r.error = e.what();
+      }
+      r.width = q.width;
+      r.height = q.height;
+      r.rgba.resize(r.pixels.size() * 4);
+      for (std::size_t i = 0; i < r.pixels.size(); ++i) {
+        const float4& c = r.pixels[i].color;
+        r.rgba[4 * i + 0] = to_srgb8(c.x);
+        r.rgba[4 * i + 1] = to_srgb8(c.y);
+        r.rgba[4 * i + 2] = to_srgb8(c.z);
+        r.rgba[4 * i + 3] = 255;
+      }
+      r.backend = session_.backend_name();
+      r.device = session_.device_description();
+      r.variant = session_.kernel_variant();
+      r.octree_bytes = session_.octree_bytes();
+      r.octree_nodes = session_.octree_nodes();
+      r.build_ms = session_.build_ms();
+      r.so = session_.scene_options();
+      r.vo = session_.view_options();
+      ++r.frames;
+      std::lock_guard<std::mutex> lock(mutex_);
+      result_ = r;
+    }
+  }
+
+  ViewSession& session_;
+  std::mutex mutex_;
+  Request request_;
+  Result result_;
+  bool stop_ = false;
+  std::thread thread_;
+};
+
+std::string glfw_error() {
+  const char* text = nullptr;
+  glfwGetError(&text);
+  return text ? text : "unknown GLFW error";
+}
+
+// A combo box over `names`; returns true when the user picked a different one.
+bool combo(const char* label, std::string& value, const std::vector<std::string>& names) {
+  bool changed = false;
+  if (ImGui::BeginCombo(label, value.c_str())) {
+    for (const std::string& n : names)
+      if (ImGui::Selectable(n.c_str(), n == value) && n != value) {
+        value = n;
+        changed = true;
+      }
+    ImGui::EndCombo();
+  }
+  return changed;
+}
+
+// The scene's primitive kinds plus the effects ticked in the panel, as a --features list.
+std::string features_text(std::uint32_t scene_mask, const std::array<bool, 4>& effects) {
+  static const char* kEffects[4] = {"shadows", "reflection", "refraction", "specular"};
+  std::string text;
+  for (const std::string& n :
+       feature_names(scene_mask & (OCT_FEATURE_TRIANGLES | OCT_FEATURE_SPHERES)))
+    text += (text.empty() ? "" : ",") + n;
+  for (int i = 0; i < 4; ++i)
+    if (effects[i]) text += std::string(text.empty() ? "" : ",") + kEffects[i];
+  return text;
+}
+
+// The panel: settings (edits q, returns true when they changed), lights, and the last frame's
+// numbers.
+bool draw_panel(Request& q, std::array<bool, 4>& effects, std::uint32_t scene_mask,
+                const Result& r) {
+  bool changed = false;
+  ImGui::SetNextWindowPos(ImVec2(8, 8), ImGuiCond_FirstUseEver);
+  ImGui::Begin("octrace");
+  std::vector<std::string> backends, layouts, traversals;
+  for (const auto& s : backend_statuses())
+    if (s.usable) backends.push_back(s.name);
+  for (Layout l : all_layouts()) layouts.emplace_back(layout_name(l));
+  for (Traversal t : all_traversals()) traversals.emplace_back(traversal_name(t));
+  changed |= combo("backend", q.so.backend, backends);
+  changed |= combo("layout", q.so.layout, layouts);
+  changed |= combo("traversal", q.so.traversal, traversals);
+  ImGui::Text("effects");
+  static const char* kEffects[4] = {"shadows", "reflection", "refraction", "specular"};
+  bool effects_changed = false;
+  for (int i = 0; i < 4; ++i) {
+    if (i) ImGui::SameLine();
+    effects_changed |= ImGui::Checkbox(kEffects[i], &effects[i]);
+  }
+  if (effects_changed) {
+    q.so.features = features_text(scene_mask, effects);
+    changed = true;
+  }
+  changed |= combo("triangle", q.so.triangle, {"watertight", "mt"});
+  changed |= combo("sphere", q.so.sphere, {"robust", "quadratic"});
+  changed |= combo("box", q.so.box, {"robust", "plain"});
+  changed |= combo("offset", q.vo.offset, {"error-bound", "epsilon", "none"});
+  int spp = static_cast<int>(q.vo.spp), bounces = static_cast<int>(q.vo.max_bounces);
+  if (ImGui::SliderInt("spp", &spp, 1, 64)) {
+    q.vo.spp = static_cast<unsigned>(spp);
+    changed = true;
+  }
+  if (ImGui::SliderInt("max bounces", &bounces, 0, OCT_MAX_BOUNCES_LIMIT)) {
+    q.vo.max_bounces = static_cast<unsigned>(bounces);
+    changed = true;
+  }
+  for (std::size_t i = 0; i < q.lights.size(); ++i)
+    ImGui::DragFloat3(fmt::format("light {}", i).c_str(), &q.lights[i].position.x, 0.01f);
+  ImGui::Separator();
+  ImGui::Text("%s: %s", r.backend.c_str(), r.device.c_str());
+  ImGui::Text("variant %s", r.variant.c_str());
+  ImGui::Text("%ux%u  frame %.2f ms  %.2f Mrays/s", r.width, r.height, r.report.frame_ms,
+              r.report.mrays);
+  ImGui::Text("rays: primary %llu  shadow %llu  reflection %llu  refraction %llu",
+              static_cast<unsigned long long>(r.report.rays.primary),
+              static_cast<unsigned long long>(r.report.rays.shadow),
+              static_cast<unsigned long long>(r.report.rays.reflection),
+              static_cast<unsigned long long>(r.report.rays.refraction));
+  ImGui::Text("octree: %llu nodes, %.2f MiB, built in %.1f ms",
+              static_cast<unsigned long long>(r.octree_nodes),
+              static_cast<double>(r.octree_bytes) / (1024.0 * 1024.0), r.build_ms);
+  if (!r.error.empty()) ImGui::TextColored(ImVec4(1, 0.4f, 0.4f, 1), "%s", r.error.c_str());
+  ImGui::TextDisabled("drag: orbit  right drag: pan  wheel: zoom  P: print camera");
+  ImGui::End();
+  return changed;
+}
+
+// The GL objects that show a frame: a pixel buffer object the frame is copied into and a texture
+// it is unpacked to, drawn as one quad over the window.
+struct Screen {
+  GLuint pbo = 0, tex = 0;
+  std::uint32_t width = 0, height = 0;
+  void upload(const Result& r) {
+    if (!pbo) {
+      glGenBuffers(1, &pbo);
+      glGenTextures(1, &tex);
+    }
+    glBindBuffer(GL_PIXEL_UNPACK_BUFFER, pbo);
+    glBufferData(GL_PIXEL_UNPACK_BUFFER, static_cast<GLsizeiptr>(r.rgba.size()), nullptr,
+                 GL_STREAM_DRAW);
+    if (void* dst = glMapBuffer(GL_PIXEL_UNPACK_BUFFER, GL_WRITE_ONLY)) {
+      std::copy(r.rgba.begin(), r.rgba.end(), static_cast<std::uint8_t*>(dst));
+      glUnmapBuffer(GL_PIXEL_UNPACK_BUFFER);
+    }
+    glBindTexture(GL_TEXTURE_2D, tex);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+    if (r.width != width || r.height != height)
+      glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, static_cast<GLsizei>(r.width),
+                   static_cast<GLsizei>(r.height), 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
+    glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, static_cast<GLsizei>(r.width),
+                    static_cast<GLsizei>(r.height), GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
+    glBindBuffer(GL_PIXEL_UNPACK_BUFFER, 0);
+    width = r.width;
+    height = r.height;
+  }
+  // The texture read back: the bytes the screen shows, to check the PBO path delivered the frame.
+  std::vector<std::uint8_t> read_back() const {
+    std::vector<std::uint8_t> bytes(static_cast<std::size_t>(width) * height * 4);
+    glBindTexture(GL_TEXTURE_2D, tex);
+    glPixelStorei(GL_PACK_ALIGNMENT, 4);
+    glGetTexImage(GL_TEXTURE_2D, 0, GL_RGBA, GL_UNSIGNED_BYTE, bytes.data());
+    return bytes;
+  }
+  void draw() const {
+    if (!tex) return;
+    glEnable(GL_TEXTURE_2D);
+    glBindTexture(GL_TEXTURE_2D, tex);
+    glBegin(GL_QUADS);  // the frame's first row is its top
+    glTexCoord2f(0, 1);
+    glVertex2f(-1, -1);
+    glTexCoord2f(1, 1);
+    glVertex2f(1, -1);
+    glTexCoord2f(1, 0);
+    glVertex2f(1, 1);
+    glTexCoord2f(0, 0);
+    glVertex2f(-1, 1);
+    glEnd();
+    glDisable(GL_TEXTURE_2D);
+  }
+  ~Screen() {
+    if (pbo) glDeleteBuffers(1, &pbo);
+    if (tex) glDeleteTextures(1, &tex);
+  }
+};
+
+// Mouse motion to camera motion; true when the camera moved.
+bool handle_mouse(GLFWwindow* win, Camera& cam, double& last_x, double& last_y, float scroll) {
+  double x, y;
+  glfwGetCursorPos(win, &x, &y);
+  const float dx = static_cast<float>(x - last_x), dy = static_cast<float>(y - last_y);
+  last_x = x;
+  last_y = y;
+  int w, h;
+  glfwGetWindowSize(win, &w, &h);
+  const float scale = 1.0f / static_cast<float>(std::max(h, 1));
+  bool moved = false;
+  if (!ImGui::GetIO().WantCaptureMouse) {
+    if (glfwGetMouseButton(win, GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS && (dx || dy)) {
+      cam = orbit(cam, -3.0f * dx * scale, -3.0f * dy * scale);
+      moved = true;
+    }
+    if (glfwGetMouseButton(win, GLFW_MOUSE_BUTTON_RIGHT) == GLFW_PRESS && (dx || dy)) {
+      cam = pan(cam, -dx * scale, dy * scale);
+      moved = true;
+    }
+    if (scroll != 0.0f) {
+      cam = zoom(cam, scroll);
+      moved = true;
+    }
+  }
+  return moved;
+}
+
+float g_scroll = 0.0f;  // wheel steps since the last frame (GLFW's callback has no user slot free
+                        // once ImGui chains it)
+
+}  // namespace
+
+ShownFrame run_view_window(ViewSession& session, const WindowOptions& o) {
+  glfwSetErrorCallback(nullptr);
+  if (!glfwInit())
+    throw Error(
+        fmt::format("view: no display ({}); set DISPLAY or run under xvfb-run", glfw_error()));
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 2);
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 1);
+  GLFWwindow* win = glfwCreateWindow(static_cast<int>(o.width), static_cast<int>(o.height),
+                                     "octrace view", nullptr, nullptr);
+  if (!win) {
+    const std::string why = glfw_error();
+    glfwTerminate();
+    throw Error(fmt::format("view: cannot open a window ({})", why));
+  }
+  glfwMakeContextCurrent(win);
+  glfwSwapInterval(1);
+  IMGUI_CHECKVERSION();
+  ImGui::CreateContext();
+  ImGui::GetIO().IniFilename = nullptr;  // no imgui.ini left in the working directory
+  ImGui_ImplGlfw_InitForOpenGL(win, true);
+  ImGui_ImplOpenGL2_Init();
+  glfwSetScrollCallback(win, [](GLFWwindow* w, double xo, double yo) {
+    ImGui_ImplGlfw_ScrollCallback(w, xo, yo);
+    g_scroll += static_cast<float>(yo);
+  });
+
+  Request q;
+  q.camera = session.camera;
+  q.lights = session.lights;
+  q.so = session.scene_options();
+  q.vo = session.view_options();
+  int fb_w, fb_h;
+  glfwGetFramebufferSize(win, &fb_w, &fb_h);
+  q.width = static_cast<std::uint32_t>(std::max(fb_w, 1));
+  q.height = static_cast<std::uint32_t>(std::max(fb_h, 1));
+  const std::uint32_t scene_mask = session.scene().features();
+  std::array<bool, 4> effects{
+      (scene_mask & OCT_FEATURE_SHADOWS) != 0, (scene_mask & OCT_FEATURE_REFLECTION) != 0,
+      (scene_mask & OCT_FEATURE_REFRACTION) != 0, (scene_mask & OCT_FEATURE_SPECULAR) != 0};
+  Result shown;
+  int displayed = 0;
+  {
+    Screen screen;
+    RenderThread worker(session, q);
+    double mx, my;
+    glfwGetCursorPos(win, &mx, &my);
+    bool p_down = false;
+    while (!glfwWindowShouldClose(win)) {
+      glfwWaitEventsTimeout(0.005);
+      ImGui_ImplOpenGL2_NewFrame();
+      ImGui_ImplGlfw_NewFrame();
+      ImGui::NewFrame();
+      bool changed = handle_mouse(win, q.camera, mx, my, g_scroll);
+      g_scroll = 0.0f;
+      glfwGetFramebufferSize(win, &fb_w, &fb_h);
+      if (fb_w > 0 && fb_h > 0 &&
+          (static_cast<std::uint32_t>(fb_w) != q.width ||
+           static_cast<std::uint32_t>(fb_h) != q.height)) {
+        q.width = static_cast<std::uint32_t>(fb_w);
+        q.height = static_cast<std::uint32_t>(fb_h);
+        changed = true;
+      }
+      const bool p_now = glfwGetKey(win, GLFW_KEY_P) == GLFW_PRESS;
+      if (p_now && !p_down && !ImGui::GetIO().WantCaptureKeyboard) {
+        std::printf("%s\n", camera_cli_options(q.camera).c_str());
+        std::fflush(stdout);
+      }
+      p_down = p_now;
+      const std::vector<PointLight> lights_before = q.lights;
+      changed |= draw_panel(q, effects, scene_mask, shown);
+      for (std::size_t i = 0; i < q.lights.size(); ++i)
+        changed |= q.lights[i].position != lights_before[i].position;
+      if (changed) worker.submit(q);
+      if (worker.fetch(shown)) {
+        if (!shown.error.empty()) {  // keep the panel on the settings in force
+          q.so = shown.so;
+          q.vo = shown.vo;
+        }
+        if (!shown.pixels.empty()) {
+          screen.upload(shown);
+          ++displayed;
+        }
+      }
+      ImGui::Render();
+      glViewport(0, 0, fb_w, fb_h);
+      glClearColor(0, 0, 0, 1);
+      glClear(GL_COLOR_BUFFER_BIT);
+      screen.draw();
+      ImGui_ImplOpenGL2_RenderDrawData(ImGui::GetDrawData());
+      glfwSwapBuffers(win);
+      if (o.frames > 0 && displayed >= o.frames) {
+        if (screen.read_back() != shown.rgba)
+          throw Error("view: the texture on the screen differs from the rendered frame");
+        break;
+      }
+    }
+  }
+  ImGui_ImplOpenGL2_Shutdown();
+  ImGui_ImplGlfw_Shutdown();
+  ImGui::DestroyContext();
+  glfwDestroyWindow(win);
+  glfwTerminate();
+  std::printf("view: %d frames displayed, the last %ux%u in %.2f ms on %s\n", displayed,
+              shown.width, shown.height, shown.report.frame_ms, shown.backend.c_str());
+  ShownFrame f;
+  f.pixels = std::move(shown.pixels);
+  f.width = shown.width;
+  f.height = shown.height;
+  f.displayed = displayed;
+  return f;
+}
+
+}  // namespace octrace::view

@@ -1,0 +1,85 @@
+// `octrace view` from the command line: without a display it says so and exits non-zero; under
+// xvfb-run (Debian's xvfb) it renders N frames through the window's pixel buffer object and writes
+// the last one shown, which must be byte for byte the PNG `octrace render` writes of the same
+// options, on every usable backend and for a moved camera. Skipped, with the reason, when the
+// viewer was built without its window or xvfb-run is missing.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+#include "test_support.h"
+
+namespace octrace {
+namespace {
+
+using Result = test::CommandResult;
+
+bool viewer_built() {
+  const Result r = test::run_octrace("view builtin:sphere:1 --width 8 --height 8 --frames 1",
+                                     "env -u DISPLAY -u WAYLAND_DISPLAY");
+  return r.out.find("built without the viewer") == std::string::npos;
+}
+
+bool have_xvfb() { return std::system("command -v xvfb-run > /dev/null 2>&1") == 0; }
+
+TEST(CliView, WithoutADisplayItSaysSoAndFails) {
+  const auto png = test::scratch_dir() / "never.png";
+  const Result r = test::run_octrace("view builtin:room --frames 1 --screenshot " + png.string(),
+                                     "env -u DISPLAY -u WAYLAND_DISPLAY");
+  EXPECT_NE(r.code, 0) << r.out;
+  if (viewer_built())
+    EXPECT_NE(r.out.find("no display"), std::string::npos) << r.out;
+  else
+    EXPECT_NE(r.out.find("built without the viewer"), std::string::npos) << r.out;
+  EXPECT_FALSE(std::filesystem::exists(png));
+}
+
+TEST(CliView, BadOptionsAreRefusedBeforeAWindowOpens) {
+  Result r = test::run_octrace("view builtin:room --frames 0");
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.out.find("--frames"), std::string::npos) << r.out;
+  if (!viewer_built()) GTEST_SKIP() << "octrace was built without the viewer window";
+  r = test::run_octrace("view builtin:room --frames 1 --layout sparse --traversal bfs",
+                        "env -u DISPLAY -u WAYLAND_DISPLAY");
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.out.find("--traversal"), std::string::npos) << r.out;
+  r = test::run_octrace("view builtin:room --frames 1 --screenshot /no/such/dir/x.png",
+                        "env -u DISPLAY -u WAYLAND_DISPLAY");
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.out.find("--screenshot"), std::string::npos) << r.out;
+}
+
+class CliViewXvfb : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(CliViewXvfb, ScreenshotIsTheRenderOfTheSameOptions) {
+  if (!viewer_built()) GTEST_SKIP() << "octrace was built without the viewer window";
+  if (!have_xvfb()) GTEST_SKIP() << "xvfb-run is not installed (Debian: xvfb)";
+  const std::string opts = GetParam();
+  const Result info = test::run_octrace("info");
+  if (opts.find("--backend opencl") != std::string::npos &&
+      info.out.find("opencl  usable") == std::string::npos)
+    GTEST_SKIP() << "no usable OpenCL device";
+  const auto dir = test::scratch_dir();
+  const auto shot = dir / "shot.png", ref = dir / "ref.png";
+  const std::string common = opts + " --width 72 --height 48";
+  const Result v = test::run_octrace("view " + common + " --frames 2 --screenshot " + shot.string(),
+                                     "xvfb-run -a");
+  ASSERT_EQ(v.code, 0) << v.out;
+  EXPECT_NE(v.out.find("2 frames displayed"), std::string::npos) << v.out;
+  const Result r = test::run_octrace("render " + common + " -o " + ref.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(test::slurp(shot), test::slurp(ref)) << "the viewer's frame differs from render's";
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Settings, CliViewXvfb,
+    ::testing::Values(
+        "builtin:default --backend tbb",
+        "builtin:default --backend opencl --layout hash --traversal bfs",
+        "builtin:room --backend tbb --eye 0.5,1.2,3 --target 0,0.8,0 --fov 50 --spp 4",
+        "builtin:sphere:2 --backend tbb --layout linear --triangle mt"));
+
+}  // namespace
+}  // namespace octrace
