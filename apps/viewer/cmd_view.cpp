@@ -26,6 +26,7 @@ struct ViewArgs {
   ViewOptions view;
   std::optional<int> frames;
   std::string screenshot;
+  std::string window_shot;
 };
 
 int run_view(const ViewArgs& a) {
@@ -38,24 +39,30 @@ int run_view(const ViewArgs& a) {
 #else
   apply_memory_budget(a.scene);
   OutputFiles outputs;
-  if (!a.screenshot.empty()) {
-    outputs.add("--screenshot", a.screenshot);
-    outputs.check_not_inputs(scene_input_paths(a.scene));
-  }
+  if (!a.screenshot.empty()) outputs.add("--screenshot", a.screenshot);
+  if (!a.window_shot.empty()) outputs.add("--window-shot", a.window_shot);
+  if ((!a.screenshot.empty() || !a.window_shot.empty()) && !a.frames)
+    throw OptionError(a.screenshot.empty() ? "--window-shot" : "--screenshot",
+                      "needs --frames N (the image is taken when the N-th frame is shown)");
+  outputs.check_not_inputs(scene_input_paths(a.scene));
   require_image_memory(a.view, sizeof(OctPixel) * 2 + 8);  // the frame, its copy, RGBA bytes
   view::ViewSession session(a.scene, a.view);
   view::WindowOptions w;
   w.width = a.view.width;
   w.height = a.view.height;
   w.frames = a.frames.value_or(0);
+  w.capture_window = !a.window_shot.empty();
   const view::ShownFrame shown = view::run_view_window(session, w);
   if (!a.screenshot.empty()) {
     if (shown.pixels.empty())
       throw Error(fmt::format("{}: no frame was displayed to write", a.screenshot));
     outputs.stage("--screenshot",
                   encode_png(a.screenshot, shown.pixels, shown.width, shown.height));
-    outputs.commit();
   }
+  if (!a.window_shot.empty())
+    outputs.stage("--window-shot", encode_png_rgb8(a.window_shot, shown.window_rgb,
+                                                   shown.window_width, shown.window_height));
+  outputs.commit();
   return 0;
 #endif
 }
@@ -68,9 +75,12 @@ std::function<int()> register_view(CLI::App& app) {
       "view", "open a window that renders the scene continuously (docs/viewer.md)");
   add_scene_options(*sub, args->scene, true);
   add_view_options(*sub, args->view);
-  sub->add_option("--frames", args->frames, "close after N displayed frames");
+  sub->add_option("--frames", args->frames,
+                  "close once N frames were displayed (and the panel drawn)");
   sub->add_option("--screenshot", args->screenshot,
-                  "on close, write the last displayed frame as PNG");
+                  "with --frames: write the last displayed frame as PNG (as render writes it)");
+  sub->add_option("--window-shot", args->window_shot,
+                  "with --frames: write the whole window, panel included, as PNG");
   return [sub, args]() { return sub->parsed() ? run_view(*args) : -1; };
 }
 

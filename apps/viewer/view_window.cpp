@@ -177,7 +177,7 @@ bool draw_panel(Request& q, std::array<bool, 4>& effects, std::uint32_t scene_ma
                 const Result& r) {
   bool changed = false;
   ImGui::SetNextWindowPos(ImVec2(8, 8), ImGuiCond_FirstUseEver);
-  ImGui::Begin("octrace");
+  ImGui::Begin("octrace", nullptr, ImGuiWindowFlags_AlwaysAutoResize);
   std::vector<std::string> backends, layouts, traversals;
   for (const auto& s : backend_statuses())
     if (s.usable) backends.push_back(s.name);
@@ -319,6 +319,21 @@ bool handle_mouse(GLFWwindow* win, Camera& cam, double& last_x, double& last_y, 
   return moved;
 }
 
+// The window's back buffer as just drawn (the frame and the panel), rows top first.
+void capture(int w, int h, ShownFrame& f) {
+  const std::size_t row = static_cast<std::size_t>(w) * 3;
+  std::vector<std::uint8_t> bottom_up(row * static_cast<std::size_t>(h));
+  glReadBuffer(GL_BACK);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadPixels(0, 0, w, h, GL_RGB, GL_UNSIGNED_BYTE, bottom_up.data());
+  f.window_rgb.resize(bottom_up.size());
+  for (int y = 0; y < h; ++y)
+    std::copy_n(bottom_up.data() + row * static_cast<std::size_t>(h - 1 - y), row,
+                f.window_rgb.data() + row * static_cast<std::size_t>(y));
+  f.window_width = static_cast<std::uint32_t>(w);
+  f.window_height = static_cast<std::uint32_t>(h);
+}
+
 float g_scroll = 0.0f;  // wheel steps since the last frame (GLFW's callback has no user slot free
                         // once ImGui chains it)
 
@@ -365,6 +380,7 @@ ShownFrame run_view_window(ViewSession& session, const WindowOptions& o) {
       (scene_mask & OCT_FEATURE_REFRACTION) != 0, (scene_mask & OCT_FEATURE_SPECULAR) != 0};
   Result shown;
   int displayed = 0;
+  ShownFrame f;
   {
     Screen screen;
     RenderThread worker(session, q);
@@ -413,8 +429,11 @@ ShownFrame run_view_window(ViewSession& session, const WindowOptions& o) {
       glClear(GL_COLOR_BUFFER_BIT);
       screen.draw();
       ImGui_ImplOpenGL2_RenderDrawData(ImGui::GetDrawData());
+      // ImGui lays an auto-sized panel out in its first frames before drawing it.
+      const bool last = o.frames > 0 && displayed >= o.frames && ImGui::GetFrameCount() > 3;
+      if (last && o.capture_window) capture(fb_w, fb_h, f);
       glfwSwapBuffers(win);
-      if (o.frames > 0 && displayed >= o.frames) {
+      if (last) {
         if (screen.read_back() != shown.rgba)
           throw Error("view: the texture on the screen differs from the rendered frame");
         break;
@@ -428,7 +447,6 @@ ShownFrame run_view_window(ViewSession& session, const WindowOptions& o) {
   glfwTerminate();
   std::printf("view: %d frames displayed, the last %ux%u in %.2f ms on %s\n", displayed,
               shown.width, shown.height, shown.report.frame_ms, shown.backend.c_str());
-  ShownFrame f;
   f.pixels = std::move(shown.pixels);
   f.width = shown.width;
   f.height = shown.height;

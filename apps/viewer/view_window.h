@@ -11,14 +11,17 @@ namespace octrace::view {
 
 struct WindowOptions {
   unsigned width = 512, height = 512;  // the window's first size; frames follow its framebuffer
-  int frames = 0;  // exit after this many displayed frames (0: run until the window is closed)
+  int frames = 0;  // exit once this many frames were displayed (0: run until the window is closed)
+  bool capture_window = false;  // read the whole window (frame and panel) back before closing
 };
 
 // The frame on the screen when the loop ended, as rendered (before the sRGB conversion).
 struct ShownFrame {
   std::vector<OctPixel> pixels;
   std::uint32_t width = 0, height = 0;
-  int displayed = 0;  // frames shown in all
+  int displayed = 0;                     // frames shown in all
+  std::vector<std::uint8_t> window_rgb;  // with capture_window: the window, sRGB, rows top first
+  std::uint32_t window_width = 0, window_height = 0;
 };
 
 // Opens the window and runs the display loop until it is closed or `frames` frames were shown.

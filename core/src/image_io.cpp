@@ -78,16 +78,15 @@ float get_f32(const unsigned char* p) {
 
 }  // namespace
 
-std::string encode_png(const std::string& path, const std::vector<OctPixel>& pixels,
-                       std::uint32_t width, std::uint32_t height) {
-  if (pixels.size() != static_cast<std::size_t>(width) * height)
+std::string encode_png_rgb8(const std::string& path, const std::vector<std::uint8_t>& rgb,
+                            std::uint32_t width, std::uint32_t height) {
+  if (rgb.size() != static_cast<std::size_t>(width) * height * 3)
     throw Error(
-        fmt::format("{}: image has {} pixels, expected {}x{}", path, pixels.size(), width, height));
+        fmt::format("{}: image has {} bytes, expected {}x{}x3", path, rgb.size(), width, height));
   std::string out;
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
   png_infop info = png ? png_create_info_struct(png) : nullptr;
   if (!png || !info) throw Error(fmt::format("{}: libpng initialisation failed", path));
-  std::vector<std::uint8_t> row(static_cast<std::size_t>(width) * 3);
   if (setjmp(png_jmpbuf(png))) {
     png_destroy_write_struct(&png, &info);
     throw Error(fmt::format("{}: PNG encoding failed", path));
@@ -96,18 +95,25 @@ std::string encode_png(const std::string& path, const std::vector<OctPixel>& pix
   png_set_IHDR(png, info, width, height, 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
                PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
   png_write_info(png, info);
-  for (std::uint32_t y = 0; y < height; ++y) {
-    for (std::uint32_t x = 0; x < width; ++x) {
-      const float4& c = pixels[static_cast<std::size_t>(y) * width + x].color;
-      row[3 * x + 0] = to_srgb8(c.x);
-      row[3 * x + 1] = to_srgb8(c.y);
-      row[3 * x + 2] = to_srgb8(c.z);
-    }
-    png_write_row(png, row.data());
-  }
+  for (std::uint32_t y = 0; y < height; ++y)
+    png_write_row(png, const_cast<png_bytep>(rgb.data() + static_cast<std::size_t>(y) * width * 3));
   png_write_end(png, nullptr);
   png_destroy_write_struct(&png, &info);
   return out;
+}
+
+std::string encode_png(const std::string& path, const std::vector<OctPixel>& pixels,
+                       std::uint32_t width, std::uint32_t height) {
+  if (pixels.size() != static_cast<std::size_t>(width) * height)
+    throw Error(
+        fmt::format("{}: image has {} pixels, expected {}x{}", path, pixels.size(), width, height));
+  std::vector<std::uint8_t> rgb(pixels.size() * 3);
+  for (std::size_t i = 0; i < pixels.size(); ++i) {
+    rgb[3 * i + 0] = to_srgb8(pixels[i].color.x);
+    rgb[3 * i + 1] = to_srgb8(pixels[i].color.y);
+    rgb[3 * i + 2] = to_srgb8(pixels[i].color.z);
+  }
+  return encode_png_rgb8(path, rgb, width, height);
 }
 
 void write_png(const std::string& path, const std::vector<OctPixel>& pixels, std::uint32_t width,

@@ -25,6 +25,10 @@ void write_png(const std::string& path, const std::vector<OctPixel>& pixels, std
 std::string encode_png(const std::string& path, const std::vector<OctPixel>& pixels,
                        std::uint32_t width, std::uint32_t height);
 
+// The same from 8-bit sRGB bytes, three per pixel, rows top first (the viewer's window capture).
+std::string encode_png_rgb8(const std::string& path, const std::vector<std::uint8_t>& rgb,
+                            std::uint32_t width, std::uint32_t height);
+
 // Hits file (docs/file-formats.md): "OCTHITS1", uint32 width, uint32 height, then per entry int32
 // prim and float32 t, little endian.
 void write_hits(const std::string& path, const std::vector<OctHit>& hits, std::uint32_t width,
