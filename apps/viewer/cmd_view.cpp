@@ -35,7 +35,8 @@ int run_view(const ViewArgs& a) {
 #if !OCTRACE_HAVE_VIEWER_WINDOW
   throw Error(
       "view: this octrace was built without the viewer (GLFW 3.3, OpenGL or Dear ImGui was not "
-      "found at configure time; cmake/install_deps.sh installs libglfw3-dev and libimgui-dev)");
+      "found, or was disabled, at configure time; cmake/install_deps.sh installs libglfw3-dev and "
+      "libimgui-dev)");
 #else
   apply_memory_budget(a.scene);
   OutputFiles outputs;

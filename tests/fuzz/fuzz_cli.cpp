@@ -26,7 +26,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   // The actions own the values the options are bound to, so they live as long as the app: the
   // first version of this harness dropped them and parsed into freed memory (regressions/cli/).
   const auto actions = {octrace::cli::register_render(app), octrace::cli::register_info(app),
-                        octrace::cli::register_trace(app), octrace::cli::register_check(app)};
+                        octrace::cli::register_trace(app), octrace::cli::register_check(app),
+                        octrace::cli::register_view(app)};
   (void)actions;
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
