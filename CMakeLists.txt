@@ -10,14 +10,24 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(GNUInstallDirs)
 include(octrace_options)
 include(octrace_dependencies)
 include(octrace_kernel_variants)
 
+# The libraries are position independent: the installed static archives can then be linked into
+# a consumer's shared library, and the Python module (a shared object) links them. The tool,
+# tests and benchmarks are not (docs/decisions.md).
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 add_subdirectory(core)
 add_subdirectory(scenes)
 add_subdirectory(backends)
+add_subdirectory(api)
+add_subdirectory(python)
+set(CMAKE_POSITION_INDEPENDENT_CODE OFF)
 add_subdirectory(apps)
+include(octrace_install)
+include(octrace_docs)
 if(OCTRACE_BUILD_TESTS OR OCTRACE_FUZZ)
   enable_testing()
 endif()

@@ -2,7 +2,7 @@
 # (tests/fuzz/fuzz_cli.cpp) parses with exactly the app the tool builds.
 add_library(octrace_cli STATIC cli_common.cpp cmd_render.cpp cmd_info.cpp cmd_trace.cpp cmd_check.cpp output_files.cpp)
 target_include_directories(octrace_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(octrace_cli PUBLIC octrace_scenes octrace_backends CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt TBB::tbb)
+target_link_libraries(octrace_cli PUBLIC octrace_lib octrace_scenes octrace_backends CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt TBB::tbb)
 target_compile_definitions(octrace_cli PRIVATE OCTRACE_VERSION="${PROJECT_VERSION}")
 target_compile_options(octrace_cli PRIVATE ${OCTRACE_HOST_FP_FLAGS} -Wall -Wextra)
 

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "api_detail.h"
 #include "octrace/accuracy.h"
 #include "octrace/error.h"
 #include "octrace/feature_mask.h"
@@ -75,35 +76,14 @@ void add_view_options(CLI::App& app, ViewOptions& o) {
       ->capture_default_str();
 }
 
-namespace {
-// A size in MiB as bytes; OptionError unless it is positive and at most 2^30 MiB (1 PiB), so that
-// the product cannot wrap around.
-std::uint64_t megabytes(const char* option, double mb) {
-  constexpr double kMaxMb = 1073741824.0;
-  if (!(mb > 0.0)) throw OptionError(option, fmt::format("{} is not a positive size", mb));
-  if (!(mb <= kMaxMb))
-    throw OptionError(
-        option, fmt::format("{} is above the largest size accepted, {:.0f} (1 PiB)", mb, kMaxMb));
-  return std::max<std::uint64_t>(1, static_cast<std::uint64_t>(mb * 1024.0 * 1024.0));
-}
-}  // namespace
-
 void apply_memory_budget(const SceneOptions& o) {
-  set_memory_budget(o.max_memory_mb ? megabytes("--max-memory-mb", *o.max_memory_mb)
+  set_memory_budget(o.max_memory_mb ? api::detail::megabytes("--max-memory-mb", *o.max_memory_mb)
                                     : default_memory_budget());
 }
 
 std::vector<std::string> scene_input_paths(const SceneOptions& o) {
   if (o.scene.rfind("builtin:", 0) == 0) return {};
   return {o.scene};
-}
-
-void check_device_option(const SceneOptions& o, const std::string& backend) {
-  if (!o.device.empty() && backend == "tbb")
-    throw OptionError("--device", fmt::format("'{}' selects a device, but the tbb backend runs on "
-                                              "the host CPU and has none; --device applies to "
-                                              "--backend opencl and cuda",
-                                              o.device));
 }
 
 void require_image_memory(const ViewOptions& v, std::uint64_t bytes_per_pixel) {
@@ -115,48 +95,27 @@ void require_image_memory(const ViewOptions& v, std::uint64_t bytes_per_pixel) {
                  pixels * bytes_per_pixel);
 }
 
-Scene load_scene_with_progress(const SceneOptions& o) {
-  const std::optional<NormalMode> normals = parse_normal_mode(o.normals);
-  if (!normals)
-    throw OptionError("--normals", fmt::format("'{}' is not file, computed or flat", o.normals));
-  Progress p("loading " + o.scene);
-  Scene scene = load_scene(o.scene);
-  apply_normal_mode(scene, *normals);
-  return scene;
-}
-
-PipelineOptions pipeline_options(const SceneOptions& o, const Scene& scene) {
-  PipelineOptions p;
-  p.features = parse_features(o.features, scene.features());
-  p.layout = parse_layout(o.layout);
-  p.traversal = parse_traversal(o.traversal);
-  p.accuracy = parse_accuracy(o.triangle, o.sphere, o.box);
-  p.octree.max_depth = o.max_depth;
-  p.octree.max_prims_per_leaf = o.max_prims_per_leaf;
-  p.limits.max_bytes = megabytes("--max-layout-mb", o.max_layout_mb);
-  return p;
-}
-
-nlohmann::json accuracy_json(std::uint32_t features, const OctFrame& frame) {
-  const AccuracyOptions a = accuracy_from_bits(features);
-  return {{"triangle", triangle_test_name(a.triangle)},
-          {"sphere", sphere_test_name(a.sphere)},
-          {"box", box_test_name(a.box)},
-          {"offset", offset_name(OffsetOptions{frame.offset_mode, frame.offset_epsilon})},
-          {"spp", frame.spp}};
-}
-
-BackendOptions backend_options(const SceneOptions& o) {
-  BackendOptions b;
-  b.device = o.device;
-  b.block_x = o.block.at(0);
-  b.block_y = o.block.at(1);
-  return b;
+api::Settings to_settings(const SceneOptions& o) {
+  api::Settings s;
+  s.backend = o.backend;
+  s.device = o.device;
+  s.block_x = o.block.at(0);
+  s.block_y = o.block.at(1);
+  s.layout = o.layout;
+  s.traversal = o.traversal;
+  s.max_depth = o.max_depth;
+  s.max_prims_per_leaf = o.max_prims_per_leaf;
+  s.max_layout_mb = o.max_layout_mb;
+  s.features = o.features;
+  s.triangle = o.triangle;
+  s.sphere = o.sphere;
+  s.box = o.box;
+  return s;
 }
 
 namespace {
-glm::vec3 parse_vec3(const std::string& option, const std::string& text) {
-  glm::vec3 v;
+std::array<float, 3> parse_vec3(const std::string& option, const std::string& text) {
+  std::array<float, 3> v{};
   std::size_t pos = 0;
   for (int i = 0; i < 3; ++i) {
     const std::size_t end = text.find(',', pos);
@@ -177,39 +136,35 @@ glm::vec3 parse_vec3(const std::string& option, const std::string& text) {
 }
 }  // namespace
 
-Camera resolve_camera(const Scene& scene, const ViewOptions& v) {
-  Camera c = scene.camera ? *scene.camera : default_camera_for(scene.bounds());
-  // A camera framed from the scene's bounds overflows for coordinates near the float limit; that
-  // is the scene's fault, not of the --eye, --target and --up the user may never have given.
-  auto finite = [](const glm::vec3& x) {
-    return std::isfinite(x.x) && std::isfinite(x.y) && std::isfinite(x.z);
-  };
-  if ((v.eye.empty() && !finite(c.eye)) || (v.target.empty() && !finite(c.target))) {
-    const Bounds b = scene.bounds();
-    throw InputError(scene.source, 0,
-                     fmt::format("the scene's extent ({}, {}, {}) to ({}, {}, {}) is too large "
-                                 "for a float camera to frame; give --eye and --target, or scale "
-                                 "the scene down",
-                                 b.lo.x, b.lo.y, b.lo.z, b.hi.x, b.hi.y, b.hi.z));
-  }
-  if (!v.eye.empty()) c.eye = parse_vec3("--eye", v.eye);
-  if (!v.target.empty()) c.target = parse_vec3("--target", v.target);
-  if (!v.up.empty()) c.up = parse_vec3("--up", v.up);
-  if (v.fov) c.fov_deg = *v.fov;
-  return c;
+api::View to_view(const ViewOptions& v) {
+  api::View out;
+  out.width = v.width;
+  out.height = v.height;
+  if (!v.eye.empty()) out.eye = parse_vec3("--eye", v.eye);
+  if (!v.target.empty()) out.target = parse_vec3("--target", v.target);
+  if (!v.up.empty()) out.up = parse_vec3("--up", v.up);
+  out.fov = v.fov;
+  out.max_bounces = v.max_bounces;
+  out.spp = v.spp;
+  out.offset = v.offset;
+  return out;
+}
+
+api::Scene load_scene_with_progress(const SceneOptions& o) {
+  Progress p("loading " + o.scene);
+  return api::Scene::load(o.scene, o.normals);
+}
+
+PipelineOptions pipeline_options(const SceneOptions& o, const Scene& scene) {
+  return api::detail::pipeline_options(to_settings(o), scene);
+}
+
+BackendOptions backend_options(const SceneOptions& o) {
+  return api::detail::backend_options(to_settings(o));
 }
 
 FrameParams make_view_frame(const Scene& scene, const ViewOptions& v) {
-  if (v.max_bounces > OCT_MAX_BOUNCES_LIMIT)
-    throw OptionError("--max-bounces", fmt::format("{} is above the kernel's limit of {}",
-                                                   v.max_bounces, OCT_MAX_BOUNCES_LIMIT));
-  check_spp(v.spp);
-  const OffsetOptions offset = parse_offset(v.offset);
-  FrameParams f =
-      make_frame(resolve_camera(scene, v), scene.lights, scene.background, v.width, v.height);
-  f.frame.max_bounces = v.max_bounces;
-  apply_frame_accuracy(f.frame, offset, v.spp);
-  return f;
+  return api::detail::make_view_frame(scene, to_view(v));
 }
 
 }  // namespace octrace::cli

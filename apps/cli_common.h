@@ -2,11 +2,11 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
-#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "octrace/octrace.h"
 #include "octrace/pipeline.h"
 #include "octrace/registry.h"
 #include "octrace/scene.h"
@@ -45,22 +45,21 @@ void add_view_options(CLI::App& app, ViewOptions& o);
 void apply_memory_budget(const SceneOptions& o);
 // The files named on the command line that a command reads: the scene unless it is a builtin.
 std::vector<std::string> scene_input_paths(const SceneOptions& o);
-// OptionError("--device") when a device was asked for but `backend` has none to choose (TBB).
-void check_device_option(const SceneOptions& o, const std::string& backend);
 // Checks the memory budget for an image of the view's size at `bytes_per_pixel` (the pixels
 // and everything a command keeps per pixel), before any of it is allocated.
 void require_image_memory(const ViewOptions& v, std::uint64_t bytes_per_pixel);
 
+// The options as the library's settings and view (octrace/octrace.h), which the commands run
+// through, so that the tool and the library cannot drift. to_view parses --eye, --target and
+// --up (OptionError naming the option).
+api::Settings to_settings(const SceneOptions& o);
+api::View to_view(const ViewOptions& v);
+
 // Loads o.scene and applies --normals (OptionError for a bad value, before anything is read).
-Scene load_scene_with_progress(const SceneOptions& o);
+api::Scene load_scene_with_progress(const SceneOptions& o);
 // The pipeline options, with the feature mask that --features asks for on this scene.
 PipelineOptions pipeline_options(const SceneOptions& o, const Scene& scene);
 BackendOptions backend_options(const SceneOptions& o);
-// The accuracy settings a run used, for --stats-json: the intersection tests read back from the
-// kernel's feature mask, the offset mode and samples from its frame.
-nlohmann::json accuracy_json(std::uint32_t features, const OctFrame& frame);
-// The scene's camera (or the default framing) with the command-line overrides applied.
-Camera resolve_camera(const Scene& scene, const ViewOptions& v);
 // The frame of the resolved camera with the path limits, samples and offset mode of v;
 // OptionError("--max-bounces") past OCT_MAX_BOUNCES_LIMIT, "--spp" or "--offset" for a bad value.
 FrameParams make_view_frame(const Scene& scene, const ViewOptions& v);

@@ -9,6 +9,7 @@
 #include <map>
 #include <memory>
 
+#include "api_detail.h"
 #include "cli_commands.h"
 #include "cli_common.h"
 #include "octrace/error.h"
@@ -60,7 +61,8 @@ int run_check(CheckArgs a) {
   // the TBB image of each layout.
   require_image_memory(a.view, sizeof(OctRay) + sizeof(RefHit) + sizeof(HitJudgement) +
                                    sizeof(OctPixel) * (1 + layouts.size()));
-  const Scene scene = load_scene_with_progress(a.scene);
+  const api::Scene loaded = load_scene_with_progress(a.scene);
+  const Scene& scene = loaded.data().scene;
   const FrameParams frame = make_view_frame(scene, a.view);
   const std::vector<OctRay> rays = camera_rays(frame);
 

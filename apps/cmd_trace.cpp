@@ -1,5 +1,6 @@
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <memory>
 
@@ -25,17 +26,25 @@ int run_trace(const TraceArgs& a) {
   inputs.push_back(a.rays);
   outputs.check_not_inputs(inputs);
   const std::vector<OctRay> rays = read_rays(a.rays);
-  // The hits, and the hits file's copy of them.
+  // The rays as the library's floats and the library's copy, the hits in both forms, and the
+  // hits file's copy of them.
   require_memory(fmt::format("the hits of {} rays", rays.size()),
-                 rays.size() * (sizeof(OctHit) + 8));
-  const Scene scene = load_scene_with_progress(a.scene);
-  outputs.check_not_inputs(scene.input_files);
-  auto backend = create_backend(a.scene.backend, backend_options(a.scene));
-  check_device_option(a.scene, backend->name());
-  const PreparedRun run = prepare_run(scene, pipeline_options(a.scene, scene));
-  auto ds = backend->upload(run.prepared);
-  std::vector<OctHit> hits;
-  backend->trace(*ds, rays, hits);
+                 rays.size() * (2 * sizeof(OctRay) + 3 * sizeof(OctHit) + 8));
+  const api::Scene scene = load_scene_with_progress(a.scene);
+  outputs.check_not_inputs(scene.input_files());
+  api::Renderer renderer(scene, to_settings(a.scene));
+  std::vector<api::Hit> api_hits(rays.size());
+  std::vector<float> values(rays.size() * 8);
+  for (std::size_t i = 0; i < rays.size(); ++i) {
+    const OctRay& r = rays[i];
+    const float v[8] = {r.org_tmin.x, r.org_tmin.y, r.org_tmin.z, r.dir_tmax.x,
+                        r.dir_tmax.y, r.dir_tmax.z, r.org_tmin.w, r.dir_tmax.w};
+    std::copy(v, v + 8, values.begin() + 8 * static_cast<std::ptrdiff_t>(i));
+  }
+  renderer.trace(values.data(), rays.size(), api_hits.data());
+  std::vector<OctHit> hits(rays.size());
+  for (std::size_t i = 0; i < rays.size(); ++i)
+    hits[i] = OctHit{api_hits[i].prim, api_hits[i].t, api_hits[i].nodes_visited, api_hits[i].flags};
   outputs.stage("--hits", encode_hits(a.hits, hits, static_cast<std::uint32_t>(hits.size()), 1));
   outputs.commit();
   std::size_t hit_count = 0;

@@ -10,6 +10,7 @@ packages=(
   ocl-icd-opencl-dev opencl-headers pocl-opencl-icd clinfo
   gnuplot-nox clang-format
   clang-14 libclang-rt-14-dev
+  pybind11-dev python3-numpy python3-dev doxygen
 )
 
 missing=()

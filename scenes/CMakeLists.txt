@@ -1,5 +1,5 @@
 file(GLOB OCTRACE_SCENES_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(octrace_scenes STATIC ${OCTRACE_SCENES_SOURCES})
-target_include_directories(octrace_scenes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(octrace_scenes PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(octrace_scenes PUBLIC octrace_core PRIVATE tinyobjloader::tinyobjloader nlohmann_json::nlohmann_json)
 target_compile_options(octrace_scenes PRIVATE ${OCTRACE_HOST_FP_FLAGS} -Wall -Wextra)

@@ -49,3 +49,38 @@ endforeach()
 # the test fails and says so. `ctest -LE format` leaves it out while working.
 add_test(NAME clang_format COMMAND bash ${PROJECT_SOURCE_DIR}/cmake/check_format.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(clang_format PROPERTIES LABELS format)
+
+# The installed package as an out-of-tree consumer uses it (docs/library.md): cmake --install into
+# a temporary prefix, then the examples/ projects configured, built and run against it.
+set(_octrace_consumer_flags "")
+if(OCTRACE_SANITIZE)
+  # The installed archives are instrumented; the consumer must link the same runtime.
+  string(REPLACE ";" " " _octrace_consumer_flags "${OCTRACE_SANITIZE_FLAGS}")
+endif()
+add_test(NAME library_install_examples
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/library_install -DGENERATOR=${CMAKE_GENERATOR}
+                 -DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER} "-DEXTRA_FLAGS=${_octrace_consumer_flags}"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/library/install_consumer.cmake)
+set_tests_properties(library_install_examples PROPERTIES LABELS library TIMEOUT 300)
+
+# The Python module against the tool (tests/python/test_octrace_module.py), when it is built. An
+# instrumented module cannot be loaded by an uninstrumented interpreter, so the sanitizer build
+# leaves it out.
+if(TARGET octrace_python AND NOT OCTRACE_SANITIZE)
+  add_test(NAME python_module
+           COMMAND ${OCTRACE_PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_octrace_module.py)
+  set_tests_properties(python_module PROPERTIES LABELS library TIMEOUT 300
+    ENVIRONMENT "PYTHONPATH=${OCTRACE_PYTHON_MODULE_DIR};OCTRACE_EXE=$<TARGET_FILE:octrace>")
+elseif(TARGET octrace_python)
+  message(STATUS "octrace: sanitizer build, so the python_module test is not run")
+endif()
+
+# The API reference builds without a warning: every public member of octrace.h and error.h is
+# documented (cmake/octrace_docs.cmake). Doxygen runs on the target's own Doxyfile.
+if(TARGET octrace_docs)
+  add_test(NAME api_reference
+           COMMAND sh -c "mkdir -p docs/api && '${DOXYGEN_EXECUTABLE}' Doxyfile.octrace_docs"
+           WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
+  set_tests_properties(api_reference PROPERTIES LABELS library TIMEOUT 120)
+endif()

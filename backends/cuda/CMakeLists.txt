@@ -63,7 +63,7 @@ add_library(octrace_backend_cuda STATIC
   kernel/entry_probe.cu
   ${_octrace_cuda_variant_sources})
 # registry.cpp and the tests include "cuda_backend.h".
-target_include_directories(octrace_backend_cuda PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
+target_include_directories(octrace_backend_cuda PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
                            PRIVATE ${_octrace_cuda_gen_dir})
 target_link_libraries(octrace_backend_cuda PUBLIC octrace_core CUDA::cudart_static
                       PRIVATE octrace_backend_common)

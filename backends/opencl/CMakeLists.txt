@@ -17,7 +17,7 @@ message(STATUS "OpenCL backend: ${OpenCL_LIBRARIES} (headers ${OpenCL_INCLUDE_DI
 # ready before core is built.
 add_library(octrace_kernel_source STATIC kernel_source.cpp)
 target_include_directories(octrace_kernel_source
-  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/core/include)
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}> $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/core/include>)
 target_link_libraries(octrace_kernel_source PUBLIC fmt::fmt)
 target_compile_options(octrace_kernel_source PRIVATE -Wall -Wextra)
 add_executable(octrace_embed_kernel embed_kernel_main.cpp)
@@ -45,7 +45,7 @@ add_library(octrace_backend_opencl STATIC
   opencl_program.cpp
   ${OCTRACE_OPENCL_GEN_DIR}/opencl_kernel_source.h)
 target_include_directories(octrace_backend_opencl
-  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
   PRIVATE ${OCTRACE_OPENCL_GEN_DIR})
 target_compile_definitions(octrace_backend_opencl PUBLIC CL_TARGET_OPENCL_VERSION=120)
 target_link_libraries(octrace_backend_opencl PUBLIC octrace_core octrace_kernel_source OpenCL::OpenCL

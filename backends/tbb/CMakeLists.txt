@@ -3,7 +3,7 @@
 # tbb_variants.cpp builds the matching table from the generated list, and the backend runs the one
 # core's choose_kernel_variant picks.
 add_library(octrace_backend_tbb STATIC tbb_backend.cpp tbb_variants.cpp)
-target_include_directories(octrace_backend_tbb PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(octrace_backend_tbb PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
 target_link_libraries(octrace_backend_tbb PUBLIC octrace_core TBB::tbb PRIVATE octrace_backend_common)
 target_compile_options(octrace_backend_tbb PRIVATE ${OCTRACE_HOST_FP_FLAGS} -Wall -Wextra)
 

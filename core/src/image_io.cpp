@@ -159,6 +159,18 @@ std::vector<OctHit> read_hits(const std::string& path, std::uint32_t* width,
   return hits;
 }
 
+std::string ray_value_problem(const float* v, std::uint64_t i, int& bad) {
+  for (int k = 0; k < 8; ++k) {
+    bad = k;
+    // tmax may be +inf (an unbounded ray); everything else must be finite.
+    if (std::isnan(v[k]) || (k != 7 && !std::isfinite(v[k])))
+      return fmt::format("ray {} has a NaN or infinite value", i);
+    if (k == 7 && v[k] == -INFINITY)
+      return fmt::format("ray {} has tmax -inf; tmax must be finite or +inf", i);
+  }
+  return {};
+}
+
 std::vector<OctRay> read_rays(const std::string& path) {
   // A uint32 count of 32-byte rays after the 16-byte header is the most the format allows.
   const std::string s = read_input_file(path, 16 + (std::uint64_t{UINT32_MAX} * 32), "a rays file");
@@ -177,16 +189,11 @@ std::vector<OctRay> read_rays(const std::string& path) {
   for (std::uint32_t i = 0; i < n; ++i) {
     const unsigned char* r = p + 16 + 32 * static_cast<std::size_t>(i);
     float v[8];
-    for (int k = 0; k < 8; ++k) {
-      v[k] = get_f32(r + 4 * k);
-      // tmax may be +inf (an unbounded ray); everything else must be finite.
-      const std::int64_t at = 16 + 32 * static_cast<std::int64_t>(i) + 4 * k;
-      if (std::isnan(v[k]) || (k != 7 && !std::isfinite(v[k])))
-        throw InputError::at_byte(path, at, fmt::format("ray {} has a NaN or infinite value", i));
-      if (k == 7 && v[k] == -INFINITY)
-        throw InputError::at_byte(
-            path, at, fmt::format("ray {} has tmax -inf; tmax must be finite or +inf", i));
-    }
+    for (int k = 0; k < 8; ++k) v[k] = get_f32(r + 4 * k);
+    int bad = 0;
+    const std::string problem = ray_value_problem(v, i, bad);
+    if (!problem.empty())
+      throw InputError::at_byte(path, 16 + 32 * static_cast<std::int64_t>(i) + 4 * bad, problem);
     rays[i].org_tmin = float4{v[0], v[1], v[2], v[6]};
     rays[i].dir_tmax = float4{v[3], v[4], v[5], v[7]};
   }

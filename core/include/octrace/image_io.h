@@ -32,6 +32,9 @@ std::vector<OctHit> read_hits(const std::string& path, std::uint32_t* width, std
 
 // Rays file: "OCTRAYS1", uint32 count, uint32 0, then per ray float32 ox oy oz dx dy dz tmin tmax.
 std::vector<OctRay> read_rays(const std::string& path);
+// Why the 8 floats ox oy oz dx dy dz tmin tmax of ray i are not a ray (NaN, an infinity other than
+// tmax = +inf), with `bad` set to the offending component; empty when they are one.
+std::string ray_value_problem(const float* v, std::uint64_t i, int& bad);
 void write_rays(const std::string& path, const std::vector<OctRay>& rays);
 
 // PSNR in dB between two images' colours after clamping to [0, 1]; infinity when identical.
