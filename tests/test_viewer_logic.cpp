@@ -4,13 +4,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <glm/glm.hpp>
 #include <sstream>
 
+#include "api_detail.h"
 #include "cli_common.h"
 #include "octrace/error.h"
-#include "octrace/pipeline.h"
-#include "octrace/registry.h"
+#include "octrace/octrace.h"
 #include "orbit_camera.h"
 #include "view_session.h"
 
@@ -88,8 +89,12 @@ TEST(ViewerCamera, PrintedOptionsGiveBackTheSameFrame) {
     if (opt == "--up") v.up = value;
     if (opt == "--fov") v.fov = std::stof(value);
   }
-  Scene s;
-  const Camera back = cli::resolve_camera(s, v);
+  const api::View back_view = cli::to_view(v);
+  Camera back;
+  back.eye = {(*back_view.eye)[0], (*back_view.eye)[1], (*back_view.eye)[2]};
+  back.target = {(*back_view.target)[0], (*back_view.target)[1], (*back_view.target)[2]};
+  back.up = {(*back_view.up)[0], (*back_view.up)[1], (*back_view.up)[2]};
+  back.fov_deg = *back_view.fov;
   EXPECT_EQ(back.eye, c.eye) << text;
   EXPECT_EQ(back.target, c.target) << text;
   EXPECT_EQ(back.up, c.up) << text;
@@ -113,12 +118,9 @@ TEST(ViewerSession, FrameIsTheFrameRenderMakes) {
   const view::FrameReport rep = session.render(40, 30, got);
   EXPECT_EQ(rep.rays.primary, 40u * 30u);
   // What `octrace render` does with the same options (apps/cmd_render.cpp).
-  const Scene scene = cli::load_scene_with_progress(so);
-  const PreparedRun run = prepare_run(scene, cli::pipeline_options(so, scene));
-  auto backend = create_backend("tbb", cli::backend_options(so));
-  auto device = backend->upload(run.prepared);
-  std::vector<OctPixel> want;
-  backend->render(*device, cli::make_view_frame(scene, vo), want);
+  api::Renderer renderer(cli::load_scene_with_progress(so), cli::to_settings(so));
+  const std::vector<OctPixel> want =
+      api::detail::render_pixels(renderer.data(), cli::to_view(vo), 1, false, {});
   ASSERT_EQ(got.size(), want.size());
   std::size_t differ = 0;
   for (std::size_t i = 0; i < got.size(); ++i)

@@ -1,80 +1,69 @@
-// The viewer's window-free rendering state (view_session.h).
+// The viewer's window-free rendering state (view_session.h), on the library API.
 #include "view_session.h"
 
 #include <chrono>
 
-#include "octrace/pipeline.h"
-#include "octrace/registry.h"
+#include "api_detail.h"
 
 namespace octrace::view {
 
-bool same_pipeline(const cli::SceneOptions& a, const cli::SceneOptions& b) {
-  return a.layout == b.layout && a.traversal == b.traversal && a.max_depth == b.max_depth &&
+bool same_renderer(const cli::SceneOptions& a, const cli::SceneOptions& b) {
+  return a.backend == b.backend && a.device == b.device && a.block == b.block &&
+         a.layout == b.layout && a.traversal == b.traversal && a.max_depth == b.max_depth &&
          a.max_prims_per_leaf == b.max_prims_per_leaf && a.max_layout_mb == b.max_layout_mb &&
          a.features == b.features && a.triangle == b.triangle && a.sphere == b.sphere &&
          a.box == b.box;
 }
 
 namespace {
-bool same_backend(const cli::SceneOptions& a, const cli::SceneOptions& b) {
-  return a.backend == b.backend && a.device == b.device && a.block == b.block;
-}
+glm::vec3 vec(const std::optional<std::array<float, 3>>& a) { return {(*a)[0], (*a)[1], (*a)[2]}; }
+std::array<float, 3> arr(const glm::vec3& v) { return {v.x, v.y, v.z}; }
 }  // namespace
 
 ViewSession::ViewSession(const cli::SceneOptions& so, const cli::ViewOptions& vo)
-    : scene_(cli::load_scene_with_progress(so)) {
-  camera = cli::resolve_camera(scene_, vo);
-  lights = scene_.lights;
-  cli::SceneOptions none = so;
-  none.backend.clear();  // forces the first configure to create the backend and build
-  so_ = none;
-  configure(so, vo);
+    : scene_(cli::load_scene_with_progress(so)), so_(so), vo_(vo) {
+  const api::View v = api::resolved_view(scene_, cli::to_view(vo));
+  camera.eye = vec(v.eye);
+  camera.target = vec(v.target);
+  camera.up = vec(v.up);
+  camera.fov_deg = *v.fov;
+  lights = *v.lights;
+  api::check_view(scene_, view(vo.width, vo.height, vo));
+  renderer_ = std::make_unique<api::Renderer>(scene_, cli::to_settings(so));
 }
 
-ViewSession::~ViewSession() {
-  device_.reset();  // before its backend
-  backend_.reset();
+api::View ViewSession::view(std::uint32_t width, std::uint32_t height,
+                            const cli::ViewOptions& vo) const {
+  cli::ViewOptions sized = vo;
+  sized.width = width;
+  sized.height = height;
+  sized.eye.clear();  // the session's camera replaces the options' camera
+  sized.target.clear();
+  sized.up.clear();
+  api::View v = cli::to_view(sized);
+  v.eye = arr(camera.eye);
+  v.target = arr(camera.target);
+  v.up = arr(camera.up);
+  v.fov = camera.fov_deg;
+  v.lights = lights;
+  return v;
 }
 
 void ViewSession::configure(const cli::SceneOptions& so, const cli::ViewOptions& vo) {
   // Everything is checked and built into locals first, so a failure changes nothing.
-  cli::make_camera_frame(scene_, camera, lights, vo);  // the frame options (--spp, --offset, ...)
-  const bool new_backend = !backend_ || !same_backend(so, so_);
-  const bool rebuild = new_backend || !same_pipeline(so, so_);
-  if (!rebuild) {
-    so_ = so;
-    vo_ = vo;
-    return;
+  api::check_view(scene_, view(vo.width, vo.height, vo));
+  if (!same_renderer(so, so_)) {
+    auto renderer = std::make_unique<api::Renderer>(scene_, cli::to_settings(so));
+    renderer_ = std::move(renderer);
   }
-  std::unique_ptr<Backend> backend;
-  if (new_backend) {
-    backend = create_backend(so.backend, cli::backend_options(so));
-    cli::check_device_option(so, backend->name());
-  }
-  const PreparedRun run = prepare_run(scene_, cli::pipeline_options(so, scene_));
-  Backend& target = new_backend ? *backend : *backend_;
-  std::unique_ptr<DeviceScene> device = target.upload(run.prepared);
-  device_.reset();
-  if (new_backend) {
-    backend_ = std::move(backend);
-    backend_name_ = backend_->name();
-  }
-  device_ = std::move(device);
-  octree_bytes_ = run.prepared.layout_stats.bytes;
-  octree_nodes_ = run.prepared.layout_stats.nodes;
-  build_ms_ = run.build_ms;
   so_ = so;
   vo_ = vo;
 }
 
 FrameReport ViewSession::render(std::uint32_t width, std::uint32_t height,
                                 std::vector<OctPixel>& pixels) {
-  cli::ViewOptions v = vo_;
-  v.width = width;
-  v.height = height;
-  const FrameParams frame = cli::make_camera_frame(scene_, camera, lights, v);
   const auto t0 = std::chrono::steady_clock::now();
-  backend_->render(*device_, frame, pixels);
+  pixels = api::detail::render_pixels(renderer_->data(), view(width, height, vo_), 1, false, {});
   FrameReport r;
   r.frame_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -83,7 +72,13 @@ FrameReport ViewSession::render(std::uint32_t width, std::uint32_t height,
   return r;
 }
 
-std::string ViewSession::device_description() const { return backend_->device_description(); }
-std::string ViewSession::kernel_variant() const { return device_->variant; }
+std::string ViewSession::kernel_variant() const { return renderer_->data().device_scene->variant; }
+std::uint64_t ViewSession::octree_bytes() const {
+  return renderer_->data().run.prepared.layout_stats.bytes;
+}
+std::uint64_t ViewSession::octree_nodes() const {
+  return renderer_->data().run.prepared.layout_stats.nodes;
+}
+double ViewSession::build_ms() const { return renderer_->data().run.build_ms; }
 
 }  // namespace octrace::view

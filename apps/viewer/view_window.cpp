@@ -21,7 +21,6 @@
 #include "backends/imgui_impl_opengl2.h"
 #include "imgui.h"
 #include "octrace/error.h"
-#include "octrace/feature_mask.h"
 #include "octrace/image_io.h"
 #include "octrace/octree_layout.h"
 #include "octrace/registry.h"
@@ -34,7 +33,7 @@ namespace {
 // What the window asks the render thread for; gen counts the changes.
 struct Request {
   Camera camera;
-  std::vector<PointLight> lights;
+  std::vector<api::Light> lights;
   cli::SceneOptions so;
   cli::ViewOptions vo;
   std::uint32_t width = 0, height = 0;
@@ -159,13 +158,14 @@ bool combo(const char* label, std::string& value, const std::vector<std::string>
   return changed;
 }
 
+const char* const kEffects[4] = {"shadows", "reflection", "refraction", "specular"};
+
 // The scene's primitive kinds plus the effects ticked in the panel, as a --features list.
-std::string features_text(std::uint32_t scene_mask, const std::array<bool, 4>& effects) {
-  static const char* kEffects[4] = {"shadows", "reflection", "refraction", "specular"};
+std::string features_text(const std::vector<std::string>& scene_features,
+                          const std::array<bool, 4>& effects) {
   std::string text;
-  for (const std::string& n :
-       feature_names(scene_mask & (OCT_FEATURE_TRIANGLES | OCT_FEATURE_SPHERES)))
-    text += (text.empty() ? "" : ",") + n;
+  for (const std::string& n : scene_features)
+    if (n == "triangles" || n == "spheres") text += (text.empty() ? "" : ",") + n;
   for (int i = 0; i < 4; ++i)
     if (effects[i]) text += std::string(text.empty() ? "" : ",") + kEffects[i];
   return text;
@@ -173,8 +173,8 @@ std::string features_text(std::uint32_t scene_mask, const std::array<bool, 4>& e
 
 // The panel: settings (edits q, returns true when they changed), lights, and the last frame's
 // numbers.
-bool draw_panel(Request& q, std::array<bool, 4>& effects, std::uint32_t scene_mask,
-                const Result& r) {
+bool draw_panel(Request& q, std::array<bool, 4>& effects,
+                const std::vector<std::string>& scene_features, const Result& r) {
   bool changed = false;
   ImGui::SetNextWindowPos(ImVec2(8, 8), ImGuiCond_FirstUseEver);
   ImGui::Begin("octrace", nullptr, ImGuiWindowFlags_AlwaysAutoResize);
@@ -187,14 +187,13 @@ bool draw_panel(Request& q, std::array<bool, 4>& effects, std::uint32_t scene_ma
   changed |= combo("layout", q.so.layout, layouts);
   changed |= combo("traversal", q.so.traversal, traversals);
   ImGui::Text("effects");
-  static const char* kEffects[4] = {"shadows", "reflection", "refraction", "specular"};
   bool effects_changed = false;
   for (int i = 0; i < 4; ++i) {
     if (i) ImGui::SameLine();
     effects_changed |= ImGui::Checkbox(kEffects[i], &effects[i]);
   }
   if (effects_changed) {
-    q.so.features = features_text(scene_mask, effects);
+    q.so.features = features_text(scene_features, effects);
     changed = true;
   }
   changed |= combo("triangle", q.so.triangle, {"watertight", "mt"});
@@ -211,7 +210,7 @@ bool draw_panel(Request& q, std::array<bool, 4>& effects, std::uint32_t scene_ma
     changed = true;
   }
   for (std::size_t i = 0; i < q.lights.size(); ++i)
-    ImGui::DragFloat3(fmt::format("light {}", i).c_str(), &q.lights[i].position.x, 0.01f);
+    ImGui::DragFloat3(fmt::format("light {}", i).c_str(), q.lights[i].position.data(), 0.01f);
   ImGui::Separator();
   ImGui::Text("%s: %s", r.backend.c_str(), r.device.c_str());
   ImGui::Text("variant %s", r.variant.c_str());
@@ -374,10 +373,11 @@ ShownFrame run_view_window(ViewSession& session, const WindowOptions& o) {
   glfwGetFramebufferSize(win, &fb_w, &fb_h);
   q.width = static_cast<std::uint32_t>(std::max(fb_w, 1));
   q.height = static_cast<std::uint32_t>(std::max(fb_h, 1));
-  const std::uint32_t scene_mask = session.scene().features();
-  std::array<bool, 4> effects{
-      (scene_mask & OCT_FEATURE_SHADOWS) != 0, (scene_mask & OCT_FEATURE_REFLECTION) != 0,
-      (scene_mask & OCT_FEATURE_REFRACTION) != 0, (scene_mask & OCT_FEATURE_SPECULAR) != 0};
+  // The effects ticked at the start: what the scene calls for (the kernel's default mask).
+  const std::vector<std::string> scene_features = session.scene().features();
+  std::array<bool, 4> effects{};
+  for (int i = 0; i < 4; ++i)
+    for (const std::string& n : scene_features) effects[i] = effects[i] || n == kEffects[i];
   Result shown;
   int displayed = 0;
   ShownFrame f;
@@ -408,8 +408,8 @@ ShownFrame run_view_window(ViewSession& session, const WindowOptions& o) {
         std::fflush(stdout);
       }
       p_down = p_now;
-      const std::vector<PointLight> lights_before = q.lights;
-      changed |= draw_panel(q, effects, scene_mask, shown);
+      const std::vector<api::Light> lights_before = q.lights;
+      changed |= draw_panel(q, effects, scene_features, shown);
       for (std::size_t i = 0; i < q.lights.size(); ++i)
         changed |= q.lights[i].position != lights_before[i].position;
       if (changed) worker.submit(q);
