@@ -22,6 +22,15 @@ namespace octrace {
 void write_file_atomic(const std::string& path, const std::string& bytes) {
   // A temporary in the same folder, renamed over the target, so a reader never sees half a file
   // and a failed run leaves no output behind.
+  // Renaming over a device, pipe or folder would replace it (as root, /dev/null itself), so an
+  // existing target must be a regular file.
+  std::error_code st_ec;
+  const std::filesystem::file_status st = std::filesystem::status(path, st_ec);
+  if (!st_ec && std::filesystem::exists(st) && !std::filesystem::is_regular_file(st))
+    throw Error(
+        fmt::format("{}: not a regular file (a folder, device or pipe); outputs are "
+                    "written as a new file renamed into place, which would replace it",
+                    path));
   const std::string tmp = fmt::format("{}.{}.tmp", path, static_cast<long>(::getpid()));
   {
     std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
