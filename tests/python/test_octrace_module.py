@@ -125,7 +125,10 @@ class Errors(unittest.TestCase):
         cls.r = octrace.Renderer(octrace.load_scene(SCENE))
 
     def cli_message(self, *args):
-        res = cli(*args)
+        """The tool's error for `args` with -o in a scratch folder (it must fail; never /dev/null,
+        which a render that unexpectedly succeeded would replace by renaming its output onto)."""
+        with tempfile.TemporaryDirectory() as tmp:
+            res = cli(*args, "-o", os.path.join(tmp, "never.png"))
         self.assertNotEqual(res.returncode, 0)
         return res.stderr.strip()
 
@@ -146,25 +149,25 @@ class Errors(unittest.TestCase):
             self.r.trace(rays)
 
     def test_unknown_backend_has_cli_message(self):
-        message = self.cli_message("render", SCENE, "--backend", "nope", "-o", os.devnull)
+        message = self.cli_message("render", SCENE, "--backend", "nope")
         with self.assertRaises(octrace.Error) as e:
             octrace.Renderer(octrace.load_scene(SCENE), backend="nope")
         self.assertEqual("octrace: error: " + str(e.exception), message)
 
     def test_unknown_layout_has_cli_message(self):
-        message = self.cli_message("render", SCENE, "--layout", "sideways", "-o", os.devnull)
+        message = self.cli_message("render", SCENE, "--layout", "sideways")
         with self.assertRaises(octrace.Error) as e:
             octrace.Renderer(octrace.load_scene(SCENE), layout="sideways")
         self.assertEqual("octrace: error: " + str(e.exception), message)
 
     def test_bad_scene_has_cli_message(self):
-        message = self.cli_message("render", "builtin:nothing", "-o", os.devnull)
+        message = self.cli_message("render", "builtin:nothing")
         with self.assertRaises(octrace.Error) as e:
             octrace.load_scene("builtin:nothing")
         self.assertEqual("octrace: error: " + str(e.exception), message)
 
     def test_bad_view_has_cli_message(self):
-        message = self.cli_message("render", SCENE, "--spp", "0", "-o", os.devnull)
+        message = self.cli_message("render", SCENE, "--spp", "0")
         with self.assertRaises(octrace.Error) as e:
             self.r.render(8, 8, spp=0)
         self.assertEqual("octrace: error: " + str(e.exception), message)
