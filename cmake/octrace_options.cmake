@@ -15,6 +15,21 @@ endif()
 # contraction of a*b+c into fused multiply-adds (DESIGN.md section 5; docs/decisions.md).
 set(OCTRACE_HOST_FP_FLAGS -ffp-contract=off -fno-fast-math)
 
+# The contraction-invariance check (numerics.md case 3; docs/accuracy.md, "FP contraction"): the
+# kernel built the way a compiler that fuses multiply-adds would build it, so that the hard cases
+# can be run against it. ON compiles the TBB kernel variants and the tests (which run the kernel's
+# functions on the host) with -ffp-contract=fast -mfma (x86-64 needs -mfma before GCC emits any
+# fused multiply-add; the CPU must have FMA), and makes the OpenCL backend build its programs with
+# FP_CONTRACT ON and -cl-mad-enable (OCTRACE_OPENCL_CONTRACT=0/1 overrides that at run time).
+# CUDA's default --fmad=true is the analogue there; it cannot run here. Never for a release build:
+# cross-backend bitwise checks assume contraction off.
+option(OCTRACE_KERNEL_CONTRACT "Build the kernel with FP contraction on (the case-3 check only)" OFF)
+if(OCTRACE_KERNEL_CONTRACT)
+  set(OCTRACE_KERNEL_FP_FLAGS -ffp-contract=fast -mfma -fno-fast-math)
+else()
+  set(OCTRACE_KERNEL_FP_FLAGS ${OCTRACE_HOST_FP_FLAGS})
+endif()
+
 if(OCTRACE_SANITIZE)
   # Host C and C++ only: nvcc does not take these flags, and device code has no sanitizer here.
   # float-cast-overflow (a float outside the range of the integer it is converted to) is undefined

@@ -39,7 +39,9 @@ foreach(src ${OCTRACE_TEST_SOURCES})
   if(name MATCHES "^test_cli")
     add_dependencies(${name} octrace)
   endif()
-  target_compile_options(${name} PRIVATE ${OCTRACE_HOST_FP_FLAGS})
+  # The tests run kernel functions on the host (octrace/host_kernel.h), so they take the kernel's
+  # flags: contraction off, or on in the OCTRACE_KERNEL_CONTRACT check.
+  target_compile_options(${name} PRIVATE ${OCTRACE_KERNEL_FP_FLAGS})
   gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES
                        PROPERTIES ENVIRONMENT "OCTRACE_EXE=$<TARGET_FILE:octrace>")
 endforeach()

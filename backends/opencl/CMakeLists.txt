@@ -51,3 +51,8 @@ target_compile_definitions(octrace_backend_opencl PUBLIC CL_TARGET_OPENCL_VERSIO
 target_link_libraries(octrace_backend_opencl PUBLIC octrace_core octrace_kernel_source OpenCL::OpenCL
   PRIVATE octrace_backend_common)
 target_compile_options(octrace_backend_opencl PRIVATE ${OCTRACE_HOST_FP_FLAGS} -Wall -Wextra)
+# FP contraction in the OpenCL programs only for the OCTRACE_KERNEL_CONTRACT check.
+if(OCTRACE_KERNEL_CONTRACT)
+  set_source_files_properties(opencl_program.cpp PROPERTIES COMPILE_DEFINITIONS
+                              OCTRACE_OPENCL_CONTRACT_DEFAULT=1)
+endif()

@@ -10,6 +10,9 @@ namespace octrace {
 
 PreparedRun prepare_run(const Scene& scene, const PipelineOptions& opts) {
   validate_octree_params(opts.octree);
+  // The loaders validate what they read; a scene built in code may not have been, and the builder
+  // assumes finite coordinates and indices in range (docs/decisions.md, garbage input).
+  scene.validate();
   const auto t0 = std::chrono::steady_clock::now();
   CanonicalOctree tree;
   if (opts.layout == Layout::Exhaustive) {

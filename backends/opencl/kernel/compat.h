@@ -9,7 +9,11 @@
  * multiply-add behind the code's back (clang contracts within a statement by default for OpenCL).
  * At file scope the pragma holds for the whole program that follows. Deliberate fused operations
  * go through oct_fmaf. */
+#ifdef OCT_FP_CONTRACT_ON /* only the contraction-invariance check (OCTRACE_OPENCL_CONTRACT) */
+#pragma OPENCL FP_CONTRACT ON
+#else
 #pragma OPENCL FP_CONTRACT OFF
+#endif
 
 /* Non-kernel functions: `static` keeps C99 inline semantics from demanding an external
  * definition that no translation unit provides. */

@@ -32,7 +32,8 @@ struct PreparedRun {
   int build_threads = 1;   // threads the octree build could use (CanonicalOctree::build_threads)
 };
 
-// Validates the parameters (OptionError naming the option), builds and packs. The exhaustive
+// Validates the scene (Scene::validate: InputError for NaN or Inf coordinates and indices out of
+// range) and the parameters (OptionError naming the option), builds and packs. The exhaustive
 // layout builds no tree. A BFS traversal over a tree deeper than its queue allows is refused.
 PreparedRun prepare_run(const Scene& scene, const PipelineOptions& opts);
 
