@@ -12,6 +12,7 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -42,6 +43,12 @@ struct Setting {
   std::uint32_t max_bounces = kDefaultMaxBounces;
 };
 
+// The --spp settings of every scene's list, and the most of them (the reference must take at least
+// four times as many samples).
+constexpr std::array<std::uint32_t, 2> kSppSettings{4, 16};
+constexpr std::uint32_t kMostSettingSpp =
+    *std::max_element(kSppSettings.begin(), kSppSettings.end());
+
 std::vector<Setting> settings_for(const Scene& s) {
   std::vector<Setting> v{{"default", {}}};
   if (!s.triangles.empty()) v.push_back({"triangle=mt", {TriangleTest::MollerTrumbore}});
@@ -50,8 +57,8 @@ std::vector<Setting> settings_for(const Scene& s) {
   v.push_back({"box=plain", {TriangleTest::Watertight, SphereTest::Robust, BoxTest::Plain}});
   v.push_back({"offset=epsilon", {}, "epsilon"});
   v.push_back({"offset=none", {}, "none"});
-  v.push_back({"spp=4", {}, "error-bound", 4});
-  v.push_back({"spp=16", {}, "error-bound", 16});
+  for (const std::uint32_t n : kSppSettings)
+    v.push_back({"spp=" + std::to_string(n), {}, "error-bound", n});
   v.push_back({"max-bounces=1", {}, "error-bound", 1, 1});
   v.push_back({"all-cheap",
                {TriangleTest::MollerTrumbore, SphereTest::Quadratic, BoxTest::Plain},
@@ -159,9 +166,7 @@ int run(int argc, char** argv) {
   check_spp(reference_spp);
   // The reference must be converged relative to every setting, or a setting with as many samples
   // would match it sample for sample (the same camera code draws both).
-  std::uint32_t most_spp = 1;
-  for (const Setting& st : settings_for(load_scene("builtin:default")))
-    most_spp = std::max(most_spp, st.spp);
+  const std::uint32_t most_spp = kMostSettingSpp;
   if (reference_spp < 4 * most_spp)
     throw OptionError("--reference-spp", fmt::format("{} is below 4 times the {} samples of the "
                                                      "largest setting",

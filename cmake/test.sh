@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# README command 2 (and .ci/run): install what is missing, build, run the whole CTest suite, then
-# the fuzz harnesses and the whole suite again under the sanitizers (docs/reliability.md).
+# README command 2 (and .ci/run): install what is missing, build, run the whole CTest suite, the
+# hard cases again with FP contraction on (docs/accuracy.md), then the fuzz harnesses and the
+# whole suite again under the sanitizers (docs/reliability.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 started=$SECONDS
@@ -11,6 +12,18 @@ cmake --preset ci
 cmake --build --preset ci
 ctest --preset ci
 took "the main build and suite" "$t"
+# The contraction-invariance check (numerics.md case 3, docs/accuracy.md): the hard-case tests
+# only, against a kernel built with FP contraction on (TBB -ffp-contract=fast -mfma, OpenCL
+# FP_CONTRACT ON), in build/contract. -mfma needs a CPU with FMA.
+if grep -qw fma /proc/cpuinfo 2>/dev/null; then
+  t=$SECONDS
+  cmake --preset contract
+  cmake --build --preset contract
+  ctest --preset contract
+  took "the contraction step" "$t"
+else
+  echo "test.sh: this CPU has no FMA, so the contraction step (-mfma) is not run"
+fi
 # The fuzz harnesses (docs/reliability.md): about a minute of fuzzing, after the suite.
 t=$SECONDS
 if command -v clang++-14 >/dev/null; then

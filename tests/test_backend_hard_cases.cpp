@@ -115,14 +115,17 @@ TEST_P(HardCases, ShadowRaysThroughSharedEdgesAreBlocked) {
   frame.frame.shadow_query = OCT_SHADOW_QUERY_CLOSEST_HIT;
   backend_->render(*ds, frame, closest);
   const float ambient = s.materials[0].ambient.x;
-  std::size_t lit = 0;
+  std::size_t lit = 0, not_floor = 0;
   for (std::size_t i = 0; i < any.size(); ++i) {
-    ASSERT_GE(any[i].hit.prim, 0);
-    ASSERT_LE(any[i].hit.prim, 1) << "pixel " << i << " does not see the floor";
+    if (any[i].hit.prim < 0 || any[i].hit.prim > 1) {
+      ++not_floor;
+      continue;
+    }
     lit += any[i].color.x != ambient || closest[i].color.x != ambient;
     EXPECT_EQ(any[i].rays_shadow, 1u) << "pixel " << i;
     EXPECT_EQ(closest[i].rays_shadow, 1u) << "pixel " << i;
   }
+  EXPECT_EQ(not_floor, 0u) << "camera rays that do not find the floor";
   EXPECT_EQ(lit, 0u) << "shadow rays got through the sheet";
   // How many of those shadow rays cross the sheet on an edge, by the kernel's own origins.
   const OctLight light = frame.lights[0];

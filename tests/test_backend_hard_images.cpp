@@ -167,11 +167,10 @@ TEST(HardCaseRefraction, FresnelNearTheCriticalAngle) {
   EXPECT_GT(through, 100u);
 }
 
-// Case 20 on the backends: a glass ball (IOR 1.5) seen whole, so that rays inside it meet its
-// surface at every angle up to grazing and some are totally reflected until the bounce cap ends
-// them: no NaN pixel, at most the cap of secondary rays along any one chain, and the image of the
-// double-precision reference.
-TEST_P(HardImages, GlassBallHasNoNaNAndMatchesTheReference) {
+// Case 20 on the backends: a glass ball and a tilted glass cube (IOR 1.5) seen whole, so that
+// rays meet their surfaces at every angle up to grazing and, inside the cube, beyond the critical
+// angle: no NaN pixel, and the image of the double-precision reference.
+TEST_P(HardImages, GlassHasNoNaNAndMatchesTheReference) {
   Scene s;
   Material glass;
   glass.transparency = 0.95f;
@@ -179,8 +178,13 @@ TEST_P(HardImages, GlassBallHasNoNaNAndMatchesTheReference) {
   glass.diffuse = glm::vec3(0.1f);
   Material floor;
   s.materials = {glass, floor};
-  s.spheres.push_back(Sphere{{0.0f, 0.0f, 0.0f}, 1.0f, 0});
+  s.spheres.push_back(Sphere{{-1.1f, 0.0f, 0.0f}, 1.0f, 0});
   s.spheres.push_back(Sphere{{0.0f, -101.5f, 0.0f}, 100.0f, 1});
+  // A ray entering a sphere meets its far side at the angle it entered with, below the critical
+  // one, so only the tilted cube's faces totally reflect.
+  glm::mat4 xf = glm::translate(glm::mat4(1.0f), glm::vec3(1.1f, 0.0f, 0.0f));
+  xf = glm::rotate(glm::rotate(xf, 0.6f, glm::vec3(0, 1, 0)), 0.4f, glm::vec3(1, 0, 0));
+  s.append(make_box(glm::vec3(-0.7f), glm::vec3(0.7f)), xf, 0u);
   s.lights.push_back(PointLight{{2.0f, 4.0f, 3.0f}, glm::vec3(1.0f)});
   s.camera = Camera{{0.0f, 0.3f, 4.0f}, {0.0f, 0.0f, 0.0f}, {0.0f, 1.0f, 0.0f}, 35.0f};
   s.validate();
