@@ -42,8 +42,15 @@ foreach(src ${OCTRACE_TEST_SOURCES})
   # The tests run kernel functions on the host (octrace/host_kernel.h), so they take the kernel's
   # flags: contraction off, or on in the OCTRACE_KERNEL_CONTRACT check.
   target_compile_options(${name} PRIVATE ${OCTRACE_KERNEL_FP_FLAGS})
-  gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES
-                       PROPERTIES ENVIRONMENT "OCTRACE_EXE=$<TARGET_FILE:octrace>")
+  # Only the CLI tests run the octrace binary; naming it for the others would make every test
+  # depend on the whole CLI (minutes of the contraction step's build, cmake/test.sh).
+  if(name MATCHES "^test_cli")
+    gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60
+                         NO_PRETTY_VALUES PROPERTIES ENVIRONMENT "OCTRACE_EXE=$<TARGET_FILE:octrace>")
+  else()
+    gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60
+                         NO_PRETTY_VALUES)
+  endif()
 endforeach()
 
 # Formatting is part of the suite: every tracked C, C++, CUDA and OpenCL source must be unchanged

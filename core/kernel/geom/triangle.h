@@ -22,12 +22,17 @@ oct_device_inline int triangle_edges(oct_private const OctRayState* ray, OctVec3
   OctVec3 b = vec3_sub(p1, ray->org);
   OctVec3 c = vec3_sub(p2, ray->org);
   float az = vec3_get(a, ray->kz), bz = vec3_get(b, ray->kz), cz = vec3_get(c, ray->kz);
-  float ax = vec3_get(a, ray->kx) - ray->sx * az;
-  float ay = vec3_get(a, ray->ky) - ray->sy * az;
-  float bx = vec3_get(b, ray->kx) - ray->sx * bz;
-  float by = vec3_get(b, ray->ky) - ray->sy * bz;
-  float cx = vec3_get(c, ray->kx) - ray->sx * cz;
-  float cy = vec3_get(c, ray->ky) - ray->sy * cz;
+  /* The shear is one explicit fused multiply-add per coordinate. Written as x - s*z, a compiler
+   * that contracts (GCC -ffp-contract=fast, OpenCL FP_CONTRACT ON, nvcc --fmad=true) fuses it in
+   * some inlined copies and not in others, so a vertex's sheared coordinates could differ between
+   * the triangles that share it, and 3.6% of rays at shared edges fell through (numerics.md case 3;
+   * docs/accuracy.md). */
+  float ax = oct_fmaf(-ray->sx, az, vec3_get(a, ray->kx));
+  float ay = oct_fmaf(-ray->sy, az, vec3_get(a, ray->ky));
+  float bx = oct_fmaf(-ray->sx, bz, vec3_get(b, ray->kx));
+  float by = oct_fmaf(-ray->sy, bz, vec3_get(b, ray->ky));
+  float cx = oct_fmaf(-ray->sx, cz, vec3_get(c, ray->kx));
+  float cy = oct_fmaf(-ray->sy, cz, vec3_get(c, ray->ky));
   *u = oct_difference_of_products(cx, by, cy, bx);
   *v = oct_difference_of_products(ax, cy, ay, cx);
   *w = oct_difference_of_products(bx, ay, by, ax);
