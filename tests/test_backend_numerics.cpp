@@ -164,9 +164,13 @@ TEST_P(Numerics, QuadDiagonalRaysHitAtTheRightDistance) {
     std::uniform_real_distribution<float> u(0.0f, 1.0f);
     const glm::vec3 eye = off + glm::vec3(0.3f, 1.7f, 11.0f);
     std::vector<OctRay> rays;
-    for (int i = 0; i < 1000; ++i) {
+    while (rays.size() < 1000) {
       const float k = 2.0f * u(rng);
-      rays.push_back(ray_to(eye, off + glm::vec3(k, k, 0.0f)));
+      const glm::vec3 target = off + glm::vec3(k, k, 0.0f);
+      // At 1.5e5 floats are 0.016 apart, so a k near 0 or 2 rounds the target onto the quad's
+      // outer edges or corners, where a miss is as right as a hit; the case is the diagonal.
+      if (!(target.x > a.x && target.y > a.y && target.x < c.x && target.y < c.y)) continue;
+      rays.push_back(ray_to(eye, target));
     }
     std::vector<OctHit> hits;
     backend_->trace(*ds, rays, hits);
