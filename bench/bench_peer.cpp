@@ -7,7 +7,10 @@
 // pair on each --backends backend. Both see the scene as primary visibility (primary_only: no
 // lights, no mirrors or glass), so an octrace frame traces one ray per pixel and no shadow,
 // reflection or refraction rays; it still forms its rays, fetches each hit's surface and shades it
-// (ambient), which Embree's loop does not (it reads precomputed rays and stores id and t).
+// (ambient), which Embree's loop does not (it reads precomputed rays and stores id and t). So each
+// octrace configuration gets two rows: "frame" (the full render call, as above) and "trace" (the
+// backend's trace call on the same precomputed rays, storing an OctHit per ray: the work Embree's
+// loop does, plus octrace's per-ray counters, which every variant keeps).
 //
 // Before anything of a scene is timed: Embree's and octrace's hits are judged against the
 // double-precision reference on a sample of rays (any octrace mismatch aborts, as in
@@ -100,9 +103,10 @@ struct Row {
   bench::SampleVerdicts ref;
   Agreement vs1, vs8;  // octrace rows only
   bool is_embree = false;
+  std::string mode;  // octrace rows: "frame" (render) or "trace" (trace call on the rays)
   std::string tracer() const {
     return is_embree ? "Embree " + traversal
-                     : "octrace " + backend + " " + layout + " " + traversal;
+                     : "octrace " + backend + " " + layout + " " + traversal + " " + mode;
   }
 };
 
@@ -293,6 +297,15 @@ int run(int argc, char** argv) {
                           what, n.primary, n.total() - n.primary, rays.size()));
         c.row.ref = bench::require_sample(what, ref, rays, sample,
                                           [&](std::size_t i) { return pixels[i].hit; });
+        std::vector<OctHit> traced;
+        backend->trace(*c.ds, rays, traced);
+        for (std::size_t i = 0; i < rays.size(); ++i)
+          if (traced[i].prim != pixels[i].hit.prim ||
+              (traced[i].prim >= 0 && traced[i].t != pixels[i].hit.t))
+            throw Error(fmt::format(
+                "{}: the trace call's hit of ray {} (prim {} t {}) is not the "
+                "frame's (prim {} t {})",
+                what, i, traced[i].prim, traced[i].t, pixels[i].hit.prim, pixels[i].hit.t));
         for (int m = 0; m < 2; ++m) {
           const Agreement a = compare_hits(ref, rays, pixels, peer[m]);
           (m == 0 ? c.row.vs1 : c.row.vs8) = a;
@@ -313,12 +326,14 @@ int run(int argc, char** argv) {
       }
 
     // Timing, after every validation of the scene passed. Tracer k < 2 is Embree's mode k, the
-    // rest are octrace's configurations. Interleaved: one warm-up frame of each, then --frames
-    // rounds of one frame of each, so that a change of load on a shared machine reaches every
-    // tracer alike. Blocks: each tracer's warm-up and frames back to back.
-    const std::size_t tracers = 2 + octs.size();
+    // rest are octrace's configurations, each twice: 2 + 2j its frame, 3 + 2j its trace call.
+    // Interleaved: one warm-up frame of each, then --frames rounds of one frame of each, so that a
+    // change of load on a shared machine reaches every tracer alike. Blocks: each tracer's warm-up
+    // and frames back to back.
+    const std::size_t tracers = 2 + 2 * octs.size();
     std::vector<std::vector<double>> ms(tracers);
     std::vector<OctPixel> pixels;
+    std::vector<OctHit> hits;
     auto one_frame = [&](std::size_t k) {
       if (k < 2) {
         const auto t0 = std::chrono::steady_clock::now();
@@ -326,8 +341,12 @@ int run(int argc, char** argv) {
                             width, height, scene.triangles.size(), peer[k]);
         return ms_since(t0);
       }
-      OctConfig& c = octs[k - 2];
-      return time_frames(*c.backend, *c.ds, frame, 1, pixels).frame_ms.front();
+      OctConfig& c = octs[(k - 2) / 2];
+      if ((k - 2) % 2 == 0)
+        return time_frames(*c.backend, *c.ds, frame, 1, pixels).frame_ms.front();
+      const auto t0 = std::chrono::steady_clock::now();
+      c.backend->trace(*c.ds, rays, hits);
+      return ms_since(t0);
     };
     if (interleaved) {
       for (std::size_t k = 0; k < tracers; ++k) one_frame(k);
@@ -340,7 +359,8 @@ int run(int argc, char** argv) {
       }
     }
     for (std::size_t k = 0; k < tracers; ++k) {
-      Row& r = k < 2 ? erow[k] : octs[k - 2].row;
+      Row r = k < 2 ? erow[k] : octs[(k - 2) / 2].row;
+      if (k >= 2) r.mode = (k - 2) % 2 == 0 ? "frame" : "trace";
       r.frame = summarize_times(ms[k]);
       std::fprintf(stderr, "%s %s: median %.2f ms (min %.2f, max %.2f); build %.1f ms\n",
                    spec.c_str(), r.tracer().c_str(), r.frame.median, r.frame.min, r.frame.max,
@@ -364,8 +384,10 @@ int run(int argc, char** argv) {
       "pixels of a row, over 8x8 tiles. {}x{} primary rays (octrace's camera_rays), {} threads, "
       "{} timed frames after a warm-up ({}), builds: median of {}. Scenes as primary visibility "
       "(no "
-      "lights, mirrors or glass): octrace frames trace one ray per pixel and shade it (ambient); "
-      "Embree frames only intersect. time = octrace / Embree median ms "
+      "lights, mirrors or glass): octrace \"frame\" rows render (one ray per pixel, surface fetch, "
+      "ambient shading, 48-byte pixel writes), octrace \"trace\" rows only intersect the same "
+      "precomputed rays (hit id, t and counters per ray), as Embree frames do. time = octrace / "
+      "Embree median ms "
       "(above 1: Embree is faster); speed = octrace / Embree Mrays/s = 1 / time. Build: octrace's "
       "octree build plus layout packing, Embree's rtcCommitScene.",
       version, embree_config, width, height, nthreads, frames,

@@ -59,8 +59,8 @@ class TbbBackend : public Backend {
   }
   std::string name() const override { return "tbb"; }
   std::string device_description() const override {
-    return fmt::format("TBB {} on {} threads", TBB_VERSION_STRING,
-                       tbb::info::default_concurrency());
+    return fmt::format("TBB {} on {} threads, kernel for {}", TBB_VERSION_STRING,
+                       tbb::info::default_concurrency(), tbb_kernel::isa_name());
   }
   std::uint32_t supported_layouts() const override { return kAllLayoutBits; }
   std::uint32_t supported_traversals() const override { return kAllTraversalBits; }

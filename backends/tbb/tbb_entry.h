@@ -17,7 +17,13 @@ struct Variant {
   void (*probe)(std::uint32_t* out);
 };
 
-// One entry per octrace::kernel_variants() entry, same order (tbb_variants.cpp).
+// One entry per octrace::kernel_variants() entry, same order (tbb_variants.cpp), for the
+// instruction set isa_name() names: "x86-64-v3" where this CPU has it, some variants were compiled
+// for it and OCTRACE_TBB_ISA is not "baseline"; else "x86-64". Read at each call, so a scene
+// uploaded after the environment changes gets the other table.
 std::span<const Variant> variants();
+const char* isa_name();
+// Whether any variant was compiled a second time for x86-64-v3 (OCTRACE_TBB_WIDE_ISA).
+bool wide_isa_compiled();
 
 }  // namespace octrace::tbb_kernel

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <cstring>
 #include <numbers>
 
 #include "octrace/accuracy.h"
@@ -77,10 +78,24 @@ PreparedScene prepare_scene(const Scene& scene, const PackedLayout& layout,
   info.max_depth = static_cast<std::uint32_t>(layout.max_depth);
   p.layout_stats = layout.stats;
 
+  p.tri_vertices = tri_vertices_of(p);
 #define OCT_X_NEVER_EMPTY(type, name) never_empty(p.name);
   OCT_SCENE_BUFFERS(OCT_X_NEVER_EMPTY)
 #undef OCT_X_NEVER_EMPTY
   return p;
+}
+
+std::vector<float4> tri_vertices_of(const PreparedScene& scene) {
+  std::vector<float4> out(3 * scene.prims.size(), float4{0, 0, 0, 0});
+  for (std::size_t k = 0; k < scene.prims.size(); ++k) {
+    const OctPrim& p = scene.prims[k];
+    if ((p.meta >> OCT_PRIM_KIND_SHIFT) != OCT_PRIM_TRIANGLE) continue;
+    const std::int32_t v[3] = {p.v0, p.v1, p.v2};
+    for (int c = 0; c < 3; ++c)
+      if (v[c] >= 0 && static_cast<std::size_t>(v[c]) < scene.vertices.size())
+        out[3 * k + c] = scene.vertices[static_cast<std::size_t>(v[c])];
+  }
+  return out;
 }
 
 namespace {
@@ -149,6 +164,17 @@ void check_prepared_scene(const PreparedScene& scene, const std::string& backend
                                 scene.normals.size()));
   }
   within("vertices", i.vertex_count, scene.vertices.size());
+  within("tri_vertices (3 per primitive)", 3 * std::uint64_t{i.prim_count},
+         scene.tri_vertices.size());
+  {
+    const std::vector<float4> want = tri_vertices_of(scene);
+    for (std::size_t k = 0; k < std::min(want.size(), scene.tri_vertices.size()); ++k)
+      if (std::memcmp(&want[k], &scene.tri_vertices[k], sizeof(float4)) != 0)
+        throw Error(
+            fmt::format("{} upload: tri_vertices entry {} is not corner {} of primitive "
+                        "{} (tri_vertices_of gives the buffer)",
+                        backend, k, k % 3, k / 3));
+  }
   within("spheres", i.sphere_count, scene.spheres.size());
   within("materials", i.material_count, scene.materials.size());
   within("linear_nodes", i.linear.node_count, scene.linear_nodes.size());

@@ -24,6 +24,11 @@ struct PreparedScene {
 // path. Buffers that would be empty get one zeroed element so every backend can bind them.
 PreparedScene prepare_scene(const Scene& scene, const PackedLayout& layout, std::uint32_t features);
 
+// The tri_vertices buffer of `scene` (core/kernel/base/buffer_list.h) from its prims and vertices:
+// three entries per primitive, a triangle's corners or zeros for a sphere (or for a corner index
+// outside vertices, which check_prepared_scene reports).
+std::vector<float4> tri_vertices_of(const PreparedScene& scene);
+
 // Throws Error naming the backend and the buffer when the info asks for more entries than a
 // buffer holds, or a buffer is empty; every backend's upload calls it, since a CPU device would
 // read out of bounds rather than fail.

@@ -1,7 +1,12 @@
 /* The one list of device buffers: X(type, name). It drives the kernel globals struct, host
  * uploads, CUDA parameters and OpenCL kernel arguments. Geometry first, then each layout's own
  * buffers (listed in its format.h), then the per-frame lights. A buffer that the scene's layout
- * does not use is bound with one zeroed element. */
+ * does not use is bound with one zeroed element.
+ *
+ * tri_vertices holds each primitive's three corners again, in primitive order (entries 3 id ..
+ * 3 id + 2: vertices[v0], vertices[v1], vertices[v2] of a triangle, zeros for a sphere), so that a
+ * triangle test reads 48 contiguous bytes by its id instead of the primitive record and then three
+ * scattered vertices (prepare_scene fills it; check_prepared_scene checks it against the two). */
 #ifndef OCT_KERNEL_BASE_BUFFER_LIST_H
 #define OCT_KERNEL_BASE_BUFFER_LIST_H
 
@@ -11,6 +16,7 @@
   X(float4, vertices)             \
   X(float4, spheres)              \
   X(OctPrim, prims)               \
+  X(float4, tri_vertices)         \
   X(OctPrimNormals, prim_normals) \
   X(float4, normals)              \
   X(OctMaterial, materials)

@@ -15,21 +15,25 @@ oct_device_inline uint32_t prim_kind(OctPrim p) { return p.meta >> OCT_PRIM_KIND
 oct_device_inline uint32_t prim_material(OctPrim p) { return p.meta & OCT_PRIM_MATERIAL_MASK; }
 
 /* Distance to primitive `id` or a negative value for a miss, by the scene's accuracy choices
- * (base/feature_bits.h). */
+ * (base/feature_bits.h). Without spheres among the features the primitive record is not read:
+ * every primitive is tested as the triangle of its tri_vertices entries, and a sphere there (a
+ * scene whose spheres --features turned off) has three zero corners, a degenerate triangle that
+ * is never hit (geom/triangle.h), as the sphere arm below would refuse it. */
 oct_device_inline float prim_intersect(oct_private const OctKernelGlobals* kg,
                                        oct_private const OctRayState* ray, int id) {
-  OctPrim p = oct_fetch(kg, prims, id);
-  if (prim_kind(p) == OCT_PRIM_SPHERE) {
-    if (!OCT_HAS_FEATURE(&kg->info, OCT_FEATURE_SPHERES)) return -1.0f;
-    float4 sp = oct_fetch(kg, spheres, p.v0);
-    if (OCT_HAS_FEATURE(&kg->info, OCT_ACCURACY_SPHERE_QUADRATIC))
-      return sphere_intersect_quadratic(ray, sp);
-    return sphere_intersect(ray, sp);
+  if (OCT_HAS_FEATURE(&kg->info, OCT_FEATURE_SPHERES)) {
+    OctPrim p = oct_fetch(kg, prims, id);
+    if (prim_kind(p) == OCT_PRIM_SPHERE) {
+      float4 sp = oct_fetch(kg, spheres, p.v0);
+      if (OCT_HAS_FEATURE(&kg->info, OCT_ACCURACY_SPHERE_QUADRATIC))
+        return sphere_intersect_quadratic(ray, sp);
+      return sphere_intersect(ray, sp);
+    }
   }
   if (!OCT_HAS_FEATURE(&kg->info, OCT_FEATURE_TRIANGLES)) return -1.0f;
-  OctVec3 p0 = vec3_from_float4(oct_fetch(kg, vertices, p.v0));
-  OctVec3 p1 = vec3_from_float4(oct_fetch(kg, vertices, p.v1));
-  OctVec3 p2 = vec3_from_float4(oct_fetch(kg, vertices, p.v2));
+  OctVec3 p0 = vec3_from_float4(oct_fetch(kg, tri_vertices, 3 * id));
+  OctVec3 p1 = vec3_from_float4(oct_fetch(kg, tri_vertices, 3 * id + 1));
+  OctVec3 p2 = vec3_from_float4(oct_fetch(kg, tri_vertices, 3 * id + 2));
   if (OCT_HAS_FEATURE(&kg->info, OCT_ACCURACY_TRI_MT))
     return triangle_intersect_mt(ray, p0, p1, p2);
   return triangle_intersect(ray, p0, p1, p2);

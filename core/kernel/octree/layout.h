@@ -4,6 +4,8 @@
  *   layout_root      the root node
  *   layout_child     the child of a node in an octant (bit 0 x, bit 1 y, bit 2 z: set means the
  *                    upper half)
+ *   layout_child_mask the octants of an internal node that may hold a child (bit o for octant
+ *                    o): the sparse node's child mask, all eight for layouts that store none
  *   layout_node      a node again from the handle a queue kept (not the sparse layout, whose
  *                    nodes store no cube: an INVALID node there)
  *   layout_leaf_prim the i-th primitive of a leaf's list, -1 past its end
@@ -38,6 +40,13 @@ oct_device_inline int layout_child(oct_private const OctKernelGlobals* kg,
   if (OCT_LAYOUT_IS(kg, OCT_LAYOUT_SPARSE)) return sparse_child(kg, node, octant, out);
   if (OCT_LAYOUT_IS(kg, OCT_LAYOUT_HASH)) return hash_child(kg, node, octant, out);
   return linear_child(kg, node, octant, out);
+}
+
+oct_device_inline uint32_t layout_child_mask(oct_private const OctKernelGlobals* kg,
+                                             oct_private const OctNodeRef* node) {
+  (void)kg; /* unused where the variant fixes the layout */
+  if (OCT_LAYOUT_IS(kg, OCT_LAYOUT_SPARSE)) return node->key & 0xffu;
+  return 0xffu;
 }
 
 oct_device_inline void layout_node(oct_private const OctKernelGlobals* kg, int handle,

@@ -48,9 +48,12 @@ oct_device_inline uint32_t ordered_flip(oct_private const OctRayState* ray) {
 /* The distances along the ray to a node's three planes per axis (lower face, mid-plane, upper
  * face): the faces of its eight children, which lie exactly on them (the builder's dyadic grid,
  * core/src/octree_build.cpp), so testing a child with them gives the same bits as box_intersect
- * on the child's own cube, for a third of the arithmetic. */
+ * on the child's own cube, for a third of the arithmetic. Kept per axis and half as the slab's
+ * near and far distance (box_slab_t's choice by the reciprocal's sign, the far one already
+ * widened), so that each child's test is three max and three min steps. */
 typedef struct OctNodePlanes {
-  float t[3][3]; /* [axis][0 lower, 1 mid, 2 upper] */
+  float tn[3][2]; /* [axis][half: 0 lower, 1 upper] near distance of the child's slab */
+  float tf[3][2]; /* far distance, times far_scale */
 } OctNodePlanes;
 
 oct_device_inline OctNodePlanes ordered_planes(float4 box, oct_private const OctRayState* ray) {
@@ -68,27 +71,34 @@ oct_device_inline OctNodePlanes ordered_planes(float4 box, oct_private const Oct
   inv[1] = ray->inv_dir.y;
   inv[2] = ray->inv_dir.z;
   for (int a = 0; a < 3; ++a) {
-    p.t[a][0] = ((c[a] - box.w) - o[a]) * inv[a];
-    p.t[a][1] = (c[a] - o[a]) * inv[a];
-    p.t[a][2] = ((c[a] + box.w) - o[a]) * inv[a];
+    float lo = ((c[a] - box.w) - o[a]) * inv[a];
+    float mid = (c[a] - o[a]) * inv[a];
+    float hi = ((c[a] + box.w) - o[a]) * inv[a];
+    int neg = inv[a] < 0.0f;
+    p.tn[a][0] = neg ? mid : lo;
+    p.tf[a][0] = (neg ? lo : mid) * ray->far_scale;
+    p.tn[a][1] = neg ? hi : mid;
+    p.tf[a][1] = (neg ? mid : hi) * ray->far_scale;
   }
   return p;
 }
 
-/* box_intersect of the child in `octant`, from its parent's planes. */
+/* box_intersect of the child in `octant`, from its parent's planes: box_slab_t's updates of the
+ * three slabs in the same order (a NaN distance keeps the previous bound), checked once at the
+ * end, which gives the same answer because the updates only raise t0 and lower t1. */
 oct_device_inline int ordered_child_hit(oct_private const OctNodePlanes* p,
                                         oct_private const OctRayState* ray, uint32_t octant,
                                         oct_private float* t_enter) {
   float t0 = ray->tmin, t1 = ray->tmax;
   uint32_t bx = octant & 1u, by = (octant >> 1) & 1u, bz = (octant >> 2) & 1u;
-  if (!box_slab_t(p->t[0][bx], p->t[0][bx + 1u], ray->inv_dir.x, ray->far_scale, &t0, &t1))
-    return 0;
-  if (!box_slab_t(p->t[1][by], p->t[1][by + 1u], ray->inv_dir.y, ray->far_scale, &t0, &t1))
-    return 0;
-  if (!box_slab_t(p->t[2][bz], p->t[2][bz + 1u], ray->inv_dir.z, ray->far_scale, &t0, &t1))
-    return 0;
+  t0 = p->tn[0][bx] > t0 ? p->tn[0][bx] : t0;
+  t1 = p->tf[0][bx] < t1 ? p->tf[0][bx] : t1;
+  t0 = p->tn[1][by] > t0 ? p->tn[1][by] : t0;
+  t1 = p->tf[1][by] < t1 ? p->tf[1][by] : t1;
+  t0 = p->tn[2][bz] > t0 ? p->tn[2][bz] : t0;
+  t1 = p->tf[2][bz] < t1 ? p->tf[2][bz] : t1;
   *t_enter = t0;
-  return 1;
+  return t0 <= t1;
 }
 
 /* 1 when a cell entered at t_enter may still hold a hit at or before the closest one so far. */
@@ -116,10 +126,13 @@ oct_device_inline void traverse_ordered(oct_private const OctKernelGlobals* kg,
       if (any_hit && hit->prim >= 0) return;
     } else if (node.kind == OCT_NODE_INTERNAL) {
       OctNodePlanes planes = ordered_planes(node.box, &cell);
-      /* Far to near, so that the nearest child ends on top. The box test comes first: it needs
-       * only the parent's planes, so a child the ray misses is never fetched. */
+      /* Octants the layout knows to be empty are skipped first (the sparse child mask), then
+       * the box test, which needs only the parent's planes, so that a child the ray misses is
+       * never fetched. Far to near, so that the nearest child ends on top. */
+      uint32_t present = layout_child_mask(kg, &node);
       for (int i = 7; i >= 0; --i) {
         uint32_t octant = (uint32_t)i ^ flip;
+        if (((present >> octant) & 1u) == 0u) continue;
         if (!ordered_child_hit(&planes, &cell, octant, &te)) continue;
         if (!ordered_may_improve(te, hit)) continue;
         OctNodeRef c;

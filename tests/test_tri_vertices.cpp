@@ -1,0 +1,75 @@
+// The tri_vertices geometry buffer (core/kernel/base/buffer_list.h): prepare_scene fills it with
+// each primitive's corners in primitive order (zeros for a sphere), and check_prepared_scene, which
+// every backend's upload calls, refuses a buffer that is short or disagrees with prims and
+// vertices, since the kernel reads triangles from it alone.
+#include <gtest/gtest.h>
+
+#include <cstring>
+
+#include "octrace/error.h"
+#include "octrace/pipeline.h"
+#include "octrace/prepared_scene.h"
+#include "octrace/scenes.h"
+
+namespace octrace {
+namespace {
+
+bool same(const float4& a, const float4& b) { return std::memcmp(&a, &b, sizeof(float4)) == 0; }
+
+PreparedScene prepared(const char* spec) {
+  PipelineOptions o;
+  return prepare_run(load_scene(spec), o).prepared;
+}
+
+TEST(TriVertices, HoldEachTrianglesCornersAndZerosForSpheres) {
+  const Scene s = load_scene("builtin:default");
+  ASSERT_FALSE(s.triangles.empty());
+  ASSERT_FALSE(s.spheres.empty());
+  const PreparedScene p = prepared("builtin:default");
+  ASSERT_EQ(p.tri_vertices.size(), 3 * p.prims.size());
+  std::size_t triangles = 0, spheres = 0;
+  for (std::size_t k = 0; k < p.prims.size(); ++k) {
+    const OctPrim& prim = p.prims[k];
+    if ((prim.meta >> OCT_PRIM_KIND_SHIFT) == OCT_PRIM_TRIANGLE) {
+      ++triangles;
+      EXPECT_TRUE(same(p.tri_vertices[3 * k], p.vertices[prim.v0])) << k;
+      EXPECT_TRUE(same(p.tri_vertices[3 * k + 1], p.vertices[prim.v1])) << k;
+      EXPECT_TRUE(same(p.tri_vertices[3 * k + 2], p.vertices[prim.v2])) << k;
+    } else {
+      ++spheres;
+      for (int c = 0; c < 3; ++c)
+        EXPECT_TRUE(same(p.tri_vertices[3 * k + c], float4{0, 0, 0, 0})) << k;
+    }
+  }
+  EXPECT_EQ(triangles, s.triangles.size());
+  EXPECT_EQ(spheres, s.spheres.size());
+  EXPECT_NO_THROW(check_prepared_scene(p, "test"));
+}
+
+TEST(TriVertices, UploadCheckRefusesACornerThatDisagrees) {
+  PreparedScene p = prepared("builtin:default");
+  p.tri_vertices[7].y += 0.25f;  // corner 1 of primitive 2
+  try {
+    check_prepared_scene(p, "test");
+    FAIL() << "a wrong corner was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("tri_vertices entry 7 is not corner 1 of primitive 2"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(TriVertices, UploadCheckRefusesAShortBuffer) {
+  PreparedScene p = prepared("builtin:default");
+  p.tri_vertices.resize(p.tri_vertices.size() - 1);
+  try {
+    check_prepared_scene(p, "test");
+    FAIL() << "a short buffer was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("tri_vertices (3 per primitive)"), std::string::npos)
+        << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace octrace
