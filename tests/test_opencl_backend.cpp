@@ -548,16 +548,16 @@ TEST(OpenclUpload, RefusesBuffersOverTheAllocationLimit) {
   OCL_DEVICE_OR_SKIP();
   auto b = make_opencl_backend({});
   PreparedScene s = tiny_scene(OCT_LAYOUT_EXHAUSTIVE, kTinyFeatures);
-  s.linear_nodes.resize(4);  // 128 bytes
-  ocl::set_max_alloc_override(64);
+  s.linear_nodes.resize(4);  // 128 bytes; the largest other buffer, tri_vertices, holds 96
+  ocl::set_max_alloc_override(112);
   try {
     b->upload(s);
-    ADD_FAILURE() << "a 128-byte buffer passed a 64-byte limit";
+    ADD_FAILURE() << "a 128-byte buffer passed a 112-byte limit";
   } catch (const Error& e) {
     const std::string msg = e.what();
     EXPECT_NE(msg.find("nodes"), std::string::npos) << msg;
     EXPECT_NE(msg.find("128 bytes"), std::string::npos) << msg;
-    EXPECT_NE(msg.find("64 bytes"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("112 bytes"), std::string::npos) << msg;
     EXPECT_NE(msg.find("CL_DEVICE_MAX_MEM_ALLOC_SIZE"), std::string::npos) << msg;
   }
   ocl::set_max_alloc_override(0);
