@@ -62,6 +62,7 @@ PreparedScene tiny_scene(std::uint32_t layout, std::uint32_t features) {
   s.sparse_nodes = {OctSparseNode{OCT_SPARSE_LEAF_BIT | 2u, 0u}};  // a root leaf with both
   s.sparse_prims = {0, 1};
   s.prim_normals = {OctPrimNormals{-1, -1, -1, -1}, OctPrimNormals{-1, -1, -1, -1}};
+  s.tri_vertices = tri_vertices_of(s);
   s.normals = {f4(0, 0, 1, 0)};
   OctSceneInfo& i = s.info;
   i.root_box = root.box;
@@ -434,16 +435,16 @@ TEST(OpenclUpload, RefusesBuffersOverTheAllocationLimit) {
   OCL_DEVICE_OR_SKIP();
   auto b = make_opencl_backend({});
   PreparedScene s = tiny_scene(OCT_LAYOUT_EXHAUSTIVE, kTinyFeatures);
-  s.linear_nodes.resize(4);  // 128 bytes
-  ocl::set_max_alloc_override(64);
+  s.linear_nodes.resize(4);  // 128 bytes; the largest other buffer, tri_vertices, holds 96
+  ocl::set_max_alloc_override(112);
   try {
     b->upload(s);
-    ADD_FAILURE() << "a 128-byte buffer passed a 64-byte limit";
+    ADD_FAILURE() << "a 128-byte buffer passed a 112-byte limit";
   } catch (const Error& e) {
     const std::string msg = e.what();
     EXPECT_NE(msg.find("nodes"), std::string::npos) << msg;
     EXPECT_NE(msg.find("128 bytes"), std::string::npos) << msg;
-    EXPECT_NE(msg.find("64 bytes"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("112 bytes"), std::string::npos) << msg;
     EXPECT_NE(msg.find("CL_DEVICE_MAX_MEM_ALLOC_SIZE"), std::string::npos) << msg;
   }
   ocl::set_max_alloc_override(0);
