@@ -20,24 +20,12 @@
 #include "octrace/reference.h"
 #include "octrace/registry.h"
 #include "octrace/scenes.h"
+#include "test_support.h"
 
 namespace octrace {
 namespace {
 
-using Param = std::tuple<std::string, Layout, Traversal>;
-
-std::string param_name(const testing::TestParamInfo<Param>& info) {
-  return std::get<0>(info.param) + "_" + layout_name(std::get<1>(info.param)) + "_" +
-         traversal_name(std::get<2>(info.param));
-}
-
-std::vector<Param> all_params() {
-  std::vector<Param> v;
-  for (const char* backend : {"tbb", "opencl", "cuda"})
-    for (const auto& [layout, traversal] : layout_traversal_pairs())
-      v.emplace_back(backend, layout, traversal);
-  return v;
-}
+using Param = test::BackendPairing;
 
 class HardCases : public testing::TestWithParam<Param> {
  protected:
@@ -343,7 +331,8 @@ TEST_P(HardCases, GeometryOnCellBoundariesMatchesExhaustiveBitwise) {
   EXPECT_GT(hits, rays.size() / 2);
 }
 
-INSTANTIATE_TEST_SUITE_P(AllBackends, HardCases, testing::ValuesIn(all_params()), param_name);
+INSTANTIATE_TEST_SUITE_P(AllBackends, HardCases, testing::ValuesIn(test::every_backend_pairing()),
+                         test::backend_pairing_name);
 
 }  // namespace
 }  // namespace octrace

@@ -24,20 +24,7 @@
 namespace octrace {
 namespace {
 
-using Param = std::tuple<std::string, Layout, Traversal>;
-
-std::string param_name(const testing::TestParamInfo<Param>& info) {
-  return std::get<0>(info.param) + "_" + layout_name(std::get<1>(info.param)) + "_" +
-         traversal_name(std::get<2>(info.param));
-}
-
-std::vector<Param> all_params() {
-  std::vector<Param> v;
-  for (const char* backend : {"tbb", "opencl", "cuda"})
-    for (const auto& [layout, traversal] : layout_traversal_pairs())
-      v.emplace_back(backend, layout, traversal);
-  return v;
-}
+using Param = test::BackendPairing;
 
 class HardImages : public testing::TestWithParam<Param> {
  protected:
@@ -242,7 +229,8 @@ TEST_P(HardImages, ParallelMirrorsConvergeAndTheCapHolds) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(AllBackends, HardImages, testing::ValuesIn(all_params()), param_name);
+INSTANTIATE_TEST_SUITE_P(AllBackends, HardImages, testing::ValuesIn(test::every_backend_pairing()),
+                         test::backend_pairing_name);
 
 // Case 15 on the programmatic path (a Scene filled in code and handed to prepare_run without
 // Scene::validate; files are refused by the loaders with the file and line, test_scene_errors):

@@ -17,24 +17,12 @@
 #include "octrace/reference.h"
 #include "octrace/registry.h"
 #include "octrace/scenes.h"
+#include "test_support.h"
 
 namespace octrace {
 namespace {
 
-using Param = std::tuple<std::string, Layout, Traversal>;
-
-std::string param_name(const testing::TestParamInfo<Param>& info) {
-  return std::get<0>(info.param) + "_" + layout_name(std::get<1>(info.param)) + "_" +
-         traversal_name(std::get<2>(info.param));
-}
-
-std::vector<Param> all_params() {
-  std::vector<Param> v;
-  for (const char* backend : {"tbb", "opencl", "cuda"})
-    for (const auto& [layout, traversal] : layout_traversal_pairs())
-      v.emplace_back(backend, layout, traversal);
-  return v;
-}
+using Param = test::BackendPairing;
 
 class Numerics : public testing::TestWithParam<Param> {
  protected:
@@ -391,7 +379,8 @@ TEST_P(Numerics, CoincidentPrimitivesGiveTheLowestId) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(AllBackends, Numerics, testing::ValuesIn(all_params()), param_name);
+INSTANTIATE_TEST_SUITE_P(AllBackends, Numerics, testing::ValuesIn(test::every_backend_pairing()),
+                         test::backend_pairing_name);
 
 }  // namespace
 }  // namespace octrace

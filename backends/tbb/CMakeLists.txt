@@ -8,7 +8,8 @@ target_link_libraries(octrace_backend_tbb PUBLIC octrace_core TBB::tbb PRIVATE o
 target_compile_options(octrace_backend_tbb PRIVATE ${OCTRACE_HOST_FP_FLAGS} -Wall -Wextra)
 
 # The default pairing's variants (sparse:ordered, every mask) are compiled a second time for
-# x86-64-v3 (AVX2, FMA, POPCNT, BMI2), under the same -ffp-contract=off, so the wider copy inlines
+# x86-64-v3 (AVX2, FMA, POPCNT, BMI2), under the same contraction flags as every kernel copy
+# (-ffp-contract=off but in the OCTRACE_KERNEL_CONTRACT check), so the wider copy inlines
 # the kernel's fmaf and popcount instead of calling libm and libgcc and gives the same bits;
 # tbb_variants.cpp picks that copy at run time only on a CPU that has the ISA, so the binary still
 # runs on baseline x86-64 (docs/decisions.md). OCTRACE_TBB_ISA=baseline in the environment forces
@@ -42,7 +43,7 @@ foreach(_variant IN LISTS OCTRACE_KERNEL_VARIANTS)
     if(NOT _mask STREQUAL "")
       target_compile_definitions(${_wide} PRIVATE "OCT_FEATURES_FIXED=(${_mask})")
     endif()
-    target_compile_options(${_wide} PRIVATE ${OCTRACE_HOST_FP_FLAGS} -march=x86-64-v3 -Wall -Wextra)
+    target_compile_options(${_wide} PRIVATE ${OCTRACE_KERNEL_FP_FLAGS} -march=x86-64-v3 -Wall -Wextra)
     target_sources(octrace_backend_tbb PRIVATE $<TARGET_OBJECTS:${_wide}>)
     string(APPEND _oct_wide_inc "OCT_TBB_WIDE(${_name})\n")
   endif()

@@ -88,4 +88,17 @@ std::string slurp(const std::filesystem::path& p) {
   return s.str();
 }
 
+std::vector<BackendPairing> every_backend_pairing() {
+  std::vector<BackendPairing> v;
+  for (const char* backend : {"tbb", "opencl", "cuda"})
+    for (const auto& [layout, traversal] : layout_traversal_pairs())
+      v.emplace_back(backend, layout, traversal);
+  return v;
+}
+
+std::string backend_pairing_name(const testing::TestParamInfo<BackendPairing>& info) {
+  return std::get<0>(info.param) + "_" + layout_name(std::get<1>(info.param)) + "_" +
+         traversal_name(std::get<2>(info.param));
+}
+
 }  // namespace octrace::test

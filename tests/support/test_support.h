@@ -6,9 +6,11 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "octrace/kernel_types.h"
+#include "octrace/octree_layout.h"
 #include "octrace/scene.h"
 
 namespace octrace::test {
@@ -42,6 +44,12 @@ std::string octrace_exe();
 // a quarter of them with an exact +0 or -0 component (axis-aligned cameras make those every
 // frame); tmin 0, tmax infinity. The same seed gives the same rays.
 std::vector<OctRay> probe_rays(const Scene& s, std::size_t n, std::uint32_t seed);
+
+// The parameter of the tests that run on every backend (tbb, opencl, cuda: those not usable here
+// skip) through every layout:traversal pairing, and its test-name suffix ("tbb_sparse_ordered").
+using BackendPairing = std::tuple<std::string, Layout, Traversal>;
+std::vector<BackendPairing> every_backend_pairing();
+std::string backend_pairing_name(const testing::TestParamInfo<BackendPairing>& info);
 
 }  // namespace octrace::test
 
