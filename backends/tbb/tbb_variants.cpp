@@ -5,6 +5,9 @@
 #include <cstdlib>
 #include <cstring>
 #include <string_view>
+#if defined(__x86_64__)
+#include <cpuid.h>
+#endif
 #include <vector>
 
 #include "octrace/kernel_variants.h"
@@ -56,7 +59,25 @@ std::span<const Variant> wide_table() {
 }
 
 bool cpu_has_v3() {
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#if defined(__x86_64__) && defined(__clang__)
+  // Clang 14's __builtin_cpu_supports knows neither "x86-64-v3" nor f16c, movbe and lzcnt, so
+  // the level is read from CPUID: leaf 1 ECX FMA, MOVBE, POPCNT, OSXSAVE, AVX, F16C; leaf 7 EBX
+  // BMI1, AVX2, BMI2; leaf 0x80000001 ECX LZCNT; and XCR0 must show the OS saving SSE and AVX
+  // state.
+  unsigned a, b, c, d;
+  if (!__get_cpuid(1, &a, &b, &c, &d)) return false;
+  const unsigned leaf1 =
+      (1u << 12) | (1u << 22) | (1u << 23) | (1u << 27) | (1u << 28) | (1u << 29);
+  if ((c & leaf1) != leaf1) return false;
+  unsigned xcr0_lo, xcr0_hi;
+  __asm__("xgetbv" : "=a"(xcr0_lo), "=d"(xcr0_hi) : "c"(0));
+  if ((xcr0_lo & 6u) != 6u) return false;
+  if (!__get_cpuid_count(7, 0, &a, &b, &c, &d)) return false;
+  const unsigned leaf7 = (1u << 3) | (1u << 5) | (1u << 8);
+  if ((b & leaf7) != leaf7) return false;
+  if (!__get_cpuid(0x80000001u, &a, &b, &c, &d)) return false;
+  return (c & (1u << 5)) != 0;
+#elif defined(__x86_64__) && defined(__GNUC__)
   __builtin_cpu_init();
   return __builtin_cpu_supports("x86-64-v3");
 #else
