@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "octrace/backend.h"
+#include "octrace/frame_timing.h"
 #include "octrace/octrace.h"
 #include "octrace/pipeline.h"
 #include "octrace/registry.h"
@@ -59,6 +60,12 @@ void check_device_option(const std::string& device, const std::string& backend);
 // Renders into d.pixels and fills d.stats (Renderer::render without the conversion to Image).
 const std::vector<OctPixel>& render_pixels(RendererData& d, const View& view, int frames,
                                            bool warm_up, const std::function<void(int)>& after);
+
+// The statistics of a rendered image into d.stats, as render_pixels records them: `times` holds one
+// entry per timed frame, `pixels` the whole image of `frame`. The distributed render (apps/
+// distributed) calls it on rank 0 with the image it gathered.
+void record_image_stats(RendererData& d, const View& view, const FrameParams& frame,
+                        const FrameTimes& times, const std::vector<OctPixel>& pixels);
 
 // The 8 floats of ray i as an OctRay; Error naming the ray for NaN or infinite values.
 OctRay checked_ray(const float* v, std::size_t i);

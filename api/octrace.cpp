@@ -176,8 +176,13 @@ const std::vector<OctPixel>& render_pixels(RendererData& d, const View& view, in
                  static_cast<std::uint64_t>(view.width) * view.height * sizeof(OctPixel));
   if (warm_up) d.backend->render(*d.device_scene, frame, d.pixels);  // not timed
   const FrameTimes times = time_frames(*d.backend, *d.device_scene, frame, frames, d.pixels, after);
-  const std::vector<OctPixel>& pixels = d.pixels;
+  record_image_stats(d, view, frame, times, d.pixels);
+  return d.pixels;
+}
 
+void record_image_stats(RendererData& d, const View& view, const FrameParams& frame,
+                        const FrameTimes& times, const std::vector<OctPixel>& pixels) {
+  const int frames = static_cast<int>(times.frame_ms.size());
   const RayCounts rays = count_rays(pixels);
   std::uint64_t hit_pixels = 0, overflows = 0, nodes_visited = 0, prims_tested = 0;
   for (const auto& px : pixels) {
@@ -209,7 +214,6 @@ const std::vector<OctPixel>& render_pixels(RendererData& d, const View& view, in
       pixels.empty() ? 0.0 : static_cast<double>(nodes_visited) / pixels.size();
   j["prims_tested_per_ray"] =
       pixels.empty() ? 0.0 : static_cast<double>(prims_tested) / pixels.size();
-  return pixels;
 }
 
 }  // namespace detail

@@ -1,31 +1,37 @@
 #include <fmt/format.h>
+#include <tbb/global_control.h>
 
 #include <cstdio>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "api_detail.h"
 #include "cli_commands.h"
 #include "cli_common.h"
+#include "distributed/job.h"
 #include "octrace/error.h"
 #include "octrace/image_io.h"
 #include "output_files.h"
 #include "progress.h"
+#include "render_command.h"
 
 namespace octrace::cli {
 
 namespace {
 
-struct RenderArgs {
-  SceneOptions scene;
-  ViewOptions view;
-  std::string output = "octrace.png";
-  std::optional<int> frames;
-  std::string stats_json;
-  std::string hits;
-};
-
 int run_render(const RenderArgs& a) {
+  // Every TBB loop of this process (the build and the TBB backend): one rank per core, for
+  // example, gives each rank one thread.
+  std::optional<tbb::global_control> threads;
+  if (a.threads && *a.threads > 0)
+    threads.emplace(tbb::global_control::max_allowed_parallelism, *a.threads);
+  // Under mpirun the ranks split the work; a camera path is a sequence, split the same way over
+  // however many ranks there are (one without mpirun). Otherwise nothing here involves MPI.
+  const std::unique_ptr<dist::Job> job = dist::Job::start();
+  if (job->size() > 1 || !a.frames_from.empty()) return run_render_distributed(a, *job);
+  if (a.band_rows)
+    throw OptionError("--band-rows", "splits the work of ranks under mpirun or of --frames-from");
   if (a.frames && *a.frames < 1)
     throw OptionError("--frames", fmt::format("{} is not a positive count", *a.frames));
   apply_memory_budget(a.scene);
@@ -96,6 +102,16 @@ std::function<int()> register_render(CLI::App& app) {
   sub->add_option("--frames", args->frames, "render N timed frames after one warm-up");
   sub->add_option("--stats-json", args->stats_json, "write timings and counters as JSON");
   sub->add_option("--hits", args->hits, "write per-pixel closest hits (docs/file-formats.md)");
+  sub->add_option("--frames-from", args->frames_from,
+                  "render the cameras of a camera path (JSON) as an image sequence; -o (and "
+                  "--hits) then need %d or %0Nd for the frame number (docs/distributed.md)")
+      ->excludes("--frames");
+  sub->add_option("--band-rows", args->band_rows,
+                  "rows per band when ranks under mpirun or --frames-from split the work "
+                  "(default: about 8 bands per rank, at least 8 rows)");
+  sub->add_option("--threads", args->threads,
+                  "TBB threads of this process, for the octree build and the tbb backend (0, the "
+                  "default: all the hardware threads)");
   return [sub, args]() { return sub->parsed() ? run_render(*args) : -1; };
 }
 

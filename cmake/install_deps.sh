@@ -11,6 +11,7 @@ packages=(
   gnuplot-nox clang-format
   clang-14 libclang-rt-14-dev
   libglfw3-dev libimgui-dev libgl-dev libgl1-mesa-dri xvfb xauth
+  libopenmpi-dev openmpi-bin
   pybind11-dev python3-numpy python3-dev doxygen
 )
 

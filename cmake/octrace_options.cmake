@@ -3,6 +3,7 @@ option(OCTRACE_WITH_TBB "Build the TBB backend (the reference backend, always ne
 set(OCTRACE_WITH_OPENCL "AUTO" CACHE STRING "Build the OpenCL backend: ON, OFF or AUTO (when found)")
 set(OCTRACE_WITH_CUDA "AUTO" CACHE STRING "Build the CUDA backend: ON, OFF or AUTO (when nvcc is found)")
 set(OCTRACE_WITH_PYTHON "AUTO" CACHE STRING "Build the Python module: ON, OFF or AUTO (when pybind11, NumPy and the Python headers are found)")
+set(OCTRACE_WITH_MPI "AUTO" CACHE STRING "Build MPI rendering (octrace render under mpirun): ON, OFF or AUTO (when Open MPI is found)")
 option(OCTRACE_BUILD_TESTS "Build the test suite" ON)
 option(OCTRACE_BUILD_BENCH "Build the benchmarks" ON)
 option(OCTRACE_FUZZ "Build the libFuzzer harnesses of tests/fuzz (needs clang with libFuzzer)" OFF)

@@ -102,6 +102,7 @@ FrameParams tiny_frame(std::uint32_t w, std::uint32_t h) {
   f.frame.scale_y = s;
   f.frame.width = w;
   f.frame.height = h;
+  f.frame.row_count = h;
   f.lights = {OctLight{f4(0, 2, 6, 0), f4(1, 1, 1, 0)}};
   f.frame.light_count = 1;
   return f;

@@ -163,8 +163,7 @@ class CudaBackend : public Backend {
                        std::vector<OctPixel>& pixels) override {
     CudaScene& s = own(ds, "render");
     const OctFrame& f = frame.frame;
-    if (f.width == 0 || f.height == 0)
-      throw Error(fmt::format("cuda: render: empty image {}x{}", f.width, f.height));
+    const std::size_t n_pixels = band_pixel_count(f, "cuda");
     if (f.light_count > frame.lights.size())
       throw Error(fmt::format("cuda: render: the frame names {} lights but {} were given",
                               f.light_count, frame.lights.size()));
@@ -177,7 +176,6 @@ class CudaBackend : public Backend {
     s.lights.upload(frame.lights.data(), f.light_count * sizeof(OctLight), "lights");
     s.kg.lights = static_cast<const OctLight*>(s.lights.get());  // reserve may have moved it
     const OctKernelGlobals kg = s.kg;
-    const std::size_t n_pixels = static_cast<std::size_t>(f.width) * f.height;
     s.pixels.reserve(n_pixels * sizeof(OctPixel), "pixels");
     t.transfer_ms = ms_since(t_up);
 

@@ -114,10 +114,9 @@ class OpenclBackend final : public Backend {
       throw Error(fmt::format("render: the frame names {} lights but {} were given", f.light_count,
                               params.lights.size()));
     }
-    const std::size_t count = std::size_t{f.width} * f.height;
+    const std::size_t count = band_pixel_count(f, "opencl");
     pixels.resize(count);
     RenderTimings timings;
-    if (count == 0) return timings;
 
     auto t0 = SteadyClock::now();
     if (!params.lights.empty()) {
@@ -133,7 +132,7 @@ class OpenclBackend final : public Backend {
     set_mem_arg(k, kArgCall1, s.pixels.mem, "oct_render", "pixels");
     // The range is padded to whole work-groups; work-items outside the frame return at once.
     const std::size_t* local = s.render_local.data();
-    const std::size_t global[2] = {round_up(f.width, local[0]), round_up(f.height, local[1])};
+    const std::size_t global[2] = {round_up(f.width, local[0]), round_up(f.row_count, local[1])};
     auto t1 = SteadyClock::now();
     check(clEnqueueNDRangeKernel(queue_.get(), k, 2, nullptr, global, local, 0, nullptr, nullptr),
           fmt::format("clEnqueueNDRangeKernel(oct_render, {}x{} work-groups)", local[0], local[1]));

@@ -87,7 +87,7 @@ class TbbBackend : public Backend {
                        std::vector<OctPixel>& pixels) override {
     auto& s = static_cast<TbbScene&>(ds);
     s.lights = frame.lights;
-    pixels.resize(static_cast<std::size_t>(frame.frame.width) * frame.frame.height);
+    pixels.resize(band_pixel_count(frame.frame, "tbb"));
     const OctKernelGlobals kg = s.globals();
     const auto t0 = SteadyClock::now();
     s.kernel->render(kg, frame.frame, pixels.data(), tile_w_, tile_h_);

@@ -29,7 +29,7 @@ namespace {
 void render(const OctKernelGlobals& kg, const OctFrame& frame, OctPixel* out, unsigned tile_w,
             unsigned tile_h) {
   tbb::parallel_for(
-      tbb::blocked_range2d<std::uint32_t>(0, frame.height, tile_h, 0, frame.width, tile_w),
+      tbb::blocked_range2d<std::uint32_t>(0, frame.row_count, tile_h, 0, frame.width, tile_w),
       [&](const tbb::blocked_range2d<std::uint32_t>& r) {
         for (std::uint32_t y = r.rows().begin(); y != r.rows().end(); ++y)
           for (std::uint32_t x = r.cols().begin(); x != r.cols().end(); ++x)

@@ -20,6 +20,24 @@ void check_backend_supports(const Backend& b, const OctSceneInfo& info) {
                                 : "unknown"));
 }
 
+std::size_t band_pixel_count(const OctFrame& f, const char* backend) {
+  if (f.width == 0 || f.height == 0)
+    throw Error(fmt::format("{}: render: empty image {}x{}", backend, f.width, f.height));
+  if (f.row_count == 0 || f.first_row >= f.height || f.row_count > f.height - f.first_row)
+    throw Error(fmt::format("{}: render: rows {} to {} are not inside the {} rows of the image",
+                            backend, f.first_row,
+                            static_cast<std::uint64_t>(f.first_row) + f.row_count, f.height));
+  return static_cast<std::size_t>(f.width) * f.row_count;
+}
+
+FrameParams frame_band(const FrameParams& frame, std::uint32_t first_row, std::uint32_t row_count) {
+  FrameParams b = frame;
+  b.frame.first_row = first_row;
+  b.frame.row_count = row_count;
+  (void)band_pixel_count(b.frame, "band");
+  return b;
+}
+
 RayCounts count_rays(const std::vector<OctPixel>& pixels) {
   RayCounts c;
   for (const OctPixel& p : pixels) {

@@ -228,6 +228,8 @@ FrameParams make_frame(const Camera& cam, const std::vector<PointLight>& lights,
   f.scale_x = static_cast<float>(tan_half * width / height);
   f.width = width;
   f.height = height;
+  f.first_row = 0;
+  f.row_count = height;
   f.light_count = static_cast<std::uint32_t>(lights.size());
   f.max_bounces = kDefaultMaxBounces;
   f.min_weight = kDefaultMinWeight;

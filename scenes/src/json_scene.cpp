@@ -59,6 +59,20 @@ class JsonSceneReader {
     return scene;
   }
 
+  std::vector<Camera> read_camera_path(const std::string& text) {
+    const json doc = parse(text);
+    expect_keys(doc, "the camera path", {"frames", "comment"});
+    if (!doc.contains("frames")) fail("the camera path", "has no \"frames\" array");
+    const json& frames = doc["frames"];
+    if (!frames.is_array() || frames.empty()) fail("frames", "must be a non-empty array");
+    if (frames.size() > kMaxCameraPathFrames)
+      fail("frames", "has more than " + std::to_string(kMaxCameraPathFrames) + " frames");
+    std::vector<Camera> out;
+    for (std::size_t i = 0; i < frames.size(); ++i)
+      out.push_back(read_camera(frames[i], "frames[" + std::to_string(i) + "]"));
+    return out;
+  }
+
  private:
   [[noreturn]] void fail(const std::string& where, const std::string& msg) const {
     throw InputError(path_, 0, where + ": " + msg);
@@ -381,20 +395,20 @@ class JsonSceneReader {
     return light;
   }
 
-  Camera read_camera(const json& c) const {
-    expect_keys(c, "camera", {"eye", "target", "up", "fov", "comment"});
-    if (!c.contains("eye") || !c.contains("target")) fail("camera", "needs \"eye\" and \"target\"");
+  Camera read_camera(const json& c, const std::string& where = "camera") const {
+    expect_keys(c, where, {"eye", "target", "up", "fov", "comment"});
+    if (!c.contains("eye") || !c.contains("target")) fail(where, "needs \"eye\" and \"target\"");
     Camera cam;
-    cam.eye = vec3(c["eye"], "camera.eye");
-    cam.target = vec3(c["target"], "camera.target");
-    if (c.contains("up")) cam.up = vec3(c["up"], "camera.up");
-    if (c.contains("fov")) cam.fov_deg = number(c["fov"], "camera.fov");
+    cam.eye = vec3(c["eye"], where + ".eye");
+    cam.target = vec3(c["target"], where + ".target");
+    if (c.contains("up")) cam.up = vec3(c["up"], where + ".up");
+    if (c.contains("fov")) cam.fov_deg = number(c["fov"], where + ".fov");
     if (!(cam.fov_deg > 0.0f && cam.fov_deg < 180.0f))
-      fail("camera.fov", "must be between 0 and 180 degrees");
+      fail(where + ".fov", "must be between 0 and 180 degrees");
     const glm::vec3 dir = cam.target - cam.eye;
-    if (glm::length(dir) == 0.0f) fail("camera", "\"eye\" and \"target\" must differ");
+    if (glm::length(dir) == 0.0f) fail(where, "\"eye\" and \"target\" must differ");
     if (glm::length(glm::cross(dir, cam.up)) <= 1.0e-6f * glm::length(dir) * glm::length(cam.up))
-      fail("camera.up", "must not be zero or parallel to the view direction");
+      fail(where + ".up", "must not be zero or parallel to the view direction");
     return cam;
   }
 
@@ -408,6 +422,12 @@ Scene load_json_scene(const std::string& path) {
   const std::string text =
       scenes_detail::read_file(path, scenes_detail::kMaxSceneTextBytes, "a JSON scene");
   return JsonSceneReader(path).read(text);
+}
+
+std::vector<Camera> load_camera_path(const std::string& path) {
+  const std::string text =
+      scenes_detail::read_file(path, scenes_detail::kMaxSceneTextBytes, "a camera path");
+  return JsonSceneReader(path).read_camera_path(text);
 }
 
 }  // namespace octrace

@@ -36,8 +36,8 @@ using octrace::OctRay;
 __global__ void oct_cuda_render(const __grid_constant__ OctKernelGlobals kg, const OctFrame frame,
                                 OctPixel* out) {
   const uint32_t x = blockIdx.x * blockDim.x + threadIdx.x;
-  const uint32_t y = blockIdx.y * blockDim.y + threadIdx.y;
-  octrace::entry_render_pixel(&kg, frame, x, y, out);
+  const uint32_t row = blockIdx.y * blockDim.y + threadIdx.y;
+  octrace::entry_render_pixel(&kg, frame, x, row, out);
 }
 
 __global__ void oct_cuda_trace(const __grid_constant__ OctKernelGlobals kg, const OctRay* rays,
@@ -54,7 +54,7 @@ int OCT_CUDA_CAT(render_, OCT_CUDA_VARIANT)(const OctKernelGlobals& kg, const Oc
                                             OctPixel* pixels, LaunchShape shape) {
   const dim3 block(shape.block_x, shape.block_y);
   const dim3 grid((frame.width + shape.block_x - 1u) / shape.block_x,
-                  (frame.height + shape.block_y - 1u) / shape.block_y);
+                  (frame.row_count + shape.block_y - 1u) / shape.block_y);
   oct_cuda_render<<<grid, block>>>(kg, frame, pixels);
   return static_cast<int>(cudaGetLastError());
 }

@@ -58,6 +58,14 @@ struct RayCounts {
 };
 RayCounts count_rays(const std::vector<OctPixel>& pixels);
 
+// The pixels a render of `f` writes: width x row_count, the band of image rows first_row ..
+// first_row + row_count - 1 (kernel/base/shared_types.h). Error, naming `backend`, for an empty
+// image or a band outside it; every backend's render calls it before any kernel runs.
+std::size_t band_pixel_count(const OctFrame& f, const char* backend);
+// `frame` restricted to row_count rows from first_row (Error when they leave the image): its
+// render gives exactly those rows of the whole frame's image, bit for bit.
+FrameParams frame_band(const FrameParams& frame, std::uint32_t first_row, std::uint32_t row_count);
+
 // Throws Error when the backend does not support the scene's layout or traversal; every backend's
 // upload calls it before any kernel runs.
 void check_backend_supports(const Backend& b, const OctSceneInfo& info);

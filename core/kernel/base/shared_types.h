@@ -134,8 +134,14 @@ OCT_STATIC_ASSERT(sizeof(OctSceneInfo) == 128, oct_scene_info_size);
  *   bytes 112..127 offset_mode (OCT_OFFSET_*: how secondary rays leave a surface);
  *                 offset_epsilon (world-space tmin of OCT_OFFSET_EPSILON); spp (samples per pixel,
  *                 1 to OCT_MAX_SPP: 1 is the pixel centre, more are stratified jitter,
- *                 camera/camera.h); pad
- * 128 bytes. */
+ *                 camera/camera.h); first_row
+ *   bytes 128..143 row_count; three pad words. A launch renders the band of image rows first_row
+ *                 .. first_row + row_count - 1 of the width x height image, into a buffer of
+ *                 width x row_count pixels whose row 0 is image row first_row; a whole frame is
+ *                 first_row 0, row_count = height. Bands let ranks split an image (docs/
+ *                 distributed.md) and give pixels bit-identical to the whole frame's, since the
+ *                 camera maps the image row, not the buffer row.
+ * 144 bytes. */
 typedef struct OctFrame {
   float4 eye;
   float4 forward;
@@ -153,9 +159,13 @@ typedef struct OctFrame {
   uint32_t offset_mode;
   float offset_epsilon;
   uint32_t spp;
-  uint32_t pad;
+  uint32_t first_row;
+  uint32_t row_count;
+  uint32_t pad0;
+  uint32_t pad1;
+  uint32_t pad2;
 } OctFrame;
-OCT_STATIC_ASSERT(sizeof(OctFrame) == 128, oct_frame_size);
+OCT_STATIC_ASSERT(sizeof(OctFrame) == 144, oct_frame_size);
 
 /* A ray of `octrace trace`: bytes 0..15 origin xyz and tmin (w); 16..31 direction xyz and tmax
  * (w). The direction need not be unit; t is measured in units of it. 32 bytes. */

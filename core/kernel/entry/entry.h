@@ -10,10 +10,13 @@
 #include "kernel/integrator/trace.h"
 
 /* One pixel of a frame: the mean of the Whitted paths (integrator/path.h) of its frame.spp primary
- * rays (camera/camera.h). */
+ * rays (camera/camera.h). (x, row) is the pixel's place in the launch's band, image pixel
+ * (x, frame.first_row + row); out holds the band's width x row_count pixels. */
 oct_device_inline void entry_render_pixel(oct_private const OctKernelGlobals* kg, OctFrame frame,
-                                          uint32_t x, uint32_t y, oct_global OctPixel* out) {
-  if (x >= frame.width || y >= frame.height) return;
+                                          uint32_t x, uint32_t row, oct_global OctPixel* out) {
+  if (x >= frame.width || row >= frame.row_count) return;
+  uint32_t y = frame.first_row + row;
+  if (y >= frame.height) return;
   OctVec3 org = vec3_from_float4(frame.eye);
   OctPixel px;
   px.rays_primary = 0u;
@@ -42,7 +45,7 @@ oct_device_inline void entry_render_pixel(oct_private const OctKernelGlobals* kg
   px.hit.nodes_visited = hit.nodes_visited;
   px.hit.flags = hit.flags;
   px.prims_tested = hit.prims_tested;
-  out[y * frame.width + x] = px;
+  out[row * frame.width + x] = px;
 }
 
 /* One ray of a user-supplied set (octrace trace, conformance tests); i must be below the set's

@@ -30,7 +30,7 @@
   X(OctFrame, background) X(OctFrame, scale_x) X(OctFrame, scale_y) X(OctFrame, width)          \
   X(OctFrame, height) X(OctFrame, light_count) X(OctFrame, max_bounces)                        \
   X(OctFrame, min_weight) X(OctFrame, shadow_query) X(OctFrame, offset_mode)                   \
-  X(OctFrame, offset_epsilon) X(OctFrame, spp)                                                  \
+  X(OctFrame, offset_epsilon) X(OctFrame, spp) X(OctFrame, first_row) X(OctFrame, row_count)   \
   X(OctRay, org_tmin) X(OctRay, dir_tmax)                                                       \
   X(OctHit, prim) X(OctHit, t) X(OctHit, nodes_visited) X(OctHit, flags)                        \
   X(OctPixel, color) X(OctPixel, hit) X(OctPixel, rays_primary) X(OctPixel, rays_shadow)        \

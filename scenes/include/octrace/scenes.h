@@ -3,8 +3,10 @@
 // (Scene::validate) and reports bad input as InputError naming the file and line or byte offset.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "octrace/scene.h"
 
@@ -13,6 +15,12 @@ namespace octrace {
 Scene load_obj(const std::string& path);
 Scene load_ply(const std::string& path);  // faces -> mesh; vertices without faces -> point cloud
 Scene load_json_scene(const std::string& path);
+// A camera path for `octrace render --frames-from` (docs/distributed.md): a JSON object
+// {"frames": [camera, ...]} whose cameras have the keys of a JSON scene's "camera" (eye and
+// target required, up and fov optional). InputError naming the file, and the line where the JSON
+// itself is malformed, for anything else.
+std::vector<Camera> load_camera_path(const std::string& path);
+inline constexpr std::size_t kMaxCameraPathFrames = 1000000;
 
 // Point radius for PLY files without faces: 0.5% of the bounding box diagonal unless given.
 struct PlyOptions {

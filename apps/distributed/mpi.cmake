@@ -1,0 +1,20 @@
+# MPI for the distributed render (docs/distributed.md): Open MPI from Debian (libopenmpi-dev,
+# openmpi-bin). OCTRACE_WITH_MPI=AUTO uses it when found and otherwise says so and builds the rest
+# (octrace render then refuses to run under mpirun with more than one rank); ON makes it required.
+set(OCTRACE_HAVE_MPI OFF)
+string(TOUPPER "${OCTRACE_WITH_MPI}" _octrace_with_mpi)
+if(NOT _octrace_with_mpi STREQUAL "OFF")
+  find_package(MPI COMPONENTS CXX QUIET)
+  if(MPI_CXX_FOUND)
+    set(OCTRACE_HAVE_MPI ON)
+    message(STATUS "MPI rendering: MPI ${MPI_CXX_VERSION} (${MPIEXEC_EXECUTABLE})")
+  elseif(_octrace_with_mpi MATCHES "^(ON|YES|TRUE|Y|1)$")
+    message(FATAL_ERROR "OCTRACE_WITH_MPI=ON but MPI was not found (libopenmpi-dev)")
+  else()
+    message(STATUS "MPI rendering: not built, MPI not found (libopenmpi-dev, openmpi-bin)")
+  endif()
+else()
+  message(STATUS "MPI rendering: not built (OCTRACE_WITH_MPI=OFF)")
+endif()
+set(OCTRACE_HAVE_MPI ${OCTRACE_HAVE_MPI} CACHE INTERNAL "")
+set(OCTRACE_MPIEXEC "${MPIEXEC_EXECUTABLE}" CACHE INTERNAL "")
