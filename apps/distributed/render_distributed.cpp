@@ -109,12 +109,13 @@ void set_up(const RenderArgs& a, Job& job, Setup& s) {
   const api::Settings settings = to_settings(a.scene);
   const api::View base = to_view(a.view);
   if (sequence) {
-    for (const Camera& c : load_camera_path(a.frames_from)) {
+    for (const PathCamera& p : load_camera_path(a.frames_from)) {
+      const Camera& c = p.camera;
       api::View v = base;
       v.eye = {c.eye.x, c.eye.y, c.eye.z};
       v.target = {c.target.x, c.target.y, c.target.z};
-      v.up = {c.up.x, c.up.y, c.up.z};
-      v.fov = c.fov_deg;
+      if (p.has_up) v.up = {c.up.x, c.up.y, c.up.z};
+      if (p.has_fov) v.fov = c.fov_deg;
       s.views.push_back(v);
     }
     if (root) {

@@ -59,7 +59,7 @@ class JsonSceneReader {
     return scene;
   }
 
-  std::vector<Camera> read_camera_path(const std::string& text) {
+  std::vector<PathCamera> read_camera_path(const std::string& text) {
     const json doc = parse(text);
     expect_keys(doc, "the camera path", {"frames", "comment"});
     if (!doc.contains("frames")) fail("the camera path", "has no \"frames\" array");
@@ -67,9 +67,12 @@ class JsonSceneReader {
     if (!frames.is_array() || frames.empty()) fail("frames", "must be a non-empty array");
     if (frames.size() > kMaxCameraPathFrames)
       fail("frames", "has more than " + std::to_string(kMaxCameraPathFrames) + " frames");
-    std::vector<Camera> out;
-    for (std::size_t i = 0; i < frames.size(); ++i)
-      out.push_back(read_camera(frames[i], "frames[" + std::to_string(i) + "]"));
+    std::vector<PathCamera> out;
+    for (std::size_t i = 0; i < frames.size(); ++i) {
+      const json& f = frames[i];
+      out.push_back(PathCamera{read_camera(f, "frames[" + std::to_string(i) + "]"),
+                               f.contains("up"), f.contains("fov")});
+    }
     return out;
   }
 
@@ -424,7 +427,7 @@ Scene load_json_scene(const std::string& path) {
   return JsonSceneReader(path).read(text);
 }
 
-std::vector<Camera> load_camera_path(const std::string& path) {
+std::vector<PathCamera> load_camera_path(const std::string& path) {
   const std::string text =
       scenes_detail::read_file(path, scenes_detail::kMaxSceneTextBytes, "a camera path");
   return JsonSceneReader(path).read_camera_path(text);

@@ -17,9 +17,14 @@ Scene load_ply(const std::string& path);  // faces -> mesh; vertices without fac
 Scene load_json_scene(const std::string& path);
 // A camera path for `octrace render --frames-from` (docs/distributed.md): a JSON object
 // {"frames": [camera, ...]} whose cameras have the keys of a JSON scene's "camera" (eye and
-// target required, up and fov optional). InputError naming the file, and the line where the JSON
-// itself is malformed, for anything else.
-std::vector<Camera> load_camera_path(const std::string& path);
+// target required, up and fov optional: a frame without them keeps the view's, that is the command
+// line's or else the scene's). InputError naming the file, and the line where the JSON itself is
+// malformed, for anything else.
+struct PathCamera {
+  Camera camera;  // up and fov hold Camera's defaults where the frame does not give them
+  bool has_up = false, has_fov = false;
+};
+std::vector<PathCamera> load_camera_path(const std::string& path);
 inline constexpr std::size_t kMaxCameraPathFrames = 1000000;
 
 // Point radius for PLY files without faces: 0.5% of the bounding box diagonal unless given.
