@@ -118,6 +118,16 @@ FrameParams make_view_frame(const octrace::Scene& scene, const View& v) {
   FrameParams f = make_frame(resolve_camera(scene, v), lights, scene.background, v.width, v.height);
   f.frame.max_bounces = v.max_bounces;
   apply_frame_accuracy(f.frame, offset, v.spp);
+  if (v.first_row != 0 || v.row_count != 0) {
+    const std::uint64_t rows = v.row_count != 0         ? v.row_count
+                               : v.first_row < v.height ? v.height - v.first_row
+                                                        : 0;
+    if (v.first_row >= v.height || rows > v.height - v.first_row)
+      throw OptionError("first_row/row_count",
+                        fmt::format("rows {} to {} are not inside the {} rows of the image",
+                                    v.first_row, v.first_row + rows, v.height));
+    f = frame_band(f, v.first_row, static_cast<std::uint32_t>(rows));
+  }
   return f;
 }
 
@@ -172,8 +182,8 @@ const std::vector<OctPixel>& render_pixels(RendererData& d, const View& view, in
   if (frames < 1) throw OptionError("--frames", fmt::format("{} is not a positive count", frames));
   const std::lock_guard<std::mutex> lock(d.busy);
   const FrameParams frame = make_view_frame(d.scene.data().scene, view);
-  require_memory(fmt::format("a {}x{} image", view.width, view.height),
-                 static_cast<std::uint64_t>(view.width) * view.height * sizeof(OctPixel));
+  require_memory(fmt::format("a {}x{} image", view.width, frame.frame.row_count),
+                 static_cast<std::uint64_t>(view.width) * frame.frame.row_count * sizeof(OctPixel));
   if (warm_up) d.backend->render(*d.device_scene, frame, d.pixels);  // not timed
   const FrameTimes times = time_frames(*d.backend, *d.device_scene, frame, frames, d.pixels, after);
   record_image_stats(d, view, frame, times, d.pixels);
@@ -196,6 +206,10 @@ void record_image_stats(RendererData& d, const View& view, const FrameParams& fr
   nlohmann::json& j = d.stats;
   j["width"] = view.width;
   j["height"] = view.height;
+  if (frame.frame.row_count != frame.frame.height)
+    j["rows"] = {{"first", frame.frame.first_row}, {"count", frame.frame.row_count}};
+  else
+    j.erase("rows");
   j["frames"] = frames;
   j["frame_ms"] = {{"min", fs.min}, {"median", fs.median}, {"max", fs.max}};
   j["kernel_ms"] = {{"min", ks.min}, {"median", ks.median}, {"max", ks.max}};
@@ -263,7 +277,8 @@ Image Renderer::render(const View& view, int frames, bool warm_up,
   const std::vector<OctPixel>& px = detail::render_pixels(*d_, view, frames, warm_up, after_frame);
   Image img;
   img.width = view.width;
-  img.height = view.height;
+  img.height = view.width > 0 ? static_cast<unsigned>(px.size() / view.width) : 0;
+  img.first_row = view.first_row;
   img.rgb.resize(px.size() * 3);
   img.hits.resize(px.size());
   for (std::size_t i = 0; i < px.size(); ++i) {

@@ -26,10 +26,11 @@ int run_render(const RenderArgs& a) {
   std::optional<tbb::global_control> threads;
   if (a.threads && *a.threads > 0)
     threads.emplace(tbb::global_control::max_allowed_parallelism, *a.threads);
-  // Under mpirun the ranks split the work; a camera path is a sequence, split the same way over
-  // however many ranks there are (one without mpirun). Otherwise nothing here involves MPI.
+  // Under mpirun (even with one rank) the ranks split the work; a camera path is a sequence,
+  // split the same way over however many ranks there are (one without mpirun). Otherwise nothing
+  // here involves MPI.
   const std::unique_ptr<dist::Job> job = dist::Job::start();
-  if (job->size() > 1 || !a.frames_from.empty()) return run_render_distributed(a, *job);
+  if (dist::launched_by_mpi() || !a.frames_from.empty()) return run_render_distributed(a, *job);
   if (a.band_rows)
     throw OptionError("--band-rows", "splits the work of ranks under mpirun or of --frames-from");
   if (a.frames && *a.frames < 1)

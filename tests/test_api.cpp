@@ -5,7 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <nlohmann/json.hpp>
+#include <utility>
 
 #include "octrace/octrace.h"
 #include "octrace/pipeline.h"
@@ -77,6 +79,40 @@ TEST(Api, RenderMatchesTheBackendAndFillsStats) {
   EXPECT_EQ(j.at("primitives"), scene.prim_count());
   EXPECT_EQ(j.at("layout"), "sparse");
   EXPECT_EQ(j.at("rays").at("primary"), 24u * 16u);
+}
+
+// View::first_row / row_count: a band is exactly those rows of the whole image, and one outside
+// the image is an OptionError before anything renders.
+TEST(Api, BandsOfRowsTileTheImage) {
+  api::Renderer r(api::Scene::load("builtin:default"));
+  api::View v;
+  v.width = 40;
+  v.height = 23;
+  v.spp = 2;
+  const api::Image whole = r.render(v);
+  ASSERT_EQ(whole.height, 23u);
+  for (const auto [first, count] : {std::pair{0u, 5u}, {5u, 0u}, {22u, 1u}, {7u, 9u}}) {
+    v.first_row = first;
+    v.row_count = count;
+    const api::Image band = r.render(v);
+    const unsigned rows = count ? count : 23u - first;
+    ASSERT_EQ(band.height, rows);
+    EXPECT_EQ(band.first_row, first);
+    ASSERT_EQ(band.rgb.size(), 40u * rows * 3u);
+    EXPECT_EQ(std::memcmp(band.rgb.data(), whole.rgb.data() + std::size_t{first} * 40 * 3,
+                          band.rgb.size() * sizeof(float)),
+              0)
+        << "rows from " << first;
+    for (std::size_t i = 0; i < band.hits.size(); ++i)
+      ASSERT_EQ(band.hits[i].prim, whole.hits[first * 40 + i].prim);
+    EXPECT_EQ(nlohmann::json::parse(r.stats_json()).at("rows").at("count"), rows);
+  }
+  for (const auto [first, count] : {std::pair{23u, 0u}, {20u, 4u}, {0u, 24u}}) {
+    v.first_row = first;
+    v.row_count = count;
+    EXPECT_THROW(r.render(v), OptionError) << first << "+" << count;
+    EXPECT_THROW(api::check_view(api::Scene::load("builtin:room"), v), OptionError);
+  }
 }
 
 TEST(Api, ErrorsHaveTheCliTypesAndMessages) {

@@ -89,6 +89,11 @@ struct View {
   unsigned spp = 1;                            ///< --spp: samples per pixel
   std::string offset = "error-bound";          ///< --offset: error-bound | epsilon[:E] | none
   std::optional<std::vector<Light>> lights;    ///< replaces the scene's point lights when set
+  /// A band of rows: render only image rows first_row .. first_row + row_count - 1 of the
+  /// width x height image (0 rows: to the last row). Its pixels are exactly those rows of the
+  /// whole frame, so bands rendered anywhere (other threads, processes, machines) tile the image.
+  unsigned first_row = 0;
+  unsigned row_count = 0;  ///< rows of the band; 0 with first_row 0 is the whole image
 };
 
 /// A ray as 8 floats, in the order of the rays file and of the Python (N, 8) array.
@@ -111,7 +116,8 @@ struct Hit {
 /// primary hit of each pixel.
 struct Image {
   unsigned width = 0;      ///< pixels per row
-  unsigned height = 0;     ///< rows
+  unsigned height = 0;     ///< rows (of the band, when the view asked for one)
+  unsigned first_row = 0;  ///< the image row of the first row here (View::first_row)
   std::vector<float> rgb;  ///< width * height * 3 linear RGB values
   std::vector<Hit> hits;   ///< width * height primary hits
 };
