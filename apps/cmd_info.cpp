@@ -1,6 +1,7 @@
 #include <cstdio>
 
 #include "cli_commands.h"
+#include "distributed/job.h"
 #include "octrace/octree_layout.h"
 #include "octrace/registry.h"
 
@@ -24,7 +25,10 @@ std::function<int()> register_info(CLI::App& app) {
     std::printf("\npairings (layout:traversal):");
     for (const auto& [l, t] : layout_traversal_pairs())
       std::printf(" %s:%s", layout_name(l), traversal_name(t));
-    std::printf("\n");
+    std::printf("\n\nMPI rendering (octrace render under mpirun, docs/distributed.md): %s\n",
+                dist::mpi_compiled()
+                    ? ("built, " + dist::mpi_version()).c_str()
+                    : "not built (Open MPI's libopenmpi-dev was not found when this was built)");
     return 0;
   };
 }

@@ -83,6 +83,17 @@ TEST(CliDistributed, FramesFromRendersTheSequenceInOneProcess) {
   EXPECT_FALSE(fs::exists(dir / "f0003.png"));
 }
 
+TEST(CliDistributed, InfoSaysWhetherMpiWasBuilt) {
+  const Result r = test::run_octrace("info");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find(OCTRACE_HAVE_MPI ? "MPI rendering (octrace render under mpirun, "
+                                          "docs/distributed.md): built, "
+                                        : "MPI rendering (octrace render under mpirun, "
+                                          "docs/distributed.md): not built"),
+            std::string::npos)
+      << r.out;
+}
+
 TEST(CliDistributed, BadSequenceOptionsAreRefused) {
   const fs::path dir = test::scratch_dir();
   const std::string base = std::string("render ") + kView + " --frames-from ";

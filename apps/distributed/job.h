@@ -17,8 +17,10 @@ namespace octrace::cli::dist {
 // True when this process was started by an MPI launcher (mpirun, mpiexec, srun): Open MPI's
 // OMPI_COMM_WORLD_SIZE, PMIx's PMIX_RANK or PMI's PMI_SIZE is set.
 bool launched_by_mpi();
-// Whether this build has MPI (OCTRACE_WITH_MPI found Open MPI at configure time).
+// Whether this build has MPI (OCTRACE_WITH_MPI found Open MPI at configure time), and the first
+// line of its library's version ("Open MPI v4.1.4, ..."), empty without MPI.
 bool mpi_compiled();
+std::string mpi_version();
 
 class Job {
  public:

@@ -44,6 +44,7 @@ std::unique_ptr<Job> make_local_job() { return std::make_unique<LocalJob>(); }
 
 #ifndef OCTRACE_HAVE_MPI
 bool mpi_compiled() { return false; }
+std::string mpi_version() { return {}; }
 
 std::unique_ptr<Job> Job::start() {
   const char* size = std::getenv("OMPI_COMM_WORLD_SIZE");

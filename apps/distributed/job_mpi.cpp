@@ -193,6 +193,15 @@ class MpiJob final : public Job {
 
 bool mpi_compiled() { return true; }
 
+std::string mpi_version() {
+  char text[MPI_MAX_LIBRARY_VERSION_STRING];
+  int len = 0;
+  if (MPI_Get_library_version(text, &len) != MPI_SUCCESS) return "MPI";
+  const std::string v(text, static_cast<std::size_t>(len));
+  const std::size_t end = v.find_first_of(",\n");
+  return v.substr(0, end);
+}
+
 std::unique_ptr<Job> Job::start() {
   if (!launched_by_mpi()) return make_local_job();
   return std::make_unique<MpiJob>();
