@@ -108,10 +108,10 @@ TEST_P(HardImages, TranslatedAndScaledScenesRenderAsInPlace) {
                 off_pixels(home, px), px.size());
     EXPECT_EQ(nan_pixels(px), 0u) << "S " << sc;
     RecordProperty("psnr_S_" + std::to_string(sc), std::to_string(psnr));
-    // S = 1e-4 is a known failure (docs/accuracy.md, hard-case table): 10 of 9,216 pixels of the
-    // ceiling beside the lamp panel lose its shadow, on every layout, the exhaustive one included,
-    // so it lies in the shading path, not the tree. Recorded, not hidden; the rest is held.
-    if (sc >= 1e-3f) EXPECT_GE(psnr, 45.0) << "S " << sc;
+    // S = 1e-4 failed here (39.6 dB: 10 ceiling pixels beside the lamp panel lost its shadow)
+    // until the watertight test's t error bound was made independent of the length of the ray's
+    // direction (geom/triangle.h, docs/accuracy.md): shadow rays 1.5e-5 long refused the panel.
+    EXPECT_GE(psnr, 45.0) << "S " << sc;
   }
 }
 

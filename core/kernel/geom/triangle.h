@@ -44,14 +44,21 @@ oct_device_inline int triangle_edges(oct_private const OctRayState* ray, OctVec3
 #endif
   float zs0 = ray->sz * az, zs1 = ray->sz * bz, zs2 = ray->sz * cz;
   *t_scaled = *u * zs0 + *v * zs1 + *w * zs2;
-  /* Error bound of t_scaled from the errors of the sheared coordinates and edge functions. */
+  /* Error bound of t_scaled from the errors of the sheared coordinates and edge functions. The
+   * sheared x and y are lengths; the scaled depths zs = z / dir_z are in units of the ray's t. The
+   * shear's error (ax - sx az, |sx| <= 1) is a length, so delta_x takes the unscaled depth max_z,
+   * not max_zt as pbrt-v4 writes it: with max_zt a ray whose direction is far from unit length (a
+   * shadow ray to a light 1.5e-5 away in a scene scaled by 1e-4) got a bound 1e5 times too large
+   * and lost its occluder, and one 1e3 long got a bound too small (numerics.md case 19,
+   * docs/accuracy.md). */
   float max_zt = oct_fmaxf(oct_fmaxf(oct_fabsf(zs0), oct_fabsf(zs1)), oct_fabsf(zs2));
+  float max_z = oct_fmaxf(oct_fmaxf(oct_fabsf(az), oct_fabsf(bz)), oct_fabsf(cz));
   float max_xt = oct_fmaxf(oct_fmaxf(oct_fabsf(ax), oct_fabsf(bx)), oct_fabsf(cx));
   float max_yt = oct_fmaxf(oct_fmaxf(oct_fabsf(ay), oct_fabsf(by)), oct_fabsf(cy));
   float max_e = oct_fmaxf(oct_fmaxf(oct_fabsf(*u), oct_fabsf(*v)), oct_fabsf(*w));
   float delta_z = OCT_GAMMA3 * max_zt;
-  float delta_x = OCT_GAMMA5 * (max_xt + max_zt);
-  float delta_y = OCT_GAMMA5 * (max_yt + max_zt);
+  float delta_x = OCT_GAMMA5 * (max_xt + max_z);
+  float delta_y = OCT_GAMMA5 * (max_yt + max_z);
   float delta_e = 2.0f * (OCT_GAMMA2 * max_xt * max_yt + delta_y * max_xt + delta_x * max_yt);
   *t_scaled_err = 3.0f * (OCT_GAMMA3 * max_e * max_zt + delta_e * max_zt + delta_z * max_e);
   /* With every corner ahead of the origin by more than its depth's own rounding, t is a convex
