@@ -9,9 +9,11 @@
 
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <memory>
 #include <random>
+#include <string>
 
 #include "backend_or_skip.h"
 #include "octrace/error.h"
@@ -29,11 +31,11 @@ using Param = test::BackendPairing;
 
 class HardCases : public testing::TestWithParam<Param> {
  protected:
-  void SetUp() override{OCT_BACKEND_OR_SKIP(
-      backend_,
-      std::get<0>(GetParam()))} std::unique_ptr<DeviceScene> upload(const Scene& s,
-                                                                    int max_prims_per_leaf = 4) {
+  void SetUp() override{OCT_BACKEND_OR_SKIP(backend_, std::get<0>(GetParam()))} std::unique_ptr<
+      DeviceScene> upload(const Scene& s, int max_prims_per_leaf = 4,
+                          const AccuracyOptions& accuracy = {}) {
     PipelineOptions o;
+    o.accuracy = accuracy;
     o.layout = std::get<1>(GetParam());
     o.traversal = std::get<2>(GetParam());
     o.octree.max_depth = 6;
@@ -69,7 +71,8 @@ OctVec3 v3(const float4& v) { return vec3_make(v.x, v.y, v.z); }
 // the light through), it is one traced ray, and the any-hit and closest-hit queries agree. The
 // camera sits under the sheet looking at the floor; the pixels on the image's centre row, column
 // and diagonals send their shadow rays through the sheet's edges (the host kernel's own origins
-// show how many cross within 1e-6 of an edge line).
+// show how many cross within 1e-6 of an edge line). The Moller-Trumbore setting's leaks, shadow
+// rays that get through the sheet, are printed and recorded (mt_leaks), not asserted.
 TEST_P(HardCases, ShadowRaysThroughSharedEdgesAreBlocked) {
   Scene s;
   s.materials = {matte()};
@@ -135,6 +138,21 @@ TEST_P(HardCases, ShadowRaysThroughSharedEdgesAreBlocked) {
   RecordProperty("shadow_rays_on_edges", static_cast<int>(on_edge));
   EXPECT_GE(on_edge, 4u * 32u) << "too few shadow rays cross an edge to test anything";
   EXPECT_GE(on_vertex, 1u) << "no shadow ray crosses the centre vertex";
+  {
+    auto mt = upload(s, 4, AccuracyOptions{TriangleTest::MollerTrumbore});
+    frame.frame.shadow_query = OCT_SHADOW_QUERY_ANY_HIT;
+    std::vector<OctPixel> mt_px;
+    backend_->render(*mt, frame, mt_px);
+    std::size_t leaks = 0, floor = 0;
+    for (const OctPixel& p : mt_px) {
+      if (p.hit.prim < 0 || p.hit.prim > 1) continue;
+      ++floor;
+      leaks += p.color.x != ambient;
+    }
+    std::printf("--triangle mt: %zu of %zu shadow rays through the sheet got through\n", leaks,
+                floor);
+    RecordProperty("mt_leaks", std::to_string(leaks) + " of " + std::to_string(floor));
+  }
 }
 
 // Case 6: a floor and a parallel slab above it, the gap h in {1e-2, 1e-4, 1e-6} (scene size 1),

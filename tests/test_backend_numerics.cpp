@@ -7,9 +7,11 @@
 
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <glm/gtc/matrix_transform.hpp>
 #include <memory>
 #include <random>
+#include <string>
 
 #include "backend_or_skip.h"
 #include "octrace/error.h"
@@ -26,9 +28,10 @@ using Param = test::BackendPairing;
 
 class Numerics : public testing::TestWithParam<Param> {
  protected:
-  void SetUp() override{OCT_BACKEND_OR_SKIP(
-      backend_, std::get<0>(GetParam()))} std::unique_ptr<DeviceScene> upload(const Scene& s) {
+  void SetUp() override{OCT_BACKEND_OR_SKIP(backend_, std::get<0>(GetParam()))} std::unique_ptr<
+      DeviceScene> upload(const Scene& s, const AccuracyOptions& accuracy = {}) {
     PipelineOptions o;
+    o.accuracy = accuracy;
     o.layout = std::get<1>(GetParam());
     o.traversal = std::get<2>(GetParam());
     o.octree.max_depth = 6;
@@ -40,6 +43,20 @@ class Numerics : public testing::TestWithParam<Param> {
   PreparedRun run_;
 };
 
+// A cheap setting's failures on a case the default must pass, printed and recorded as a test
+// property ("<name>_<label>": failures of rays), not asserted: they are what the knob costs.
+void record_failures(const char* name, const std::string& label, std::size_t failed,
+                     std::size_t rays) {
+  std::printf("%s %s: %zu of %zu rays fail (%.3f%%)\n", name, label.c_str(), failed, rays,
+              rays ? 100.0 * static_cast<double>(failed) / static_cast<double>(rays) : 0.0);
+  testing::Test::RecordProperty(std::string(name) + "_" + label,
+                                std::to_string(failed) + " of " + std::to_string(rays));
+}
+
+std::string offset_label(const glm::vec3& off) {
+  return off == glm::vec3(0.0f) ? "in_place" : "at_" + std::to_string(static_cast<long>(off.x));
+}
+
 OctRay ray_to(const glm::vec3& o, const glm::vec3& target) {
   const glm::vec3 d = target - o;
   return OctRay{float4{o.x, o.y, o.z, 0.0f}, float4{d.x, d.y, d.z, INFINITY}};
@@ -47,7 +64,8 @@ OctRay ray_to(const glm::vec3& o, const glm::vec3& target) {
 
 // Case 1: a closed sphere of radius 2 far from the origin; rays from points near its centre aimed
 // exactly at vertices and edge midpoints, where a non-watertight test lets rays through the
-// cracks between neighbouring triangles. Every ray starts inside, so every ray must hit.
+// cracks between neighbouring triangles. Every ray starts inside, so every ray must hit. The
+// Moller-Trumbore setting's misses on the same rays are recorded (mt_misses_*).
 TEST_P(Numerics, ClosedMeshHasNoCracksAtLargeOffsets) {
   const glm::vec3 offsets[] = {glm::vec3(0.0f), glm::vec3(1e3f, 370.0f, -610.0f),
                                glm::vec3(148376.0f, 1234.0f, -223423.0f)};
@@ -73,6 +91,11 @@ TEST_P(Numerics, ClosedMeshHasNoCracksAtLargeOffsets) {
     for (const OctHit& h : hits) misses += h.prim < 0;
     EXPECT_EQ(misses, 0u) << "offset (" << off.x << ", " << off.y << ", " << off.z << "), "
                           << rays.size() << " rays";
+    auto mt = upload(s, AccuracyOptions{TriangleTest::MollerTrumbore});
+    backend_->trace(*mt, rays, hits);
+    std::size_t mt_misses = 0;
+    for (const OctHit& h : hits) mt_misses += h.prim < 0;
+    record_failures("mt_misses", offset_label(off), mt_misses, rays.size());
   }
 }
 
@@ -140,7 +163,8 @@ Scene triangles_scene(const std::vector<std::array<glm::vec3, 3>>& tris) {
 }
 
 // Case 2: a quad split along its diagonal x = y, in place and far away; rays through points of the
-// diagonal from a fixed eye must hit one of the two triangles at the reference's t.
+// diagonal from a fixed eye must hit one of the two triangles at the reference's t. The
+// Moller-Trumbore setting's misses are recorded (mt_misses_*).
 TEST_P(Numerics, QuadDiagonalRaysHitAtTheRightDistance) {
   for (const glm::vec3 off : {glm::vec3(0.0f), glm::vec3(1.0e3f, 370.0f, -610.0f),
                               glm::vec3(148376.0f, 1234.0f, -223423.0f)}) {
@@ -174,12 +198,17 @@ TEST_P(Numerics, QuadDiagonalRaysHitAtTheRightDistance) {
       EXPECT_NEAR(hits[i].t, t, 1e-5 * t) << "offset " << off.x << " ray " << i;
     }
     EXPECT_EQ(missed, 0u) << "offset " << off.x << ": rays through the diagonal went through";
+    auto mt = upload(s, AccuracyOptions{TriangleTest::MollerTrumbore});
+    backend_->trace(*mt, rays, hits);
+    std::size_t mt_missed = 0;
+    for (const OctHit& h : hits) mt_missed += h.prim < 0;
+    record_failures("mt_misses", offset_label(off), mt_missed, rays.size());
   }
 }
 
 // Case 8: a unit sphere D away (D = 10 ... 1e5), rays from the origin with impact parameter b in
 // [0, 1.2]: hit exactly when b < 1 (away from |b - 1| <= 1e-3), at t within 4 float ulps of the
-// exact distance.
+// exact distance. The textbook quadratic's misclassifications are recorded (quadratic_wrong_*).
 TEST_P(Numerics, FarSmallSphereIsNeverMisclassified) {
   for (float dist : {10.0f, 1e2f, 1e3f, 1e4f, 1e5f}) {
     Scene s;
@@ -218,6 +247,16 @@ TEST_P(Numerics, FarSmallSphereIsNeverMisclassified) {
     }
     EXPECT_EQ(wrong, 0u) << "D = " << dist;
     EXPECT_EQ(far_t, 0u) << "D = " << dist << ": hits more than 4 ulps from the exact t";
+    auto quad = upload(s, AccuracyOptions{TriangleTest::Watertight, SphereTest::Quadratic});
+    backend_->trace(*quad, rays, hits);
+    std::size_t quad_wrong = 0, judged = 0;
+    for (std::size_t i = 0; i < rays.size(); ++i) {
+      if (std::abs(bs[i] - 1.0) <= 1e-3) continue;
+      ++judged;
+      quad_wrong += (hits[i].prim >= 0) != std::isfinite(ref.prim_hit(rays[i], 0, 0.0));
+    }
+    record_failures("quadratic_wrong", "D_" + std::to_string(static_cast<long>(dist)), quad_wrong,
+                    judged);
   }
 }
 

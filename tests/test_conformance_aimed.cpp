@@ -4,7 +4,9 @@
 // (exact-zero edge functions). Every such ray enters the surface at its target, so a miss is a
 // crack: each test asserts zero misses and zero Mismatches (cracks included) from judge_hit, and
 // prints the counts per ray set. Ties are expected here, many of them: the kernel and the reference
-// pick different neighbours of the edge or vertex the ray passes within rounding of.
+// pick different neighbours of the edge or vertex the ray passes within rounding of. The same rays
+// through the Moller-Trumbore setting (--triangle mt) are not judged but counted: its misses, each
+// a crack, are printed and recorded per ray set (<set>_mt_misses), the failure rate of the knob.
 #include <gtest/gtest.h>
 #include <tbb/parallel_for.h>
 
@@ -156,6 +158,22 @@ TEST_P(AimedRayConformance, ClosedMeshesHaveNoCracks) {
     EXPECT_EQ(k.misses, 0u) << kSetNames[s];
     EXPECT_EQ(k.cracks, 0u) << kSetNames[s];
     EXPECT_EQ(k.mismatches, 0u) << kSetNames[s];
+  }
+
+  o.accuracy = AccuracyOptions{TriangleTest::MollerTrumbore};
+  const PreparedRun mt_run = prepare_run(fx->scene, o);
+  const auto mt_ds = backend->upload(mt_run.prepared);
+  backend->trace(*mt_ds, fx->rays, hits);
+  ASSERT_EQ(hits.size(), fx->rays.size());
+  std::size_t mt_misses[3] = {0, 0, 0};
+  for (std::size_t i = 0; i < hits.size(); ++i) mt_misses[fx->set[i]] += hits[i].prim < 0;
+  for (int s = 0; s < 3; ++s) {
+    std::printf("aimed %s %s %s:%s %s --triangle mt: %zu of %zu rays missed (%.3f%%)\n",
+                c.name.c_str(), backend->name().c_str(), layout_name(layout),
+                traversal_name(traversal), kSetNames[s], mt_misses[s], count[s].rays,
+                100.0 * static_cast<double>(mt_misses[s]) / static_cast<double>(count[s].rays));
+    RecordProperty(std::string(kSetNames[s]) + "_mt_misses",
+                   std::to_string(mt_misses[s]) + " of " + std::to_string(count[s].rays));
   }
 }
 
