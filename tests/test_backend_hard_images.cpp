@@ -110,7 +110,7 @@ TEST_P(HardImages, TranslatedAndScaledScenesRenderAsInPlace) {
     RecordProperty("psnr_S_" + std::to_string(sc), std::to_string(psnr));
     // S = 1e-4 failed here (39.6 dB: 10 ceiling pixels beside the lamp panel lost its shadow)
     // until the watertight test's t error bound was made independent of the length of the ray's
-    // direction (geom/triangle.h, docs/accuracy.md): shadow rays 1.5e-5 long refused the panel.
+    // direction (geom/triangle.h, docs/accuracy.md): shadow rays 3e-5 long refused the panel.
     EXPECT_GE(psnr, 45.0) << "S " << sc;
   }
 }

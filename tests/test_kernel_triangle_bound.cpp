@@ -1,7 +1,7 @@
 // The watertight triangle test's t error bound (core/kernel/geom/triangle.h) must not depend on the
 // units of the scene or on the length of the ray's direction: scaling by a power of two is exact
 // in float, so the kernel's answer must scale exactly with it. It once did not (numerics.md case
-// 19): the bound mixed a length with a t, and shadow rays 1.5e-5 long in a scene scaled by 1e-4
+// 19): the bound mixed a length with a t, and shadow rays 3e-5 long in a scene scaled by 1e-4
 // refused their occluders. Host tests of the kernel's own function, on rays where the bound
 // decides.
 #include <gtest/gtest.h>

@@ -48,7 +48,7 @@ oct_device_inline int triangle_edges(oct_private const OctRayState* ray, OctVec3
    * sheared x and y are lengths; the scaled depths zs = z / dir_z are in units of the ray's t. The
    * shear's error (ax - sx az, |sx| <= 1) is a length, so delta_x takes the unscaled depth max_z,
    * not max_zt as pbrt-v4 writes it: with max_zt a ray whose direction is far from unit length (a
-   * shadow ray to a light 1.5e-5 away in a scene scaled by 1e-4) got a bound 1e5 times too large
+   * shadow ray to a light 3e-5 away in a scene scaled by 1e-4) got a bound 2e4 times too large
    * and lost its occluder, and one 1e3 long got a bound too small (numerics.md case 19,
    * docs/accuracy.md). */
   float max_zt = oct_fmaxf(oct_fmaxf(oct_fabsf(zs0), oct_fabsf(zs1)), oct_fabsf(zs2));
