@@ -47,8 +47,8 @@ std::vector<BoundRay> bound_rays() {
       r.org = q;
       r.dir = vec3_scale(vec3_normalize(v3(u(rng), u(rng), u(rng))), static_cast<float>(len));
     } else {
-      // From below a panel at height 0.02 under a plane: the origin on the plane at y = 0.02 + h
-      // above the triangle's corner region, the target a point past the panel's edge.
+      // Case 19's shadow ray: from a ceiling point 0.02 above a lamp panel's corner, past the
+      // panel's edge, towards a light 0.15 below the ceiling; some rays cross the panel, some not.
       r.p0 = v3(-0.25, 0.0, -0.25);
       r.p1 = v3(0.25 + 0.01 * u(rng), 0.0, -0.25);
       r.p2 = v3(0.25, 0.0, 0.25 + 0.01 * u(rng));
