@@ -109,7 +109,7 @@ std::function<int()> register_render(CLI::App& app) {
       ->excludes("--frames");
   sub->add_option("--band-rows", args->band_rows,
                   "rows per band when ranks under mpirun or --frames-from split the work "
-                  "(default: about 8 bands per rank, at least 8 rows)");
+                  "(default: about 16 bands per rank, at least 8 rows)");
   sub->add_option("--threads", args->threads,
                   "TBB threads of this process, for the octree build and the tbb backend (0, the "
                   "default: all the hardware threads)");

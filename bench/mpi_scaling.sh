@@ -22,6 +22,8 @@ w=${size%x*}
 h=${size#*x}
 common=(render "$scene" --width "$w" --height "$h")
 "$bin" "${common[@]}" -o "$out/one.png" > /dev/null
+# The reference: one process, no MPI, every core's TBB thread, in the same run.
+"$bin" "${common[@]}" --frames "$frames" -o "$out/ref.png" --stats-json "$out/ref.json" > /dev/null
 mpi=(mpirun --allow-run-as-root --oversubscribe --mca btl self,vader)
 for n in 1 2 4; do
   "${mpi[@]}" -np "$n" "$bin" "${common[@]}" --threads 1 -o "$out/check$n.png" > /dev/null
@@ -35,18 +37,24 @@ import json, sys
 out, cores, scene, size, frames = sys.argv[1], int(sys.argv[2]), sys.argv[3], sys.argv[4], sys.argv[5]
 print(f"{scene} at {size}, {frames} timed frames after a warm-up, one TBB thread per rank, "
       f"{cores} cores; validated: every rank count's PNG equals the one-process PNG byte for byte\n")
-print("| ranks | frame ms median | min | max | speed-up vs 1 rank | rank 0 comm ms | "
-      "ranks' render ms (sum) | pixels per rank | note |")
-print("|---|---|---|---|---|---|---|---|---|")
+print("| ranks | frame ms median | min | max | speed-up vs 1 rank | rank 0 in MPI, ms | "
+      "workers in MPI, ms (max) | ranks' render ms (sum) | MB gathered | pixels per rank | note |")
+print("|---|---|---|---|---|---|---|---|---|---|---|")
 base = None
 for n in (1, 2, 4):
     j = json.load(open(f"{out}/ranks{n}.json"))
     f = j["frame_ms"]
     base = base or f["median"]
     note = f"oversubscribed ({n} ranks on {cores} cores)" if n > cores else ""
+    workers = max(j["rank_comm_ms"][1:], default=0.0)
+    mb = sum(j["rank_pixels"][1:]) * 64 / 1e6
     print(f"| {n} | {f['median']:.1f} | {f['min']:.1f} | {f['max']:.1f} | "
-          f"{base / f['median']:.2f} | {j['rank_comm_ms'][0]:.1f} | "
-          f"{sum(j['rank_render_ms']):.1f} | {', '.join(str(p) for p in j['rank_pixels'])} | "
-          f"{note} |")
+          f"{base / f['median']:.2f} | {j['rank_comm_ms'][0]:.1f} | {workers:.1f} | "
+          f"{sum(j['rank_render_ms']):.1f} | {mb:.1f} | "
+          f"{', '.join(str(p) for p in j['rank_pixels'])} | {note} |")
+r = json.load(open(f"{out}/ref.json"))["frame_ms"]
+print(f"| one process, no MPI, {cores} threads | {r['median']:.1f} | {r['min']:.1f} | "
+      f"{r['max']:.1f} | {base / r['median']:.2f} | | | | | | reference |")
+print("\nMB gathered: the bytes the other ranks sent to rank 0 in the last frame (64 a pixel).")
 PY
 echo "mpi_scaling: wrote $out/scaling.md"

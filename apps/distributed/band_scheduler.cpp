@@ -1,7 +1,7 @@
 // The band scheduler of band_scheduler.h. A worker's result message is its band's pixels behind
 // one header pixel that carries the band's index; an assignment is a band index or -1 (no more).
-// Rank 0 answers a worker's first message (no band) with two assignments and each result with
-// one, so a worker always has its next band before it finishes the current one.
+// Each worker starts with two bands known to every rank (first_band_of) and rank 0 answers each
+// result with one more, so a worker always holds its next band while it renders the current one.
 #include "band_scheduler.h"
 
 #include <fmt/format.h>
@@ -43,14 +43,20 @@ void render_one(const std::vector<Band>& bands, std::size_t i, RankWork& w,
   w.pixels += pixels.size();
 }
 
+// Bands 2(r-1) and 2(r-1)+1 start on worker r without being asked for, so no worker waits for
+// rank 0 (busy with its own first band) before it starts.
+constexpr std::size_t kReserve = 2;
+
+std::size_t first_band_of(int rank) { return kReserve * static_cast<std::size_t>(rank - 1); }
+
 RankWork run_worker(Job& job, const std::vector<Band>& bands,
                     const std::function<void(const Band&, std::vector<OctPixel>&)>& render) {
   RankWork w;
-  std::vector<OctPixel> msg(1), pixels;
-  set_header(msg[0], -1);
-  job.send_result(msg);
+  std::vector<OctPixel> msg, pixels;
   std::deque<std::int64_t> queue;
-  std::size_t outstanding = 2;  // answers rank 0 owes this rank
+  for (std::size_t i = first_band_of(job.rank()); i < bands.size() && queue.size() < kReserve; ++i)
+    queue.push_back(static_cast<std::int64_t>(i));
+  std::size_t outstanding = 0;  // answers rank 0 owes this rank, one per result sent
   auto take = [&](std::int64_t b) {
     --outstanding;
     if (b < 0) return;
@@ -83,39 +89,31 @@ RankWork run_coordinator(
     const std::function<void(const Band&, std::vector<OctPixel>&)>& render,
     const std::function<void(const Band&, const OctPixel*, std::size_t)>& deliver) {
   RankWork w;
-  const std::size_t workers = static_cast<std::size_t>(job.size() - 1);
-  std::size_t next = 0, started = 0;
-  // Bands each worker holds (assigned, result not yet received).
+  // Bands each worker holds (assigned, result not yet received): first its starting bands.
   std::vector<std::size_t> held(static_cast<std::size_t>(job.size()), 0);
-  std::vector<bool> seen(static_cast<std::size_t>(job.size()), false);
-  auto assign = [&](int to) {
-    const std::int64_t b = next < bands.size() ? static_cast<std::int64_t>(next++) : -1;
-    if (b >= 0) ++held[static_cast<std::size_t>(to)];
-    job.send_assignment(to, b);
-  };
+  std::size_t next = 0;
+  for (int r = 1; r < job.size(); ++r) {
+    const std::size_t first = first_band_of(r);
+    const std::size_t n = first < bands.size() ? std::min(kReserve, bands.size() - first) : 0;
+    held[static_cast<std::size_t>(r)] = n;
+    next = std::max(next, first + n);
+  }
+  next = std::min(next, bands.size());
   std::vector<OctPixel> msg, pixels;
   auto handle = [&](int from) {
     const std::int64_t b = header_of(msg[0]);
     const std::size_t r = static_cast<std::size_t>(from);
-    if (b < 0) {
-      if (seen[r]) throw Error(fmt::format("MPI: rank {} asked to start twice", from));
-      seen[r] = true;
-      ++started;
-      assign(from);
-      assign(from);
-      return;
-    }
-    if (static_cast<std::uint64_t>(b) >= bands.size() || held[r] == 0)
+    if (b < 0 || static_cast<std::uint64_t>(b) >= bands.size() || held[r] == 0)
       throw Error(fmt::format("MPI: rank {} returned band {} it did not hold", from, b));
-    const Band& band = bands[static_cast<std::size_t>(b)];
-    const std::size_t expect = msg.size() - 1;
-    deliver(band, msg.data() + 1, expect);
+    deliver(bands[static_cast<std::size_t>(b)], msg.data() + 1, msg.size() - 1);
     --held[r];
-    assign(from);
+    const std::int64_t give = next < bands.size() ? static_cast<std::int64_t>(next++) : -1;
+    if (give >= 0) ++held[r];
+    job.send_assignment(from, give);
   };
   auto busy = [&] {
-    if (started < workers || next < bands.size()) return true;
-    return std::any_of(held.begin(), held.end(), [](std::size_t h) { return h > 0; });
+    return next < bands.size() ||
+           std::any_of(held.begin(), held.end(), [](std::size_t h) { return h > 0; });
   };
   while (busy()) {
     int from = 0;
@@ -145,7 +143,7 @@ std::vector<Band> plan_bands(std::uint32_t frames, std::uint32_t height,
 }
 
 std::uint32_t default_band_rows(std::uint32_t height, int ranks) {
-  const std::uint64_t bands = 8u * static_cast<std::uint64_t>(std::max(ranks, 1));
+  const std::uint64_t bands = 16u * static_cast<std::uint64_t>(std::max(ranks, 1));
   const std::uint64_t rows = (height + bands - 1) / bands;
   return static_cast<std::uint32_t>(std::clamp<std::uint64_t>(rows, 8, std::max(height, 1u)));
 }

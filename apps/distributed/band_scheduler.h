@@ -25,7 +25,7 @@ struct Band {
 // may be shorter), frame by frame, top to bottom.
 std::vector<Band> plan_bands(std::uint32_t frames, std::uint32_t height,
                              std::uint32_t rows_per_band);
-// The default band height: about 8 bands per rank for one frame, at least 8 rows (the TBB tile
+// The default band height: about 16 bands per rank for one frame, at least 8 rows (the TBB tile
 // and CUDA block height), so balancing has room and each band still fills the cores or GPU.
 std::uint32_t default_band_rows(std::uint32_t height, int ranks);
 
