@@ -61,11 +61,20 @@ void check_device_option(const std::string& device, const std::string& backend);
 const std::vector<OctPixel>& render_pixels(RendererData& d, const View& view, int frames,
                                            bool warm_up, const std::function<void(int)>& after);
 
+// What the statistics of an image count, summed over its pixels, or over bands of it (the
+// distributed render sums the bands' counts that its ranks send).
+struct ImageCounts {
+  RayCounts rays;
+  std::uint64_t pixels = 0, hit_pixels = 0, nodes_visited = 0, prims_tested = 0, overflows = 0;
+  void add(const OctPixel& p);
+  ImageCounts& operator+=(const ImageCounts& o);
+};
+ImageCounts count_image(const OctPixel* pixels, std::size_t n);
+
 // The statistics of a rendered image into d.stats, as render_pixels records them: `times` holds one
-// entry per timed frame, `pixels` the whole image of `frame`. The distributed render (apps/
-// distributed) calls it on rank 0 with the image it gathered.
+// entry per timed frame, `counts` those of the image of `frame`.
 void record_image_stats(RendererData& d, const View& view, const FrameParams& frame,
-                        const FrameTimes& times, const std::vector<OctPixel>& pixels);
+                        const FrameTimes& times, const ImageCounts& counts);
 
 // The 8 floats of ray i as an OctRay; Error naming the ray for NaN or infinite values.
 OctRay checked_ray(const float* v, std::size_t i);

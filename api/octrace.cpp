@@ -186,22 +186,46 @@ const std::vector<OctPixel>& render_pixels(RendererData& d, const View& view, in
                  static_cast<std::uint64_t>(view.width) * frame.frame.row_count * sizeof(OctPixel));
   if (warm_up) d.backend->render(*d.device_scene, frame, d.pixels);  // not timed
   const FrameTimes times = time_frames(*d.backend, *d.device_scene, frame, frames, d.pixels, after);
-  record_image_stats(d, view, frame, times, d.pixels);
+  record_image_stats(d, view, frame, times, count_image(d.pixels.data(), d.pixels.size()));
   return d.pixels;
 }
 
+void ImageCounts::add(const OctPixel& px) {
+  ++pixels;
+  rays.primary += px.rays_primary;
+  rays.shadow += px.rays_shadow;
+  rays.reflection += px.rays_reflection;
+  rays.refraction += px.rays_refraction;
+  hit_pixels += px.hit.prim >= 0;
+  prims_tested += px.prims_tested;
+  overflows += (px.hit.flags & OCT_PIXEL_QUEUE_OVERFLOW) != 0;
+  nodes_visited += px.hit.nodes_visited;
+}
+
+ImageCounts& ImageCounts::operator+=(const ImageCounts& o) {
+  rays.primary += o.rays.primary;
+  rays.shadow += o.rays.shadow;
+  rays.reflection += o.rays.reflection;
+  rays.refraction += o.rays.refraction;
+  pixels += o.pixels;
+  hit_pixels += o.hit_pixels;
+  nodes_visited += o.nodes_visited;
+  prims_tested += o.prims_tested;
+  overflows += o.overflows;
+  return *this;
+}
+
+ImageCounts count_image(const OctPixel* px, std::size_t n) {
+  ImageCounts c;
+  for (std::size_t i = 0; i < n; ++i) c.add(px[i]);
+  return c;
+}
+
 void record_image_stats(RendererData& d, const View& view, const FrameParams& frame,
-                        const FrameTimes& times, const std::vector<OctPixel>& pixels) {
+                        const FrameTimes& times, const ImageCounts& c) {
   const int frames = static_cast<int>(times.frame_ms.size());
-  const RayCounts rays = count_rays(pixels);
-  std::uint64_t hit_pixels = 0, overflows = 0, nodes_visited = 0, prims_tested = 0;
-  for (const auto& px : pixels) {
-    hit_pixels += px.hit.prim >= 0;
-    prims_tested += px.prims_tested;
-    overflows += (px.hit.flags & OCT_PIXEL_QUEUE_OVERFLOW) != 0;
-    nodes_visited += px.hit.nodes_visited;
-  }
-  d.overflows = overflows;
+  const RayCounts& rays = c.rays;
+  d.overflows = c.overflows;
   const TimeSummary fs = summarize_times(times.frame_ms), ks = summarize_times(times.kernel_ms);
   nlohmann::json& j = d.stats;
   j["width"] = view.width;
@@ -214,7 +238,7 @@ void record_image_stats(RendererData& d, const View& view, const FrameParams& fr
   j["frame_ms"] = {{"min", fs.min}, {"median", fs.median}, {"max", fs.max}};
   j["kernel_ms"] = {{"min", ks.min}, {"median", ks.median}, {"max", ks.max}};
   j["mrays"] = fs.median > 0 ? static_cast<double>(rays.total()) / (fs.median * 1e3) : 0.0;
-  j["hit_pixels"] = hit_pixels;
+  j["hit_pixels"] = c.hit_pixels;
   j["rays"] = {{"primary", rays.primary},
                {"shadow", rays.shadow},
                {"reflection", rays.reflection},
@@ -222,12 +246,11 @@ void record_image_stats(RendererData& d, const View& view, const FrameParams& fr
   j["max_bounces"] = frame.frame.max_bounces;
   j["min_weight"] = frame.frame.min_weight;
   j["accuracy"] = accuracy_json(d.run.prepared.info.features, frame.frame);
-  j["queue_overflows"] = overflows;
+  j["queue_overflows"] = c.overflows;
   // Per primary ray: tree nodes read and primitive tests.
-  j["nodes_visited_per_ray"] =
-      pixels.empty() ? 0.0 : static_cast<double>(nodes_visited) / pixels.size();
-  j["prims_tested_per_ray"] =
-      pixels.empty() ? 0.0 : static_cast<double>(prims_tested) / pixels.size();
+  const double n = static_cast<double>(c.pixels);
+  j["nodes_visited_per_ray"] = c.pixels == 0 ? 0.0 : static_cast<double>(c.nodes_visited) / n;
+  j["prims_tested_per_ray"] = c.pixels == 0 ? 0.0 : static_cast<double>(c.prims_tested) / n;
 }
 
 }  // namespace detail

@@ -134,7 +134,8 @@ TEST(CliDistributed, BadSequenceOptionsAreRefused) {
 TEST(CliDistributed, TwoRanksGiveTheOneProcessImageAndHits) {
   const fs::path dir = test::scratch_dir();
   const std::string one = "render " + std::string(kView) + " -o " + (dir / "one.png").string() +
-                          " --hits " + (dir / "one.hits").string();
+                          " --hits " + (dir / "one.hits").string() + " --stats-json " +
+                          (dir / "one.json").string();
   ASSERT_EQ(test::run_octrace(one).code, 0);
   for (const char* rows : {"", " --band-rows 5"}) {
     const Result r = test::run_octrace(
@@ -152,7 +153,11 @@ TEST(CliDistributed, TwoRanksGiveTheOneProcessImageAndHits) {
     EXPECT_EQ(j["rank_comm_ms"].size(), 2u);
     EXPECT_EQ(j["rank_render_ms"].size(), 2u);
     EXPECT_EQ(j["rank_backends"][1], "tbb");
-    EXPECT_EQ(j["hit_pixels"].get<std::uint64_t>() > 0, true);
+    // The counts are the one-process run's, gathered from the bands' counts.
+    const nlohmann::json o = read_json(dir / "one.json");
+    for (const char* k : {"hit_pixels", "rays", "nodes_visited_per_ray", "prims_tested_per_ray",
+                          "queue_overflows", "accuracy", "width", "height"})
+      EXPECT_EQ(j[k], o[k]) << k << rows;
   }
 }
 

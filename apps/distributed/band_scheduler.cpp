@@ -1,7 +1,8 @@
-// The band scheduler of band_scheduler.h. A worker's result message is its band's pixels behind
-// one header pixel that carries the band's index; an assignment is a band index or -1 (no more).
-// Each worker starts with two bands known to every rank (first_band_of) and rank 0 answers each
-// result with one more, so a worker always holds its next band while it renders the current one.
+// The band scheduler of band_scheduler.h. A worker's result message is its band's packed result
+// behind an 8-byte header that carries the band's index; an assignment is a band index or -1 (no
+// more). Each worker starts with two bands known to every rank (first_band_of) and rank 0 answers
+// each result with one more, so a worker always holds its next band while it renders the current
+// one.
 #include "band_scheduler.h"
 
 #include <fmt/format.h>
@@ -21,26 +22,25 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
-void set_header(OctPixel& p, std::int64_t band) {
-  p = OctPixel{};
-  std::memcpy(&p.color, &band, sizeof band);
-}
+constexpr std::size_t kHeader = sizeof(std::int64_t);
 
-std::int64_t header_of(const OctPixel& p) {
+std::int64_t header_of(const std::vector<std::uint8_t>& msg) {
   std::int64_t band = 0;
-  std::memcpy(&band, &p.color, sizeof band);
+  std::memcpy(&band, msg.data(), sizeof band);
   return band;
 }
 
-// Renders band i and accounts for it.
-void render_one(const std::vector<Band>& bands, std::size_t i, RankWork& w,
-                const std::function<void(const Band&, std::vector<OctPixel>&)>& render,
-                std::vector<OctPixel>& pixels) {
+// Renders band i into out (the header, then the caller's result) and accounts for it.
+void render_one(const std::vector<Band>& bands, std::size_t i, std::uint32_t width, RankWork& w,
+                const RenderBand& render, std::vector<std::uint8_t>& out) {
   const auto t0 = std::chrono::steady_clock::now();
-  render(bands[i], pixels);
+  out.assign(kHeader, 0);
+  const auto band = static_cast<std::int64_t>(i);
+  std::memcpy(out.data(), &band, sizeof band);
+  render(bands[i], out);
   w.render_ms += ms_since(t0);
   ++w.bands;
-  w.pixels += pixels.size();
+  w.pixels += static_cast<std::uint64_t>(width) * bands[i].row_count;
 }
 
 // Bands 2(r-1) and 2(r-1)+1 start on worker r without being asked for, so no worker waits for
@@ -49,10 +49,10 @@ constexpr std::size_t kReserve = 2;
 
 std::size_t first_band_of(int rank) { return kReserve * static_cast<std::size_t>(rank - 1); }
 
-RankWork run_worker(Job& job, const std::vector<Band>& bands,
-                    const std::function<void(const Band&, std::vector<OctPixel>&)>& render) {
+RankWork run_worker(Job& job, const std::vector<Band>& bands, std::uint32_t width,
+                    const RenderBand& render) {
   RankWork w;
-  std::vector<OctPixel> msg, pixels;
+  std::vector<std::uint8_t> msg;
   std::deque<std::int64_t> queue;
   for (std::size_t i = first_band_of(job.rank()); i < bands.size() && queue.size() < kReserve; ++i)
     queue.push_back(static_cast<std::int64_t>(i));
@@ -71,10 +71,7 @@ RankWork run_worker(Job& job, const std::vector<Band>& bands,
     }
     const std::int64_t b = queue.front();
     queue.pop_front();
-    render_one(bands, static_cast<std::size_t>(b), w, render, pixels);
-    msg.resize(pixels.size() + 1);
-    set_header(msg[0], b);
-    std::copy(pixels.begin(), pixels.end(), msg.begin() + 1);
+    render_one(bands, static_cast<std::size_t>(b), width, w, render, msg);
     job.send_result(msg);
     ++outstanding;
     std::int64_t next = -1;
@@ -84,10 +81,8 @@ RankWork run_worker(Job& job, const std::vector<Band>& bands,
   return w;
 }
 
-RankWork run_coordinator(
-    Job& job, const std::vector<Band>& bands,
-    const std::function<void(const Band&, std::vector<OctPixel>&)>& render,
-    const std::function<void(const Band&, const OctPixel*, std::size_t)>& deliver) {
+RankWork run_coordinator(Job& job, const std::vector<Band>& bands, std::uint32_t width,
+                         const RenderBand& render, const DeliverBand& deliver) {
   RankWork w;
   // Bands each worker holds (assigned, result not yet received): first its starting bands.
   std::vector<std::size_t> held(static_cast<std::size_t>(job.size()), 0);
@@ -99,13 +94,13 @@ RankWork run_coordinator(
     next = std::max(next, first + n);
   }
   next = std::min(next, bands.size());
-  std::vector<OctPixel> msg, pixels;
+  std::vector<std::uint8_t> msg, own;
   auto handle = [&](int from) {
-    const std::int64_t b = header_of(msg[0]);
+    const std::int64_t b = header_of(msg);
     const std::size_t r = static_cast<std::size_t>(from);
     if (b < 0 || static_cast<std::uint64_t>(b) >= bands.size() || held[r] == 0)
       throw Error(fmt::format("MPI: rank {} returned band {} it did not hold", from, b));
-    deliver(bands[static_cast<std::size_t>(b)], msg.data() + 1, msg.size() - 1);
+    deliver(bands[static_cast<std::size_t>(b)], msg.data() + kHeader, msg.size() - kHeader);
     --held[r];
     const std::int64_t give = next < bands.size() ? static_cast<std::int64_t>(next++) : -1;
     if (give >= 0) ++held[r];
@@ -120,8 +115,8 @@ RankWork run_coordinator(
     while (job.try_recv_result(from, msg)) handle(from);
     if (next < bands.size()) {
       const std::size_t b = next++;
-      render_one(bands, b, w, render, pixels);
-      deliver(bands[b], pixels.data(), pixels.size());
+      render_one(bands, b, width, w, render, own);
+      deliver(bands[b], own.data() + kHeader, own.size() - kHeader);
     } else if (busy()) {
       job.recv_result(from, msg);
       handle(from);
@@ -148,20 +143,19 @@ std::uint32_t default_band_rows(std::uint32_t height, int ranks) {
   return static_cast<std::uint32_t>(std::clamp<std::uint64_t>(rows, 8, std::max(height, 1u)));
 }
 
-RankWork run_bands(Job& job, const std::vector<Band>& bands,
-                   const std::function<void(const Band&, std::vector<OctPixel>&)>& render,
-                   const std::function<void(const Band&, const OctPixel*, std::size_t)>& deliver) {
+RankWork run_bands(Job& job, const std::vector<Band>& bands, std::uint32_t width,
+                   const RenderBand& render, const DeliverBand& deliver) {
   if (job.size() == 1) {
     RankWork w;
-    std::vector<OctPixel> pixels;
+    std::vector<std::uint8_t> out;
     for (std::size_t i = 0; i < bands.size(); ++i) {
-      render_one(bands, i, w, render, pixels);
-      deliver(bands[i], pixels.data(), pixels.size());
+      render_one(bands, i, width, w, render, out);
+      deliver(bands[i], out.data() + kHeader, out.size() - kHeader);
     }
     return w;
   }
-  return job.rank() == 0 ? run_coordinator(job, bands, render, deliver)
-                         : run_worker(job, bands, render);
+  return job.rank() == 0 ? run_coordinator(job, bands, width, render, deliver)
+                         : run_worker(job, bands, width, render);
 }
 
 }  // namespace octrace::cli::dist

@@ -11,7 +11,6 @@
 #include <vector>
 
 #include "job.h"
-#include "octrace/kernel_types.h"
 
 namespace octrace::cli::dist {
 
@@ -37,11 +36,13 @@ struct RankWork {
 };
 
 // Renders every band once, over all ranks of `job`; collective (every rank calls it with the same
-// bands). `render(band, pixels)` renders a band on this rank into pixels (width x row_count);
-// `deliver(band, pixels, count)` runs on rank 0 only, once per band, with its pixels, in the order
-// they arrive. Returns this rank's share of the work.
-RankWork run_bands(Job& job, const std::vector<Band>& bands,
-                   const std::function<void(const Band&, std::vector<OctPixel>&)>& render,
-                   const std::function<void(const Band&, const OctPixel*, std::size_t)>& deliver);
+// bands). `render(band, out)` renders a band on this rank and appends its result, packed as the
+// caller likes, to out (whose first 8 bytes the scheduler owns); `deliver(band, data, size)` runs
+// on rank 0 only, once per band, with that result, in the order they arrive. `pixels` of the
+// returned share counts each band's width x row_count as given by pixels_of(band).
+using RenderBand = std::function<void(const Band&, std::vector<std::uint8_t>&)>;
+using DeliverBand = std::function<void(const Band&, const std::uint8_t*, std::size_t)>;
+RankWork run_bands(Job& job, const std::vector<Band>& bands, std::uint32_t width,
+                   const RenderBand& render, const DeliverBand& deliver);
 
 }  // namespace octrace::cli::dist

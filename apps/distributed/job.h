@@ -10,8 +10,6 @@
 #include <string>
 #include <vector>
 
-#include "octrace/kernel_types.h"
-
 namespace octrace::cli::dist {
 
 // True when this process was started by an MPI launcher (mpirun, mpiexec, srun): Open MPI's
@@ -42,17 +40,17 @@ class Job {
   virtual std::vector<std::string> all_gather(const std::string& s) = 0;  // up to 255 bytes each
   virtual void barrier() = 0;
 
-  // The scheduler's messages. A result is a vector of pixels whose first element is a header
+  // The scheduler's messages. A result is a band's packed pixels behind an 8-byte header
   // (band_scheduler.cpp); an assignment is a band index, -1 for none.
   // Worker: send a result without waiting for rank 0 to take it; the buffer is kept until
   // wait_sent() or the next send_result() of the other buffer finishes with it.
-  virtual void send_result(std::vector<OctPixel>& msg) = 0;
+  virtual void send_result(std::vector<std::uint8_t>& msg) = 0;
   virtual void wait_sent() = 0;
   virtual std::int64_t recv_assignment() = 0;
   virtual bool try_recv_assignment(std::int64_t& band) = 0;
   // Rank 0: a result from any rank, when one has arrived (try_) or when the next arrives.
-  virtual bool try_recv_result(int& from, std::vector<OctPixel>& msg) = 0;
-  virtual void recv_result(int& from, std::vector<OctPixel>& msg) = 0;
+  virtual bool try_recv_result(int& from, std::vector<std::uint8_t>& msg) = 0;
+  virtual void recv_result(int& from, std::vector<std::uint8_t>& msg) = 0;
   virtual void send_assignment(int to, std::int64_t band) = 0;
 
   // Milliseconds this rank has spent in the calls above (sending, receiving, waiting).

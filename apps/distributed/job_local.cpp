@@ -28,12 +28,12 @@ class LocalJob final : public Job {
   std::vector<double> all_gather(double v) override { return {v}; }
   std::vector<std::string> all_gather(const std::string& s) override { return {s}; }
   void barrier() override {}
-  void send_result(std::vector<OctPixel>&) override { no_peers(); }
+  void send_result(std::vector<std::uint8_t>&) override { no_peers(); }
   void wait_sent() override {}
   std::int64_t recv_assignment() override { no_peers(); }
   bool try_recv_assignment(std::int64_t&) override { no_peers(); }
-  bool try_recv_result(int&, std::vector<OctPixel>&) override { no_peers(); }
-  void recv_result(int&, std::vector<OctPixel>&) override { no_peers(); }
+  bool try_recv_result(int&, std::vector<std::uint8_t>&) override { no_peers(); }
+  void recv_result(int&, std::vector<std::uint8_t>&) override { no_peers(); }
   void send_assignment(int, std::int64_t) override { no_peers(); }
   [[noreturn]] void abort(int code) override { std::exit(code); }
 };

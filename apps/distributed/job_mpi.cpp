@@ -102,7 +102,7 @@ class MpiJob final : public Job {
     check(MPI_Barrier(MPI_COMM_WORLD), "MPI_Barrier");
   }
 
-  void send_result(std::vector<OctPixel>& msg) override {
+  void send_result(std::vector<std::uint8_t>& msg) override {
     CommTimer t(comm_ms_);
     // Two buffers take turns: the one sent before the last must be free before it is reused.
     MPI_Request& slot = sends_[next_slot_];
@@ -134,7 +134,7 @@ class MpiJob final : public Job {
           "MPI_Recv(assignment)");
     return true;
   }
-  bool try_recv_result(int& from, std::vector<OctPixel>& msg) override {
+  bool try_recv_result(int& from, std::vector<std::uint8_t>& msg) override {
     CommTimer t(comm_ms_);
     int flag = 0;
     MPI_Status st;
@@ -143,7 +143,7 @@ class MpiJob final : public Job {
     receive(st, from, msg);
     return true;
   }
-  void recv_result(int& from, std::vector<OctPixel>& msg) override {
+  void recv_result(int& from, std::vector<std::uint8_t>& msg) override {
     CommTimer t(comm_ms_);
     MPI_Status st;
     check(MPI_Probe(MPI_ANY_SOURCE, kTagResult, MPI_COMM_WORLD, &st), "MPI_Probe");
@@ -160,8 +160,8 @@ class MpiJob final : public Job {
   }
 
  private:
-  static int count_of(const std::vector<OctPixel>& v) {
-    const std::size_t bytes = v.size() * sizeof(OctPixel);
+  static int count_of(const std::vector<std::uint8_t>& v) {
+    const std::size_t bytes = v.size();
     if (bytes > static_cast<std::size_t>(INT32_MAX))
       throw Error(
           fmt::format("MPI: a band of {} bytes is larger than one message may be (2 GiB); "
@@ -169,13 +169,13 @@ class MpiJob final : public Job {
                       bytes));
     return static_cast<int>(bytes);
   }
-  void receive(MPI_Status& st, int& from, std::vector<OctPixel>& msg) {
+  void receive(MPI_Status& st, int& from, std::vector<std::uint8_t>& msg) {
     int bytes = 0;
     check(MPI_Get_count(&st, MPI_BYTE, &bytes), "MPI_Get_count");
-    if (bytes <= 0 || bytes % static_cast<int>(sizeof(OctPixel)) != 0)
-      throw Error(fmt::format("MPI: a result of {} bytes from rank {} is not whole pixels", bytes,
+    if (bytes < 8)
+      throw Error(fmt::format("MPI: a result of {} bytes from rank {} has no header", bytes,
                               st.MPI_SOURCE));
-    msg.resize(static_cast<std::size_t>(bytes) / sizeof(OctPixel));
+    msg.resize(static_cast<std::size_t>(bytes));
     from = st.MPI_SOURCE;
     check(
         MPI_Recv(msg.data(), bytes, MPI_BYTE, from, kTagResult, MPI_COMM_WORLD, MPI_STATUS_IGNORE),
@@ -184,7 +184,7 @@ class MpiJob final : public Job {
 
   int rank_ = 0, size_ = 1;
   std::string host_;
-  std::array<std::vector<OctPixel>, 2> buffers_;
+  std::array<std::vector<std::uint8_t>, 2> buffers_;
   std::array<MPI_Request, 2> sends_{MPI_REQUEST_NULL, MPI_REQUEST_NULL};
   unsigned next_slot_ = 0;
 };

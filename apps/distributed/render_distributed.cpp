@@ -7,12 +7,14 @@
 
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <exception>
 #include <functional>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <regex>
+#include <type_traits>
 
 #include "api_detail.h"
 #include "band_scheduler.h"
@@ -60,6 +62,65 @@ class FramePattern {
   std::string prefix_, suffix_;
   int width_ = 0;
 };
+
+// What rank 0 keeps of an image: its sRGB bytes (what the PNG holds), the primary hits when
+// --hits asks for them, and the counts of the statistics.
+struct Gathered {
+  std::vector<std::uint8_t> rgb;
+  std::vector<OctHit> hits;
+  api::detail::ImageCounts counts;
+  void resize(std::uint32_t w, std::uint32_t h, bool with_hits) {
+    rgb.assign(static_cast<std::size_t>(w) * h * 3, 0);
+    if (with_hits) hits.assign(static_cast<std::size_t>(w) * h, OctHit{});
+  }
+};
+
+static_assert(std::is_trivially_copyable_v<api::detail::ImageCounts>);
+
+// A band as it travels: its counts, then 3 sRGB bytes a pixel (to_srgb8, what encode_png writes),
+// then, with --hits, each pixel's primary hit as prim and t (what the hits file holds): 3 or 11
+// bytes a pixel instead of the 64 of an OctPixel.
+void pack_band(const std::vector<OctPixel>& px, bool with_hits, std::vector<std::uint8_t>& out) {
+  const api::detail::ImageCounts c = api::detail::count_image(px.data(), px.size());
+  std::size_t at = out.size();
+  out.resize(at + sizeof c + px.size() * (3 + (with_hits ? 8 : 0)));
+  std::memcpy(out.data() + at, &c, sizeof c);
+  at += sizeof c;
+  for (const OctPixel& p : px) {
+    out[at++] = to_srgb8(p.color.x);
+    out[at++] = to_srgb8(p.color.y);
+    out[at++] = to_srgb8(p.color.z);
+  }
+  if (!with_hits) return;
+  for (const OctPixel& p : px) {
+    std::memcpy(out.data() + at, &p.hit.prim, 4);
+    std::memcpy(out.data() + at + 4, &p.hit.t, 4);
+    at += 8;
+  }
+}
+
+void unpack_band(const std::uint8_t* data, std::size_t size, const Band& b, std::uint32_t width,
+                 Gathered& g) {
+  const std::size_t n = static_cast<std::size_t>(width) * b.row_count;
+  const bool with_hits = !g.hits.empty();
+  const std::size_t expect = sizeof(api::detail::ImageCounts) + n * (3 + (with_hits ? 8 : 0));
+  if (size != expect)
+    throw Error(fmt::format("a band of frame {} rows {}..{} came as {} bytes, not {}", b.frame,
+                            b.first_row, b.first_row + b.row_count - 1, size, expect));
+  api::detail::ImageCounts c;
+  std::memcpy(&c, data, sizeof c);
+  g.counts += c;
+  data += sizeof c;
+  const std::size_t first = static_cast<std::size_t>(b.first_row) * width;
+  std::memcpy(g.rgb.data() + 3 * first, data, 3 * n);
+  data += 3 * n;
+  if (!with_hits) return;
+  for (std::size_t i = 0; i < n; ++i, data += 8) {
+    OctHit& h = g.hits[first + i];
+    std::memcpy(&h.prim, data, 4);
+    std::memcpy(&h.t, data + 4, 4);
+  }
+}
 
 // Everything a rank sets up before the ranks work together.
 struct Setup {
@@ -215,50 +276,41 @@ int run_render_distributed(const RenderArgs& a, Job& job) {
   const std::vector<Band> bands =
       dist::plan_bands(static_cast<std::uint32_t>(s.views.size()), height, band_rows);
   double kernel_ms = 0.0;  // this rank's backend kernel time in the current run
-  const auto render = [&](const Band& b, std::vector<OctPixel>& px) {
+  const bool with_hits = !a.hits.empty();
+  std::vector<OctPixel> px;
+  const auto render = [&](const Band& b, std::vector<std::uint8_t>& out) {
     const FrameParams fp = frame_band(s.frames[b.frame], b.first_row, b.row_count);
     kernel_ms += d.backend->render(*d.device_scene, fp, px).kernel_ms;
+    pack_band(px, with_hits, out);
   };
 
   // Rank 0's images being gathered: the one image, or the frames of the sequence still open.
   struct Open {
-    std::vector<OctPixel> pixels;
+    Gathered g;
     std::uint32_t rows = 0;
   };
   std::map<std::uint32_t, Open> open;
-  RayCounts seq_rays;
-  std::uint64_t seq_hit_pixels = 0;
-  std::vector<OctPixel> image;
-  const auto finish_frame = [&](std::uint32_t f, std::vector<OctPixel>& px) {
+  api::detail::ImageCounts seq_counts;
+  Gathered image;
+  const auto finish_frame = [&](std::uint32_t f, Gathered& g) {
     if (!sequence) {
-      image.swap(px);
+      std::swap(image, g);
       return;
     }
-    const RayCounts r = count_rays(px);
-    seq_rays.primary += r.primary;
-    seq_rays.shadow += r.shadow;
-    seq_rays.reflection += r.reflection;
-    seq_rays.refraction += r.refraction;
-    for (const OctPixel& p : px) seq_hit_pixels += p.hit.prim >= 0;
-    write_file_atomic(s.png_names->name(f), encode_png(s.png_names->name(f), px, width, height));
-    if (s.hit_names) {
-      std::vector<OctHit> hits(px.size());
-      for (std::size_t i = 0; i < px.size(); ++i) hits[i] = px[i].hit;
+    seq_counts += g.counts;
+    write_file_atomic(s.png_names->name(f),
+                      encode_png_rgb8(s.png_names->name(f), g.rgb, width, height));
+    if (s.hit_names)
       write_file_atomic(s.hit_names->name(f),
-                        encode_hits(s.hit_names->name(f), hits, width, height));
-    }
+                        encode_hits(s.hit_names->name(f), g.hits, width, height));
   };
-  const auto deliver = [&](const Band& b, const OctPixel* px, std::size_t n) {
-    if (n != static_cast<std::size_t>(width) * b.row_count)
-      throw Error(fmt::format("a band of frame {} rows {}..{} came with {} pixels, not {}", b.frame,
-                              b.first_row, b.first_row + b.row_count, n,
-                              static_cast<std::size_t>(width) * b.row_count));
+  const auto deliver = [&](const Band& b, const std::uint8_t* data, std::size_t size) {
     Open& o = open[b.frame];
-    if (o.pixels.empty()) o.pixels.resize(static_cast<std::size_t>(width) * height);
-    std::copy(px, px + n, o.pixels.begin() + static_cast<std::ptrdiff_t>(b.first_row) * width);
+    if (o.g.rgb.empty()) o.g.resize(width, height, with_hits);
+    unpack_band(data, size, b, width, o.g);
     o.rows += b.row_count;
     if (o.rows == height) {
-      finish_frame(b.frame, o.pixels);
+      finish_frame(b.frame, o.g);
       open.erase(b.frame);
     }
   };
@@ -272,7 +324,7 @@ int run_render_distributed(const RenderArgs& a, Job& job) {
     const double comm0 = job.comm_ms();
     kernel_ms = 0.0;
     const auto t0 = std::chrono::steady_clock::now();
-    work = together(job, [&] { return dist::run_bands(job, bands, render, deliver); });
+    work = together(job, [&] { return dist::run_bands(job, bands, width, render, deliver); });
     const double wall = ms_since(t0);
     comm_ms = job.comm_ms() - comm0;
     times.frame_ms.push_back(wall);
@@ -302,22 +354,23 @@ int run_render_distributed(const RenderArgs& a, Job& job) {
     nlohmann::json& j = d.stats;
     if (sequence) {
       const double seq_ms = times.frame_ms.back();
+      const RayCounts& r = seq_counts.rays;
       j["width"] = width;
       j["height"] = height;
       j["frames"] = s.views.size();
       j["sequence_ms"] = seq_ms;
       j["frames_per_s"] = seq_ms > 0 ? 1e3 * static_cast<double>(s.views.size()) / seq_ms : 0.0;
-      j["mrays"] = seq_ms > 0 ? static_cast<double>(seq_rays.total()) / (seq_ms * 1e3) : 0.0;
-      j["hit_pixels"] = seq_hit_pixels;
-      j["rays"] = {{"primary", seq_rays.primary},
-                   {"shadow", seq_rays.shadow},
-                   {"reflection", seq_rays.reflection},
-                   {"refraction", seq_rays.refraction}};
+      j["mrays"] = seq_ms > 0 ? static_cast<double>(r.total()) / (seq_ms * 1e3) : 0.0;
+      j["hit_pixels"] = seq_counts.hit_pixels;
+      j["rays"] = {{"primary", r.primary},
+                   {"shadow", r.shadow},
+                   {"reflection", r.reflection},
+                   {"refraction", r.refraction}};
       j["max_bounces"] = s.frames[0].frame.max_bounces;
       j["min_weight"] = s.frames[0].frame.min_weight;
       j["accuracy"] = api::detail::accuracy_json(d.run.prepared.info.features, s.frames[0].frame);
     } else {
-      api::detail::record_image_stats(d, s.views[0], s.frames[0], times, image);
+      api::detail::record_image_stats(d, s.views[0], s.frames[0], times, image.counts);
     }
     j["ranks"] = job.size();
     j["rank_pixels"] = rank_pixels;
@@ -330,12 +383,8 @@ int run_render_distributed(const RenderArgs& a, Job& job) {
     j["band_rows"] = band_rows;
     j["bands"] = bands.size();
     if (!sequence) {
-      s.outputs.stage("-o", encode_png(a.output, image, width, height));
-      if (!a.hits.empty()) {
-        std::vector<OctHit> hits(image.size());
-        for (std::size_t i = 0; i < image.size(); ++i) hits[i] = image[i].hit;
-        s.outputs.stage("--hits", encode_hits(a.hits, hits, width, height));
-      }
+      s.outputs.stage("-o", encode_png_rgb8(a.output, image.rgb, width, height));
+      if (with_hits) s.outputs.stage("--hits", encode_hits(a.hits, image.hits, width, height));
     }
     if (!a.stats_json.empty()) s.outputs.stage("--stats-json", j.dump(2) + "\n");
     s.outputs.commit();
