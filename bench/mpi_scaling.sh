@@ -24,7 +24,7 @@ common=(render "$scene" --width "$w" --height "$h")
 "$bin" "${common[@]}" -o "$out/one.png" > /dev/null
 # The reference: one process, no MPI, every core's TBB thread, in the same run.
 "$bin" "${common[@]}" --frames "$frames" -o "$out/ref.png" --stats-json "$out/ref.json" > /dev/null
-mpi=(mpirun --allow-run-as-root --oversubscribe --mca btl self,vader)
+mpi=(mpirun --allow-run-as-root --oversubscribe --bind-to none --mca btl self,vader)
 for n in 1 2 4; do
   "${mpi[@]}" -np "$n" "$bin" "${common[@]}" --threads 1 -o "$out/check$n.png" > /dev/null
   cmp -s "$out/one.png" "$out/check$n.png" ||
@@ -47,7 +47,7 @@ for n in (1, 2, 4):
     base = base or f["median"]
     note = f"oversubscribed ({n} ranks on {cores} cores)" if n > cores else ""
     workers = max(j["rank_comm_ms"][1:], default=0.0)
-    mb = sum(j["rank_pixels"][1:]) * 64 / 1e6
+    mb = (sum(j["rank_pixels"][1:]) * 3 + sum(j["rank_bands"][1:]) * 80) / 1e6
     print(f"| {n} | {f['median']:.1f} | {f['min']:.1f} | {f['max']:.1f} | "
           f"{base / f['median']:.2f} | {j['rank_comm_ms'][0]:.1f} | {workers:.1f} | "
           f"{sum(j['rank_render_ms']):.1f} | {mb:.1f} | "
@@ -55,6 +55,7 @@ for n in (1, 2, 4):
 r = json.load(open(f"{out}/ref.json"))["frame_ms"]
 print(f"| one process, no MPI, {cores} threads | {r['median']:.1f} | {r['min']:.1f} | "
       f"{r['max']:.1f} | {base / r['median']:.2f} | | | | | | reference |")
-print("\nMB gathered: the bytes the other ranks sent to rank 0 in the last frame (64 a pixel).")
+print("\nMB gathered: the bytes the other ranks sent to rank 0 in the last frame (3 a pixel and "
+      "80 a band: docs/distributed.md).")
 PY
 echo "mpi_scaling: wrote $out/scaling.md"

@@ -1,8 +1,8 @@
 // The band scheduler of band_scheduler.h. A worker's result message is its band's packed result
 // behind an 8-byte header that carries the band's index; an assignment is a band index or -1 (no
-// more). Each worker starts with two bands known to every rank (first_band_of) and rank 0 answers
-// each result with one more, so a worker always holds its next band while it renders the current
-// one.
+// more). Each worker starts with three bands known to every rank (first_band_of) and rank 0
+// answers each result with one more, so a worker always holds two more bands while it renders one:
+// rank 0 answers only between its own bands, so an answer can take one band's time.
 #include "band_scheduler.h"
 
 #include <fmt/format.h>
@@ -43,9 +43,9 @@ void render_one(const std::vector<Band>& bands, std::size_t i, std::uint32_t wid
   w.pixels += static_cast<std::uint64_t>(width) * bands[i].row_count;
 }
 
-// Bands 2(r-1) and 2(r-1)+1 start on worker r without being asked for, so no worker waits for
-// rank 0 (busy with its own first band) before it starts.
-constexpr std::size_t kReserve = 2;
+// Bands kReserve (r-1) .. kReserve r - 1 start on worker r without being asked for, so no worker
+// waits for rank 0 (busy with its own first band) before it starts.
+constexpr std::size_t kReserve = 3;
 
 std::size_t first_band_of(int rank) { return kReserve * static_cast<std::size_t>(rank - 1); }
 

@@ -1,7 +1,7 @@
 // Dynamic balancing of a render over the ranks of a job (docs/distributed.md). The work is a list
 // of bands (a run of image rows of one frame); rank 0 hands them out in order, one at a time, to
 // whichever rank asks next, renders bands itself between requests, and receives every band's
-// pixels. Each worker holds one band in reserve, so it never waits idle for rank 0's answer.
+// pixels. Each worker holds two bands in reserve, so it does not wait idle for rank 0's answer.
 // Bands cost unequal time (a band of sky against a band of glass), so a static split would wait
 // for its slowest part.
 #pragma once
