@@ -33,6 +33,8 @@ int run_render(const RenderArgs& a) {
   if (dist::launched_by_mpi() || !a.frames_from.empty()) return run_render_distributed(a, *job);
   if (a.band_rows)
     throw OptionError("--band-rows", "splits the work of ranks under mpirun or of --frames-from");
+  if (a.dedicated_coordinator)
+    throw OptionError("--dedicated-coordinator", "needs ranks: run it under mpirun");
   if (a.frames && *a.frames < 1)
     throw OptionError("--frames", fmt::format("{} is not a positive count", *a.frames));
   apply_memory_budget(a.scene);
@@ -110,6 +112,9 @@ std::function<int()> register_render(CLI::App& app) {
   sub->add_option("--band-rows", args->band_rows,
                   "rows per band when ranks under mpirun or --frames-from split the work "
                   "(default: about 16 bands per rank, at least 8 rows)");
+  sub->add_flag("--dedicated-coordinator", args->dedicated_coordinator,
+                "under mpirun, rank 0 only hands out and gathers bands and renders none (for jobs "
+                "of many ranks, where answering between its own bands delays the others)");
   sub->add_option("--threads", args->threads,
                   "TBB threads of this process, for the octree build and the tbb backend (0, the "
                   "default: all the hardware threads)");

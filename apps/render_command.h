@@ -16,9 +16,10 @@ struct RenderArgs {
   std::optional<int> frames;
   std::string stats_json;
   std::string hits;
-  std::string frames_from;            // a camera path: render its frames as a sequence
-  std::optional<unsigned> band_rows;  // rows per band of the distributed scheduler
-  std::optional<unsigned> threads;    // TBB worker threads of this process (0: all)
+  std::string frames_from;             // a camera path: render its frames as a sequence
+  std::optional<unsigned> band_rows;   // rows per band of the distributed scheduler
+  std::optional<unsigned> threads;     // TBB worker threads of this process (0: all)
+  bool dedicated_coordinator = false;  // rank 0 hands out and gathers bands, renders none
 };
 
 namespace dist {

@@ -227,16 +227,17 @@ TEST(AccuracyKnobs, SamplesAreStratifiedInsideThePixel) {
     const double sx = glm::dot(dd, rt) / k / f.scale_x, sy = glm::dot(dd, up) / k / f.scale_y;
     return glm::dvec2((sx + 1.0) * 0.5 * f.width, (1.0 - sy) * 0.5 * f.height);
   };
-  f.spp = 1;
+  apply_frame_accuracy(f, OffsetOptions{}, 1);
   for (std::uint32_t y : {0u, 11u, 22u})
     for (std::uint32_t x : {0u, 17u, 36u}) {
       const OctVec3 a = camera_sample_dir(f, x, y, 0), b = camera_ray_dir(f, x, y);
       EXPECT_EQ(std::memcmp(&a, &b, sizeof a), 0);
     }
   for (std::uint32_t spp : {4u, 16u, 8u, 7u}) {
-    f.spp = spp;
+    apply_frame_accuracy(f, OffsetOptions{}, spp);
     std::uint32_t m = 1;
     while ((m + 1) * (m + 1) <= spp) ++m;
+    EXPECT_EQ(f.spp_grid, m) << "the host's stratum grid side for spp " << spp;
     const bool grid = m * m == spp;
     for (std::uint32_t y : {0u, 11u, 22u})
       for (std::uint32_t x : {0u, 17u, 36u}) {

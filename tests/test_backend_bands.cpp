@@ -8,6 +8,7 @@
 #include <cstring>
 
 #include "backend_or_skip.h"
+#include "octrace/accuracy.h"
 #include "octrace/error.h"
 #include "octrace/pipeline.h"
 #include "octrace/registry.h"
@@ -37,7 +38,7 @@ TEST_P(Bands, EveryBandIsThoseRowsOfTheWholeFrame) {
   auto ds = backend_->upload(run.prepared);
   const std::uint32_t w = 37, h = 29;
   FrameParams frame = make_frame(scene.camera.value(), scene.lights, scene.background, w, h);
-  frame.frame.spp = 4;
+  apply_frame_accuracy(frame.frame, OffsetOptions{}, 4);
   std::vector<OctPixel> whole, band;
   backend_->render(*ds, frame, whole);
   ASSERT_EQ(whole.size(), std::size_t{w} * h);

@@ -110,6 +110,9 @@ TEST(CliDistributed, BadSequenceOptionsAreRefused) {
                "--band-rows");
   expect_error(std::string("render ") + kView + " --band-rows 4 -o " + (dir / "x.png").string(),
                "--band-rows");
+  expect_error(
+      std::string("render ") + kView + " --dedicated-coordinator -o " + (dir / "x.png").string(),
+      "--dedicated-coordinator");
   const std::string broken = test::write_scratch("broken.json",
                                                  "{\"frames\": [\n  {\"eye\": [0, "
                                                  "1, 4],\n   \"target\": [0, 0\n")
@@ -137,7 +140,7 @@ TEST(CliDistributed, TwoRanksGiveTheOneProcessImageAndHits) {
                           " --hits " + (dir / "one.hits").string() + " --stats-json " +
                           (dir / "one.json").string();
   ASSERT_EQ(test::run_octrace(one).code, 0);
-  for (const char* rows : {"", " --band-rows 5"}) {
+  for (const char* rows : {"", " --band-rows 5", " --dedicated-coordinator"}) {
     const Result r = test::run_octrace(
         "render " + std::string(kView) + " -o " + (dir / "two.png").string() + " --hits " +
             (dir / "two.hits").string() + " --stats-json " + (dir / "two.json").string() + rows,
@@ -153,6 +156,8 @@ TEST(CliDistributed, TwoRanksGiveTheOneProcessImageAndHits) {
     EXPECT_EQ(j["rank_comm_ms"].size(), 2u);
     EXPECT_EQ(j["rank_render_ms"].size(), 2u);
     EXPECT_EQ(j["rank_backends"][1], "tbb");
+    if (std::string(rows) == " --dedicated-coordinator")
+      EXPECT_EQ(j["rank_pixels"][0], 0u) << "rank 0 was to render nothing";
     // The counts are the one-process run's, gathered from the bands' counts.
     const nlohmann::json o = read_json(dir / "one.json");
     for (const char* k : {"hit_pixels", "rays", "nodes_visited_per_ray", "prims_tested_per_ray",

@@ -82,7 +82,7 @@ RankWork run_worker(Job& job, const std::vector<Band>& bands, std::uint32_t widt
 }
 
 RankWork run_coordinator(Job& job, const std::vector<Band>& bands, std::uint32_t width,
-                         const RenderBand& render, const DeliverBand& deliver) {
+                         const RenderBand& render, const DeliverBand& deliver, bool renders) {
   RankWork w;
   // Bands each worker holds (assigned, result not yet received): first its starting bands.
   std::vector<std::size_t> held(static_cast<std::size_t>(job.size()), 0);
@@ -113,7 +113,7 @@ RankWork run_coordinator(Job& job, const std::vector<Band>& bands, std::uint32_t
   while (busy()) {
     int from = 0;
     while (job.try_recv_result(from, msg)) handle(from);
-    if (next < bands.size()) {
+    if (renders && next < bands.size()) {
       const std::size_t b = next++;
       render_one(bands, b, width, w, render, own);
       deliver(bands[b], own.data() + kHeader, own.size() - kHeader);
@@ -144,7 +144,7 @@ std::uint32_t default_band_rows(std::uint32_t height, int ranks) {
 }
 
 RankWork run_bands(Job& job, const std::vector<Band>& bands, std::uint32_t width,
-                   const RenderBand& render, const DeliverBand& deliver) {
+                   const RenderBand& render, const DeliverBand& deliver, bool rank0_renders) {
   if (job.size() == 1) {
     RankWork w;
     std::vector<std::uint8_t> out;
@@ -154,7 +154,7 @@ RankWork run_bands(Job& job, const std::vector<Band>& bands, std::uint32_t width
     }
     return w;
   }
-  return job.rank() == 0 ? run_coordinator(job, bands, width, render, deliver)
+  return job.rank() == 0 ? run_coordinator(job, bands, width, render, deliver, rank0_renders)
                          : run_worker(job, bands, width, render);
 }
 

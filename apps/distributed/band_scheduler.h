@@ -42,7 +42,8 @@ struct RankWork {
 // returned share counts each band's width x row_count as given by pixels_of(band).
 using RenderBand = std::function<void(const Band&, std::vector<std::uint8_t>&)>;
 using DeliverBand = std::function<void(const Band&, const std::uint8_t*, std::size_t)>;
+// With rank0_renders false (and more than one rank) rank 0 only hands out and gathers.
 RankWork run_bands(Job& job, const std::vector<Band>& bands, std::uint32_t width,
-                   const RenderBand& render, const DeliverBand& deliver);
+                   const RenderBand& render, const DeliverBand& deliver, bool rank0_renders = true);
 
 }  // namespace octrace::cli::dist

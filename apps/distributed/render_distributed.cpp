@@ -138,11 +138,12 @@ std::string image_options(const RenderArgs& a) {
   const SceneOptions& s = a.scene;
   const ViewOptions& v = a.view;
   return fmt::format(
-      "{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}", s.scene,
-      s.layout, s.traversal, s.max_depth, s.max_prims_per_leaf, s.max_layout_mb, s.normals,
-      s.features, s.triangle, s.sphere, s.box, v.eye, v.target, v.up, v.fov.value_or(-1.0f),
-      v.width, v.height, v.max_bounces, v.spp, v.offset, a.output, a.frames.value_or(0),
-      a.stats_json, a.hits, a.frames_from, a.band_rows.value_or(0));
+             "{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}",
+             s.scene, s.layout, s.traversal, s.max_depth, s.max_prims_per_leaf, s.max_layout_mb,
+             s.normals, s.features, s.triangle, s.sphere, s.box, v.eye, v.target, v.up,
+             v.fov.value_or(-1.0f), v.width, v.height, v.max_bounces, v.spp, v.offset, a.output,
+             a.frames.value_or(0), a.stats_json, a.hits, a.frames_from, a.band_rows.value_or(0)) +
+         (a.dedicated_coordinator ? "|coordinator" : "");
 }
 
 void set_up(const RenderArgs& a, Job& job, Setup& s) {
@@ -150,6 +151,8 @@ void set_up(const RenderArgs& a, Job& job, Setup& s) {
   if (a.frames && *a.frames < 1)
     throw OptionError("--frames", fmt::format("{} is not a positive count", *a.frames));
   if (a.band_rows && *a.band_rows < 1) throw OptionError("--band-rows", "must be at least 1");
+  if (a.dedicated_coordinator && job.size() < 2)
+    throw OptionError("--dedicated-coordinator", "needs at least 2 ranks (one to render)");
   apply_memory_budget(a.scene);
   const bool sequence = !a.frames_from.empty();
   if (sequence) {
@@ -324,7 +327,9 @@ int run_render_distributed(const RenderArgs& a, Job& job) {
     const double comm0 = job.comm_ms();
     kernel_ms = 0.0;
     const auto t0 = std::chrono::steady_clock::now();
-    work = together(job, [&] { return dist::run_bands(job, bands, width, render, deliver); });
+    work = together(job, [&] {
+      return dist::run_bands(job, bands, width, render, deliver, !a.dedicated_coordinator);
+    });
     const double wall = ms_since(t0);
     comm_ms = job.comm_ms() - comm0;
     times.frame_ms.push_back(wall);

@@ -100,6 +100,9 @@ void apply_frame_accuracy(OctFrame& f, const OffsetOptions& offset, std::uint32_
   f.offset_mode = offset.mode;
   f.offset_epsilon = offset.epsilon;
   f.spp = spp;
+  std::uint32_t m = 1;  // the stratum grid's side (camera/camera.h), once per frame
+  while ((m + 1) * (m + 1) <= spp) ++m;
+  f.spp_grid = m;
 }
 
 }  // namespace octrace

@@ -135,7 +135,9 @@ OCT_STATIC_ASSERT(sizeof(OctSceneInfo) == 128, oct_scene_info_size);
  *                 offset_epsilon (world-space tmin of OCT_OFFSET_EPSILON); spp (samples per pixel,
  *                 1 to OCT_MAX_SPP: 1 is the pixel centre, more are stratified jitter,
  *                 camera/camera.h); first_row
- *   bytes 128..143 row_count; three pad words. A launch renders the band of image rows first_row
+ *   bytes 128..143 row_count; spp_grid (the side m of the largest m x m grid with m^2 <= spp,
+ *                 computed once per frame on the host, camera/camera.h); two pad words. A launch
+ * renders the band of image rows first_row
  *                 .. first_row + row_count - 1 of the width x height image, into a buffer of
  *                 width x row_count pixels whose row 0 is image row first_row; a whole frame is
  *                 first_row 0, row_count = height. Bands let ranks split an image (docs/
@@ -161,7 +163,7 @@ typedef struct OctFrame {
   uint32_t spp;
   uint32_t first_row;
   uint32_t row_count;
-  uint32_t pad0;
+  uint32_t spp_grid;
   uint32_t pad1;
   uint32_t pad2;
 } OctFrame;

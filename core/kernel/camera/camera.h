@@ -45,8 +45,7 @@ oct_device_inline OctVec3 camera_sample_dir(OctFrame frame, uint32_t x, uint32_t
   uint32_t pixel = oct_hash_u32(x * 0x9e3779b9u ^ oct_hash_u32(y ^ 0x632be5abu));
   float u = oct_hash_unit(oct_hash_u32(pixel ^ (2u * s)));
   float v = oct_hash_unit(oct_hash_u32(pixel ^ (2u * s + 1u)));
-  uint32_t m = 1u;
-  while ((m + 1u) * (m + 1u) <= frame.spp) ++m;
+  uint32_t m = frame.spp_grid;
   uint32_t cx, cy, n;
   if (m * m == frame.spp) {
     cx = s % m;

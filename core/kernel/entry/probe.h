@@ -31,6 +31,7 @@
   X(OctFrame, height) X(OctFrame, light_count) X(OctFrame, max_bounces)                        \
   X(OctFrame, min_weight) X(OctFrame, shadow_query) X(OctFrame, offset_mode)                   \
   X(OctFrame, offset_epsilon) X(OctFrame, spp) X(OctFrame, first_row) X(OctFrame, row_count)   \
+  X(OctFrame, spp_grid)                                                                         \
   X(OctRay, org_tmin) X(OctRay, dir_tmax)                                                       \
   X(OctHit, prim) X(OctHit, t) X(OctHit, nodes_visited) X(OctHit, flags)                        \
   X(OctPixel, color) X(OctPixel, hit) X(OctPixel, rays_primary) X(OctPixel, rays_shadow)        \
