@@ -133,7 +133,7 @@ struct Setup {
 };
 
 // The options that decide the image: every rank must give the same, while each may pick its own
-// --backend, --device and --block (docs/distributed.md).
+// --backend, --device, --block and --threads (docs/distributed.md).
 std::string image_options(const RenderArgs& a) {
   const SceneOptions& s = a.scene;
   const ViewOptions& v = a.view;
@@ -259,7 +259,7 @@ int run_render_distributed(const RenderArgs& a, Job& job) {
       if (sigs[static_cast<std::size_t>(r)] != sigs[0])
         throw Error(
             fmt::format("rank {} was given other options than rank 0 (only --backend, "
-                        "--device and --block may differ between ranks)",
+                        "--device, --block and --threads may differ between ranks)",
                         r));
   });
   const std::vector<std::string> backends = job.all_gather(s.renderer->backend());
