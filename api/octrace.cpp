@@ -203,10 +203,7 @@ void ImageCounts::add(const OctPixel& px) {
 }
 
 ImageCounts& ImageCounts::operator+=(const ImageCounts& o) {
-  rays.primary += o.rays.primary;
-  rays.shadow += o.rays.shadow;
-  rays.reflection += o.rays.reflection;
-  rays.refraction += o.rays.refraction;
+  rays += o.rays;
   pixels += o.pixels;
   hit_pixels += o.hit_pixels;
   nodes_visited += o.nodes_visited;

@@ -8,19 +8,15 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cstring>
 #include <deque>
 
 #include "octrace/error.h"
+#include "octrace/timing.h"
 
 namespace octrace::cli::dist {
 
 namespace {
-
-double ms_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
 
 constexpr std::size_t kHeader = sizeof(std::int64_t);
 
@@ -33,7 +29,7 @@ std::int64_t header_of(const std::vector<std::uint8_t>& msg) {
 // Renders band i into out (the header, then the caller's result) and accounts for it.
 void render_one(const std::vector<Band>& bands, std::size_t i, std::uint32_t width, RankWork& w,
                 const RenderBand& render, std::vector<std::uint8_t>& out) {
-  const auto t0 = std::chrono::steady_clock::now();
+  const auto t0 = SteadyClock::now();
   out.assign(kHeader, 0);
   const auto band = static_cast<std::int64_t>(i);
   std::memcpy(out.data(), &band, sizeof band);

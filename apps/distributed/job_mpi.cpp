@@ -5,12 +5,12 @@
 #include <mpi.h>
 
 #include <array>
-#include <chrono>
 #include <cstdio>
 #include <cstring>
 
 #include "job.h"
 #include "octrace/error.h"
+#include "octrace/timing.h"
 
 namespace octrace::cli::dist {
 
@@ -30,15 +30,12 @@ void check(int rc, const char* what) {
 // Adds the wall time of its scope to a rank's communication time.
 class CommTimer {
  public:
-  explicit CommTimer(double& total) : total_(total), t0_(std::chrono::steady_clock::now()) {}
-  ~CommTimer() {
-    total_ +=
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0_).count();
-  }
+  explicit CommTimer(double& total) : total_(total), t0_(SteadyClock::now()) {}
+  ~CommTimer() { total_ += ms_since(t0_); }
 
  private:
   double& total_;
-  std::chrono::steady_clock::time_point t0_;
+  SteadyClock::time_point t0_;
 };
 
 class MpiJob final : public Job {

@@ -5,7 +5,6 @@
 // of the whole frame bit for bit, so the gathered image equals a one-process render's.
 #include <fmt/format.h>
 
-#include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <exception>
@@ -22,6 +21,7 @@
 #include "octrace/error.h"
 #include "octrace/image_io.h"
 #include "octrace/scenes.h"
+#include "octrace/timing.h"
 #include "output_files.h"
 #include "progress.h"
 #include "render_command.h"
@@ -32,10 +32,6 @@ namespace {
 
 using dist::Band;
 using dist::Job;
-
-double ms_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
 
 // The file name of frame i from a pattern with one %d or %0Nd (N up to 9).
 class FramePattern {
@@ -326,7 +322,7 @@ int run_render_distributed(const RenderArgs& a, Job& job) {
     job.barrier();
     const double comm0 = job.comm_ms();
     kernel_ms = 0.0;
-    const auto t0 = std::chrono::steady_clock::now();
+    const auto t0 = SteadyClock::now();
     work = together(job, [&] {
       return dist::run_bands(job, bands, width, render, deliver, !a.dedicated_coordinator);
     });
