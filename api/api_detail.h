@@ -61,6 +61,17 @@ void check_device_option(const std::string& device, const std::string& backend);
 const std::vector<OctPixel>& render_pixels(RendererData& d, const View& view, int frames,
                                            bool warm_up, const std::function<void(int)>& after);
 
+// The viewer's interop path (docs/viewer.md): whether d's backend renders display pixels into
+// memory of its device (Backend::renders_display_to_device), and one frame of `view` rendered so:
+// RGBA8 at device_rgba, `bytes` long; d.pixels and d.stats stay as they were.
+bool renders_display_to_device(const RendererData& d);
+struct DisplayFrame {
+  RenderTimings timings;
+  RayCounts rays;
+};
+DisplayFrame render_display(RendererData& d, const View& view, void* device_rgba,
+                            std::size_t bytes);
+
 // What the statistics of an image count, summed over its pixels, or over bands of it (the
 // distributed render sums the bands' counts that its ranks send).
 struct ImageCounts {

@@ -190,6 +190,19 @@ const std::vector<OctPixel>& render_pixels(RendererData& d, const View& view, in
   return d.pixels;
 }
 
+bool renders_display_to_device(const RendererData& d) {
+  return d.backend->renders_display_to_device();
+}
+
+DisplayFrame render_display(RendererData& d, const View& view, void* device_rgba,
+                            std::size_t bytes) {
+  const std::lock_guard<std::mutex> lock(d.busy);
+  const FrameParams frame = make_view_frame(d.scene.data().scene, view);
+  DisplayFrame out;
+  out.timings = d.backend->render_display(*d.device_scene, frame, device_rgba, bytes, out.rays);
+  return out;
+}
+
 void ImageCounts::add(const OctPixel& px) {
   ++pixels;
   rays.primary += px.rays_primary;

@@ -100,6 +100,61 @@ TEST(CliView, WindowShotIsTheWholeWindowWithThePanel) {
   EXPECT_NE(no_frames.out.find("--frames"), std::string::npos) << no_frames.out;
 }
 
+// The CUDA-OpenGL interop path (docs/viewer.md): with --backend cuda the viewer maps its pixel
+// buffer into CUDA and the backend writes the display pixels there, so the screenshot is the
+// texture read back; it must be the PNG `octrace render --backend cuda` writes, and the log must
+// name the interop path. Skipped without a CUDA device. xvfb-run's OpenGL is Mesa's, not on the
+// GPU, so there the viewer falls back to the host upload (checked to match render) and the test
+// skips saying so; OCTRACE_VIEW_GPU_DISPLAY names an X display on the NVIDIA GPU to run it on
+// instead, and then a fallback fails the test.
+TEST(CliView, CudaInteropScreenshotIsTheRenderOfTheSameOptions) {
+  if (!viewer_built()) GTEST_SKIP() << "octrace was built without the viewer window";
+  const Result info = test::run_octrace("info");
+  const std::size_t at = info.out.find("  cuda ");
+  const std::string cuda_line =
+      at == std::string::npos ? "" : info.out.substr(at + 2, info.out.find('\n', at) - at - 2);
+  if (cuda_line.find("usable") == std::string::npos || cuda_line.find("not usable") == 0)
+    GTEST_SKIP() << "no usable CUDA device: " << (cuda_line.empty() ? info.out : cuda_line);
+  const char* gpu_display = std::getenv("OCTRACE_VIEW_GPU_DISPLAY");
+  if (!gpu_display && !have_xvfb()) GTEST_SKIP() << "xvfb-run is not installed (Debian: xvfb)";
+  const std::string wrap =
+      gpu_display ? std::string("env DISPLAY=") + gpu_display : std::string("xvfb-run -a");
+  const auto dir = test::scratch_dir();
+  const auto shot = dir / "cuda_shot.png", ref = dir / "cuda_ref.png";
+  const std::string common = "builtin:room --backend cuda --spp 2 --width 72 --height 48";
+  const Result v =
+      test::run_octrace("view " + common + " --frames 3 --screenshot " + shot.string(), wrap);
+  ASSERT_EQ(v.code, 0) << v.out;
+  const Result r = test::run_octrace("render " + common + " -o " + ref.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_TRUE(test::slurp(shot) == test::slurp(ref)) << "the viewer's frame differs from render's";
+  if (v.out.find("display path: cuda-gl interop") != std::string::npos) {
+    EXPECT_NE(v.out.find("display path cuda-gl interop\n"), std::string::npos)
+        << "the last frame was not on the interop path: " << v.out;
+    EXPECT_EQ(v.out.find("display path: host upload"), std::string::npos) << v.out;
+    return;
+  }
+  if (!gpu_display && v.out.find("is not on a CUDA device") != std::string::npos)
+    GTEST_SKIP() << "xvfb-run's OpenGL is not on the GPU, so the viewer used (and matched on) the "
+                    "host upload; set OCTRACE_VIEW_GPU_DISPLAY to an X display on the NVIDIA GPU "
+                    "to test the interop path. The viewer said: "
+                 << v.out;
+  ADD_FAILURE() << "the CUDA backend did not use the interop path: " << v.out;
+}
+
+// Without the CUDA backend, or with another backend, the viewer says it uploads the host image.
+TEST(CliView, HostBackendSaysItUploads) {
+  if (!viewer_built()) GTEST_SKIP() << "octrace was built without the viewer window";
+  if (!have_xvfb()) GTEST_SKIP() << "xvfb-run is not installed (Debian: xvfb)";
+  const Result v = test::run_octrace(
+      "view builtin:sphere:1 --backend tbb --width 16 --height 16 --frames 1", "xvfb-run -a");
+  ASSERT_EQ(v.code, 0) << v.out;
+  EXPECT_NE(v.out.find("display path: host upload (the tbb backend renders into host memory)"),
+            std::string::npos)
+      << v.out;
+  EXPECT_NE(v.out.find("on tbb, display path host upload\n"), std::string::npos) << v.out;
+}
+
 INSTANTIATE_TEST_SUITE_P(
     Settings, CliViewXvfb,
     ::testing::Values(

@@ -12,6 +12,7 @@
 #include "cuda_backend.h"
 #include "launch.h"
 #include "octrace/error.h"
+#include "octrace/image_io.h"
 #include "octrace/kernel_types.h"
 #include "octrace/kernel_variants.h"
 #include "octrace/pipeline.h"
@@ -247,6 +248,58 @@ TEST_F(CudaDevice, EveryLayoutMatchesTbb) {
     }
     EXPECT_GT(hit, a.size() / 10) << layout_name(layout);
   }
+}
+
+// The interop path's device half (the viewer's half needs an OpenGL context on the GPU,
+// tests/test_cli_view.cpp): render_display into device memory gives the bytes to_srgb8 makes of
+// render()'s pixels, alpha 255, and ray counts equal to the pixels' sums.
+TEST_F(CudaDevice, RenderDisplayIsTheHostConversionOfRender) {
+  ASSERT_TRUE(backend_->renders_display_to_device());
+  const PreparedScene scene = tiny_scene(true);
+  auto ds = backend_->upload(scene);
+  FrameParams frame = tiny_frame(37, 23);  // not a multiple of the display kernel's blocks
+  frame.frame.background = float4{0.0f, 0.0031308f, 2.0f, 0.0f};  // both sRGB branches, clamp
+  std::vector<OctPixel> pixels;
+  backend_->render(*ds, frame, pixels);
+  cuda_detail::DeviceBuffer rgba;
+  rgba.reserve(pixels.size() * 4, "rgba");
+  RayCounts rays;
+  backend_->render_display(*ds, frame, rgba.get(), rgba.capacity(), rays);
+  std::vector<std::uint8_t> got(pixels.size() * 4);
+  rgba.download(got.data(), got.size(), "rgba");
+  std::size_t wrong = 0;
+  for (std::size_t i = 0; i < pixels.size(); ++i) {
+    const std::uint8_t want[4] = {to_srgb8(pixels[i].color.x), to_srgb8(pixels[i].color.y),
+                                  to_srgb8(pixels[i].color.z), 255};
+    for (int c = 0; c < 4; ++c)
+      if (got[4 * i + c] != want[c] && ++wrong < 5)
+        ADD_FAILURE() << "pixel " << i << " channel " << c << ": " << int(got[4 * i + c])
+                      << " != " << int(want[c]);
+  }
+  EXPECT_EQ(wrong, 0u);
+  const RayCounts host = count_rays(pixels);
+  EXPECT_EQ(rays.primary, host.primary);
+  EXPECT_EQ(rays.shadow, host.shadow);
+  EXPECT_EQ(rays.reflection, host.reflection);
+  EXPECT_EQ(rays.refraction, host.refraction);
+  EXPECT_EQ(rays.primary, pixels.size());
+}
+
+TEST_F(CudaDevice, RenderDisplayRefusesHostMemoryAndShortBuffers) {
+  auto ds = backend_->upload(tiny_scene(false));
+  const FrameParams frame = tiny_frame(8, 8);
+  RayCounts rays;
+  std::vector<std::uint8_t> host(8 * 8 * 4);
+  try {
+    backend_->render_display(*ds, frame, host.data(), host.size(), rays);
+    ADD_FAILURE() << "a host pointer was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("not memory of CUDA device"), std::string::npos)
+        << e.what();
+  }
+  cuda_detail::DeviceBuffer small;
+  small.reserve(8 * 8 * 4 - 1, "rgba");
+  EXPECT_THROW(backend_->render_display(*ds, frame, small.get(), 8 * 8 * 4 - 1, rays), Error);
 }
 
 TEST_F(CudaDevice, RefusesForeignScene) {

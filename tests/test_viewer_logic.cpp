@@ -7,6 +7,7 @@
 #include <cstring>
 #include <glm/glm.hpp>
 #include <sstream>
+#include <thread>
 
 #include "api_detail.h"
 #include "cli_common.h"
@@ -182,6 +183,74 @@ TEST(ViewerSession, SettingsRebuildOnlyWhatTheyChangeAndBadOnesChangeNothing) {
   bad.backend = "no-such-backend";
   EXPECT_THROW(session.configure(bad, vo), Error);
   unchanged("--backend no-such-backend");
+}
+
+// The display path: interop only when the backend renders into device memory, the viewer was
+// built with interop and nothing failed; otherwise the host upload, with the reason.
+TEST(ViewerDisplayPath, InteropOnlyWhenEverythingAllowsItAndTheReasonOtherwise) {
+  using view::DisplayPath;
+  EXPECT_EQ(view::choose_display_path(true, "cuda", true, "").path, DisplayPath::cuda_gl_interop);
+  EXPECT_NE(view::choose_display_path(true, "cuda", true, "").describe().find("cuda-gl interop"),
+            std::string::npos);
+  const view::DisplayChoice tbb = view::choose_display_path(true, "tbb", false, "");
+  EXPECT_EQ(tbb.path, DisplayPath::host_upload);
+  EXPECT_EQ(tbb.describe(), "host upload (the tbb backend renders into host memory)");
+  const view::DisplayChoice unbuilt = view::choose_display_path(false, "cuda", true, "");
+  EXPECT_EQ(unbuilt.path, DisplayPath::host_upload);
+  EXPECT_NE(unbuilt.reason.find("built without CUDA-OpenGL interop"), std::string::npos);
+  const view::DisplayChoice failed =
+      view::choose_display_path(true, "cuda", true, "the OpenGL context (llvmpipe) is not on ...");
+  EXPECT_EQ(failed.path, DisplayPath::host_upload);
+  EXPECT_NE(failed.describe().find("llvmpipe"), std::string::npos);
+}
+
+// A host backend has no device memory to render into: the session says so, and the backend's
+// render_display refuses with a clear error rather than writing anywhere.
+TEST(ViewerDisplayPath, HostBackendHasNoDeviceDisplay) {
+  cli::SceneOptions so = small_scene();
+  so.backend = "tbb";
+  cli::ViewOptions vo;
+  vo.width = 8;
+  vo.height = 8;
+  view::ViewSession session(so, vo);
+  EXPECT_FALSE(session.renders_display_to_device());
+  std::vector<std::uint8_t> rgba(8 * 8 * 4);
+  try {
+    session.render_display(8, 8, rgba.data(), rgba.size());
+    ADD_FAILURE() << "tbb rendered into 'device' memory";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot render into device memory"), std::string::npos)
+        << e.what();
+  }
+}
+
+// Idle: after the first frame nothing is due until something changes; --frames renders
+// continuously; stop ends the wait, also one blocked in another thread.
+TEST(ViewerRedraw, RendersOnlyWhenSomethingChanged) {
+  using std::chrono::milliseconds;
+  view::RedrawSignal idle(false);
+  EXPECT_TRUE(idle.wait_for(milliseconds(0)));  // the first frame
+  EXPECT_FALSE(idle.wait_for(milliseconds(30)));
+  idle.request();
+  idle.request();  // two changes before the render thread looks: one frame of the newest
+  EXPECT_TRUE(idle.wait_for(milliseconds(0)));
+  EXPECT_FALSE(idle.wait_for(milliseconds(30)));
+  std::thread later([&] {
+    std::this_thread::sleep_for(milliseconds(20));
+    idle.request();
+  });
+  EXPECT_TRUE(idle.wait());  // woken by the other thread
+  later.join();
+  view::RedrawSignal frames(true);
+  for (int i = 0; i < 5; ++i) EXPECT_TRUE(frames.wait_for(milliseconds(0))) << i;
+  std::thread stopper([&] {
+    std::this_thread::sleep_for(milliseconds(20));
+    idle.stop();
+  });
+  EXPECT_FALSE(idle.wait());
+  stopper.join();
+  idle.request();
+  EXPECT_FALSE(idle.wait_for(milliseconds(0)));  // stopped stays stopped
 }
 
 }  // namespace

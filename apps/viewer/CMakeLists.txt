@@ -24,12 +24,29 @@ if(NOT TARGET PkgConfig::IMGUI)
 endif()
 if(missing STREQUAL "")
   message(STATUS "octrace: building the viewer window (GLFW ${glfw3_VERSION}, ImGui ${IMGUI_VERSION})")
-  add_library(octrace_view_window STATIC view_window.cpp)
+  add_library(octrace_view_window STATIC view_window.cpp render_thread.cpp)
   # octrace_cli and this library call each other (the command opens the window, the window renders
   # through the session); CMake repeats such a cycle of static libraries on the link line.
   target_link_libraries(octrace_view_window PUBLIC octrace_cli PRIVATE glfw OpenGL::GL PkgConfig::IMGUI Threads::Threads)
   target_compile_options(octrace_view_window PRIVATE ${OCTRACE_HOST_FP_FLAGS} -Wall -Wextra)
   set(OCTRACE_HAVE_VIEWER_WINDOW 1 PARENT_SCOPE)
+  # CUDA-OpenGL interop (docs/viewer.md): with the CUDA backend built, the window registers its
+  # pixel buffer object with CUDA and the backend writes the frame into it on the device. Without
+  # it the viewer uploads the host image, and says so at run time.
+  if(TARGET octrace_backend_cuda)
+    find_package(CUDAToolkit QUIET)  # its targets are local to backends/cuda
+  endif()
+  if(TARGET octrace_backend_cuda AND TARGET CUDA::cudart_static)
+    target_sources(octrace_view_window PRIVATE gl_cuda_interop.cpp)
+    target_link_libraries(octrace_view_window PRIVATE CUDA::cudart_static)
+    target_compile_definitions(octrace_view_window PRIVATE OCTRACE_HAVE_CUDA_GL_INTEROP=1)
+    message(STATUS "octrace: viewer with CUDA-OpenGL interop (the CUDA backend renders into the "
+                   "window's pixel buffer)")
+  else()
+    target_compile_definitions(octrace_view_window PRIVATE OCTRACE_HAVE_CUDA_GL_INTEROP=0)
+    message(STATUS "octrace: viewer without CUDA-OpenGL interop (no CUDA backend in this build); "
+                   "frames are uploaded from host memory")
+  endif()
 else()
   string(REPLACE ";" ", " missing "${missing}")
   message(STATUS "octrace: viewer window not built, missing: ${missing}; `octrace view` will say so")

@@ -55,10 +55,14 @@ int run_view(const ViewArgs& a) {
   w.capture_window = !a.window_shot.empty();
   const view::ShownFrame shown = view::run_view_window(session, w);
   if (!a.screenshot.empty()) {
-    if (shown.pixels.empty())
+    if (!shown.frame_rgb.empty())  // the interop path: the frame as the texture holds it
+      outputs.stage("--screenshot",
+                    encode_png_rgb8(a.screenshot, shown.frame_rgb, shown.width, shown.height));
+    else if (shown.pixels.empty())
       throw Error(fmt::format("{}: no frame was displayed to write", a.screenshot));
-    outputs.stage("--screenshot",
-                  encode_png(a.screenshot, shown.pixels, shown.width, shown.height));
+    else
+      outputs.stage("--screenshot",
+                    encode_png(a.screenshot, shown.pixels, shown.width, shown.height));
   }
   if (!a.window_shot.empty())
     outputs.stage("--window-shot", encode_png_rgb8(a.window_shot, shown.window_rgb,

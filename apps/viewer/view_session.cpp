@@ -72,6 +72,77 @@ FrameReport ViewSession::render(std::uint32_t width, std::uint32_t height,
   return r;
 }
 
+bool ViewSession::renders_display_to_device() const {
+  return api::detail::renders_display_to_device(renderer_->data());
+}
+
+FrameReport ViewSession::render_display(std::uint32_t width, std::uint32_t height,
+                                        void* device_rgba, std::size_t bytes) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const api::detail::DisplayFrame d =
+      api::detail::render_display(renderer_->data(), view(width, height, vo_), device_rgba, bytes);
+  FrameReport r;
+  r.frame_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  r.rays = d.rays;
+  r.mrays = r.frame_ms > 0 ? static_cast<double>(r.rays.total()) / (r.frame_ms * 1e3) : 0.0;
+  return r;
+}
+
+std::string DisplayChoice::describe() const {
+  if (path == DisplayPath::cuda_gl_interop)
+    return "cuda-gl interop (the pixel buffer is mapped into CUDA; the frame stays on the GPU)";
+  return "host upload (" + reason + ")";
+}
+
+DisplayChoice choose_display_path(bool interop_built, const std::string& backend, bool backend_can,
+                                  const std::string& interop_failure) {
+  DisplayChoice c;
+  if (!backend_can)
+    c.reason = "the " + backend + " backend renders into host memory";
+  else if (!interop_built)
+    c.reason = "this octrace was built without CUDA-OpenGL interop";
+  else if (!interop_failure.empty())
+    c.reason = "CUDA-OpenGL interop unavailable: " + interop_failure;
+  else
+    c.path = DisplayPath::cuda_gl_interop;
+  return c;
+}
+
+void RedrawSignal::request() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    pending_ = true;
+  }
+  cv_.notify_all();
+}
+
+void RedrawSignal::stop() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stopped_ = true;
+  }
+  cv_.notify_all();
+}
+
+bool RedrawSignal::take() {
+  if (stopped_ || !(pending_ || continuous_)) return false;
+  pending_ = false;
+  return true;
+}
+
+bool RedrawSignal::wait() {
+  std::unique_lock<std::mutex> lock(mutex_);
+  cv_.wait(lock, [this] { return due(); });
+  return take();
+}
+
+bool RedrawSignal::wait_for(std::chrono::milliseconds timeout) {
+  std::unique_lock<std::mutex> lock(mutex_);
+  cv_.wait_for(lock, timeout, [this] { return due(); });
+  return take();
+}
+
 std::string ViewSession::kernel_variant() const { return renderer_->data().device_scene->variant; }
 std::uint64_t ViewSession::octree_bytes() const {
   return renderer_->data().run.prepared.layout_stats.bytes;

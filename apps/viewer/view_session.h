@@ -6,8 +6,11 @@
 // (tests/test_viewer_logic.cpp, tests/test_cli_view.cpp).
 #pragma once
 
+#include <chrono>
+#include <condition_variable>
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -40,6 +43,13 @@ class ViewSession {
   // Renders the current camera and lights at width x height into pixels (row order, top first).
   FrameReport render(std::uint32_t width, std::uint32_t height, std::vector<OctPixel>& pixels);
 
+  // The interop path (docs/viewer.md): true when the backend renders display pixels straight into
+  // its device memory (the CUDA backend), and one frame so, RGBA8 rows top first at device_rgba,
+  // `bytes` >= 4 * width * height long (an OpenGL pixel buffer mapped into CUDA).
+  bool renders_display_to_device() const;
+  FrameReport render_display(std::uint32_t width, std::uint32_t height, void* device_rgba,
+                             std::size_t bytes);
+
   const api::Scene& scene() const { return scene_; }
   const cli::SceneOptions& scene_options() const { return so_; }
   const cli::ViewOptions& view_options() const { return vo_; }
@@ -61,6 +71,44 @@ class ViewSession {
   cli::SceneOptions so_;
   cli::ViewOptions vo_;
   std::unique_ptr<api::Renderer> renderer_;
+};
+
+// How a frame reaches the window's pixel buffer object: mapped into CUDA and written by the CUDA
+// backend on the device (the thesis's system, section 4.1), or rendered to host memory and
+// uploaded.
+enum class DisplayPath { host_upload, cuda_gl_interop };
+struct DisplayChoice {
+  DisplayPath path = DisplayPath::host_upload;
+  std::string reason;            // why not interop, for host_upload
+  std::string describe() const;  // "cuda-gl interop ..." or "host upload (<reason>)"
+};
+// interop_built: the viewer was built with CUDA-OpenGL interop; backend_can: the session's backend
+// renders into device memory; interop_failure: empty, or why registering or mapping the buffer,
+// or rendering into it, failed (after which the viewer stays on the host upload).
+DisplayChoice choose_display_path(bool interop_built, const std::string& backend, bool backend_can,
+                                  const std::string& interop_failure);
+
+// When the render thread renders: once per change of the camera, lights, settings or window
+// size, and continuously only with --frames (the headless runs count frames). An unchanged view
+// is not rendered again, so an idle viewer leaves the device idle.
+class RedrawSignal {
+ public:
+  explicit RedrawSignal(bool continuous) : continuous_(continuous) {}
+  void request();  // something changed: render once more
+  void stop();     // wait() returns false from now on
+  // Blocks until a frame is due (a request since the last return, or always when continuous) and
+  // returns true; false once stopped. wait_for also returns false when `timeout` passed first.
+  bool wait();
+  bool wait_for(std::chrono::milliseconds timeout);
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  bool due() const { return stopped_ || pending_ || continuous_; }
+  bool take();           // with mutex_ held, after waiting
+  bool pending_ = true;  // the first frame
+  bool continuous_;
+  bool stopped_ = false;
 };
 
 // True when a and b make the same renderer (every setting api::Renderer reads).

@@ -1,7 +1,10 @@
 // The viewer's display loop, after the thesis's system (section 4.1): the scene stays resident on
 // the backend, each frame sends only the camera, lights and settings, and the image reaches the
-// screen through an OpenGL pixel buffer object. A render thread owns the ViewSession, so the
-// window stays responsive while a slow frame renders; the panel (Dear ImGui) edits the settings.
+// screen through an OpenGL pixel buffer object: with the CUDA backend the buffer is mapped into
+// CUDA and the backend writes the display pixels into it on the device (gl_cuda_interop.h), else
+// the host image is uploaded into it. A render thread owns the ViewSession, so the window stays
+// responsive while a slow frame renders, and renders only when something changed (RedrawSignal);
+// the panel (Dear ImGui) edits the settings.
 #define GL_GLEXT_PROTOTYPES 1
 #include "view_window.h"
 
@@ -25,118 +28,14 @@
 #include "octrace/octree_layout.h"
 #include "octrace/registry.h"
 #include "orbit_camera.h"
+#include "render_thread.h"
+#if OCTRACE_HAVE_CUDA_GL_INTEROP
+#include "gl_cuda_interop.h"
+#endif
 
 namespace octrace::view {
 
 namespace {
-
-// What the window asks the render thread for; gen counts the changes.
-struct Request {
-  Camera camera;
-  std::vector<api::Light> lights;
-  cli::SceneOptions so;
-  cli::ViewOptions vo;
-  std::uint32_t width = 0, height = 0;
-  std::uint64_t gen = 0;
-};
-
-// What the render thread last finished.
-struct Result {
-  std::vector<OctPixel> pixels;
-  std::vector<std::uint8_t> rgba;
-  std::uint32_t width = 0, height = 0;
-  FrameReport report;
-  std::string backend, device, variant, error;
-  std::uint64_t octree_bytes = 0, octree_nodes = 0, frames = 0;
-  double build_ms = 0.0;
-  cli::SceneOptions so;  // the settings in force (the last good ones after an error)
-  cli::ViewOptions vo;
-};
-
-class RenderThread {
- public:
-  RenderThread(ViewSession& s, Request first) : session_(s), request_(std::move(first)) {
-    thread_ = std::thread([this] { loop(); });
-  }
-  ~RenderThread() {
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      stop_ = true;
-    }
-    thread_.join();
-  }
-  void submit(const Request& r) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    const std::uint64_t gen = request_.gen + 1;
-    request_ = r;
-    request_.gen = gen;
-  }
-  // Copies the newest finished frame into out when it is newer than out.frames.
-  bool fetch(Result& out) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (result_.frames == out.frames) return false;
-    out = result_;
-    return true;
-  }
-
- private:
-  void loop() {
-    Result r;
-    std::uint64_t applied = ~0ull;
-    for (;;) {
-      Request q;
-      {
-        std::lock_guard<std::mutex> lock(mutex_);
-        if (stop_) return;
-        q = request_;
-      }
-      session_.camera = q.camera;
-      session_.lights = q.lights;
-      if (q.gen != applied) {
-        applied = q.gen;
-        try {
-          session_.configure(q.so, q.vo);
-          r.error.clear();
-        } catch (const std::exception& e) {
-          r.error = e.what();
-        }
-      }
-      try {
-        r.report = session_.render(q.width, q.height, r.pixels);
-      } catch (const std::exception& e) {
-        r.error = e.what();
-      }
-      r.width = q.width;
-      r.height = q.height;
-      r.rgba.resize(r.pixels.size() * 4);
-      for (std::size_t i = 0; i < r.pixels.size(); ++i) {
-        const float4& c = r.pixels[i].color;
-        r.rgba[4 * i + 0] = to_srgb8(c.x);
-        r.rgba[4 * i + 1] = to_srgb8(c.y);
-        r.rgba[4 * i + 2] = to_srgb8(c.z);
-        r.rgba[4 * i + 3] = 255;
-      }
-      r.backend = session_.backend_name();
-      r.device = session_.device_description();
-      r.variant = session_.kernel_variant();
-      r.octree_bytes = session_.octree_bytes();
-      r.octree_nodes = session_.octree_nodes();
-      r.build_ms = session_.build_ms();
-      r.so = session_.scene_options();
-      r.vo = session_.view_options();
-      ++r.frames;
-      std::lock_guard<std::mutex> lock(mutex_);
-      result_ = r;
-    }
-  }
-
-  ViewSession& session_;
-  std::mutex mutex_;
-  Request request_;
-  Result result_;
-  bool stop_ = false;
-  std::thread thread_;
-};
 
 std::string glfw_error() {
   const char* text = nullptr;
@@ -214,6 +113,7 @@ bool draw_panel(Request& q, std::array<bool, 4>& effects,
   ImGui::Separator();
   ImGui::Text("%s: %s", r.backend.c_str(), r.device.c_str());
   ImGui::Text("variant %s", r.variant.c_str());
+  ImGui::TextWrapped("display: %s", r.display.describe().c_str());
   ImGui::Text("%ux%u  frame %.2f ms  %.2f Mrays/s", r.width, r.height, r.report.frame_ms,
               r.report.mrays);
   ImGui::Text("rays: primary %llu  shadow %llu  reflection %llu  refraction %llu",
@@ -230,35 +130,54 @@ bool draw_panel(Request& q, std::array<bool, 4>& effects,
   return changed;
 }
 
-// The GL objects that show a frame: a pixel buffer object the frame is copied into and a texture
-// it is unpacked to, drawn as one quad over the window.
+// The GL objects that show a frame: a pixel buffer object the frame is written into (mapped into
+// CUDA on the interop path, mapped by OpenGL for the host upload) and a texture it is unpacked to,
+// drawn as one quad over the window.
 struct Screen {
   GLuint pbo = 0, tex = 0;
-  std::uint32_t width = 0, height = 0;
-  void upload(const Result& r) {
-    if (!pbo) {
-      glGenBuffers(1, &pbo);
-      glGenTextures(1, &tex);
-    }
+  std::uint32_t width = 0, height = 0;  // of the texture
+  std::size_t pbo_bytes = 0;
+  Screen() {
+    glGenBuffers(1, &pbo);
+    glGenTextures(1, &tex);
+  }
+  // Gives the buffer storage of `bytes`; true when it was (re)specified, which drops any CUDA
+  // registration's meaning, so the caller registers again.
+  bool size_pbo(std::size_t bytes) {
+    if (bytes == pbo_bytes) return false;
     glBindBuffer(GL_PIXEL_UNPACK_BUFFER, pbo);
-    glBufferData(GL_PIXEL_UNPACK_BUFFER, static_cast<GLsizeiptr>(r.rgba.size()), nullptr,
-                 GL_STREAM_DRAW);
+    glBufferData(GL_PIXEL_UNPACK_BUFFER, static_cast<GLsizeiptr>(bytes), nullptr, GL_STREAM_DRAW);
+    glBindBuffer(GL_PIXEL_UNPACK_BUFFER, 0);
+    pbo_bytes = bytes;
+    return true;
+  }
+  // The host path: the frame's RGBA bytes copied into the buffer, then unpacked.
+  void upload(const Result& r) {
+    size_pbo(r.rgba.size());
+    glBindBuffer(GL_PIXEL_UNPACK_BUFFER, pbo);
     if (void* dst = glMapBuffer(GL_PIXEL_UNPACK_BUFFER, GL_WRITE_ONLY)) {
       std::copy(r.rgba.begin(), r.rgba.end(), static_cast<std::uint8_t*>(dst));
       glUnmapBuffer(GL_PIXEL_UNPACK_BUFFER);
     }
+    glBindBuffer(GL_PIXEL_UNPACK_BUFFER, 0);
+    unpack(r.width, r.height);
+  }
+  // The buffer's first width x height RGBA pixels into the texture (glTexSubImage2D from the
+  // bound pixel buffer: the bytes stay on the GPU).
+  void unpack(std::uint32_t w, std::uint32_t h) {
+    glBindBuffer(GL_PIXEL_UNPACK_BUFFER, pbo);
     glBindTexture(GL_TEXTURE_2D, tex);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
     glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
-    if (r.width != width || r.height != height)
-      glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, static_cast<GLsizei>(r.width),
-                   static_cast<GLsizei>(r.height), 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
-    glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, static_cast<GLsizei>(r.width),
-                    static_cast<GLsizei>(r.height), GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
+    if (w != width || h != height)
+      glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, static_cast<GLsizei>(w), static_cast<GLsizei>(h), 0,
+                   GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
+    glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, static_cast<GLsizei>(w), static_cast<GLsizei>(h),
+                    GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
     glBindBuffer(GL_PIXEL_UNPACK_BUFFER, 0);
-    width = r.width;
-    height = r.height;
+    width = w;
+    height = h;
   }
   // The texture read back: the bytes the screen shows, to check the PBO path delivered the frame.
   std::vector<std::uint8_t> read_back() const {
@@ -269,7 +188,7 @@ struct Screen {
     return bytes;
   }
   void draw() const {
-    if (!tex) return;
+    if (!width) return;
     glEnable(GL_TEXTURE_2D);
     glBindTexture(GL_TEXTURE_2D, tex);
     glBegin(GL_QUADS);  // the frame's first row is its top
@@ -285,8 +204,8 @@ struct Screen {
     glDisable(GL_TEXTURE_2D);
   }
   ~Screen() {
-    if (pbo) glDeleteBuffers(1, &pbo);
-    if (tex) glDeleteTextures(1, &tex);
+    glDeleteBuffers(1, &pbo);
+    glDeleteTextures(1, &tex);
   }
 };
 
@@ -383,12 +302,42 @@ ShownFrame run_view_window(ViewSession& session, const WindowOptions& o) {
   ShownFrame f;
   {
     Screen screen;
-    RenderThread worker(session, q);
+#if OCTRACE_HAVE_CUDA_GL_INTEROP
+    CudaGlBuffer interop;  // destroyed after the worker stops, before the buffer is deleted
+#endif
+    // --frames counts rendered frames, so the headless runs render continuously; otherwise only a
+    // change renders, and the window sleeps in glfwWaitEventsTimeout until an event or a frame.
+    const bool continuous = o.frames > 0;
+    RenderThread worker(session, q, continuous);
+    std::string path_said;
     double mx, my;
     glfwGetCursorPos(win, &mx, &my);
     bool p_down = false;
     while (!glfwWindowShouldClose(win)) {
-      glfwWaitEventsTimeout(0.005);
+      glfwWaitEventsTimeout(continuous ? 0.005 : 0.5);
+#if OCTRACE_HAVE_CUDA_GL_INTEROP
+      if (const std::size_t want = worker.wanted_target()) {  // map the buffer for the next frame
+        if (want != screen.pbo_bytes) {
+          interop.detach();  // before the storage is re-specified
+          screen.size_pbo(want);
+        }
+        std::string why;
+        if (!interop.attached()) why = interop.attach(screen.pbo);
+        void* ptr = nullptr;
+        std::size_t got = 0;
+        if (why.empty()) try {
+            ptr = interop.map(got);
+          } catch (const std::exception& e) {
+            why = e.what();
+          }
+        if (ptr) {
+          worker.give_target(ptr, got);
+        } else {
+          interop.detach();
+          worker.refuse_target(why);
+        }
+      }
+#endif
       ImGui_ImplOpenGL2_NewFrame();
       ImGui_ImplGlfw_NewFrame();
       ImGui::NewFrame();
@@ -418,7 +367,20 @@ ShownFrame run_view_window(ViewSession& session, const WindowOptions& o) {
           q.so = shown.so;
           q.vo = shown.vo;
         }
-        if (!shown.pixels.empty()) {
+        const std::string path = shown.display.describe();
+        if (path != path_said) {
+          std::printf("view: display path: %s\n", path.c_str());
+          std::fflush(stdout);
+          path_said = path;
+        }
+#if OCTRACE_HAVE_CUDA_GL_INTEROP
+        if (shown.used_pbo) interop.unmap();  // OpenGL may read the buffer again
+        if (!shown.in_pbo && interop.attached()) interop.detach();
+#endif
+        if (shown.in_pbo) {
+          screen.unpack(shown.width, shown.height);
+          ++displayed;
+        } else if (!shown.pixels.empty()) {
           screen.upload(shown);
           ++displayed;
         }
@@ -434,8 +396,18 @@ ShownFrame run_view_window(ViewSession& session, const WindowOptions& o) {
       if (last && o.capture_window) capture(fb_w, fb_h, f);
       glfwSwapBuffers(win);
       if (last) {
-        if (screen.read_back() != shown.rgba)
+        const std::vector<std::uint8_t> on_screen = screen.read_back();
+        if (shown.in_pbo) {  // the frame exists only on the GPU: the screenshot reads it back
+          f.frame_rgb.resize(on_screen.size() / 4 * 3);
+          for (std::size_t i = 0; i < on_screen.size() / 4; ++i) {
+            if (on_screen[4 * i + 3] != 255)
+              throw Error("view: the interop frame's alpha is not opaque at pixel " +
+                          std::to_string(i));
+            std::copy_n(on_screen.data() + 4 * i, 3, f.frame_rgb.data() + 3 * i);
+          }
+        } else if (on_screen != shown.rgba) {
           throw Error("view: the texture on the screen differs from the rendered frame");
+        }
         break;
       }
     }
@@ -445,12 +417,15 @@ ShownFrame run_view_window(ViewSession& session, const WindowOptions& o) {
   ImGui::DestroyContext();
   glfwDestroyWindow(win);
   glfwTerminate();
-  std::printf("view: %d frames displayed, the last %ux%u in %.2f ms on %s\n", displayed,
-              shown.width, shown.height, shown.report.frame_ms, shown.backend.c_str());
+  std::printf(
+      "view: %d frames displayed, the last %ux%u in %.2f ms on %s, display path %s\n", displayed,
+      shown.width, shown.height, shown.report.frame_ms, shown.backend.c_str(),
+      shown.display.path == DisplayPath::cuda_gl_interop ? "cuda-gl interop" : "host upload");
   f.pixels = std::move(shown.pixels);
   f.width = shown.width;
   f.height = shown.height;
   f.displayed = displayed;
+  f.display = shown.display;
   return f;
 }
 

@@ -15,9 +15,13 @@ struct WindowOptions {
   bool capture_window = false;  // read the whole window (frame and panel) back before closing
 };
 
-// The frame on the screen when the loop ended, as rendered (before the sRGB conversion).
+// The frame on the screen when the loop ended: as rendered (before the sRGB conversion) on the
+// host upload path; on the interop path, where the frame never was in host memory, as the texture
+// read back (frame_rgb, sRGB bytes, rows top first) once the loop ended.
 struct ShownFrame {
   std::vector<OctPixel> pixels;
+  std::vector<std::uint8_t> frame_rgb;  // interop path only
+  DisplayChoice display;                // the path of that frame
   std::uint32_t width = 0, height = 0;
   int displayed = 0;                     // frames shown in all
   std::vector<std::uint8_t> window_rgb;  // with capture_window: the window, sRGB, rows top first

@@ -61,6 +61,7 @@ add_library(octrace_backend_cuda STATIC
   cuda_api.cpp
   cuda_variants.cpp
   kernel/entry_probe.cu
+  kernel/display.cu
   ${_octrace_cuda_variant_sources})
 # registry.cpp and the tests include "cuda_backend.h".
 target_include_directories(octrace_backend_cuda PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>

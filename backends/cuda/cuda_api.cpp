@@ -62,6 +62,15 @@ std::string describe(const DeviceProps& p) {
 
 void set_device(int index) { check(cudaSetDevice(index), "cudaSetDevice"); }
 
+int pointer_device(const void* ptr) {
+  cudaPointerAttributes a{};
+  if (ptr == nullptr || cudaPointerGetAttributes(&a, ptr) != cudaSuccess) {
+    cudaGetLastError();  // the failed query must not stick to the next checked call
+    return -1;
+  }
+  return a.type == cudaMemoryTypeDevice || a.type == cudaMemoryTypeManaged ? a.device : -1;
+}
+
 void synchronize(const char* what) {
   const cudaError_t e = cudaDeviceSynchronize();
   if (e != cudaSuccess)

@@ -39,6 +39,9 @@ DeviceProps device_props(int index);
 std::string describe(const DeviceProps& p);
 
 void set_device(int index);
+// The device whose memory `ptr` points into (cudaPointerGetAttributes), or -1 for host memory, an
+// unknown pointer or a failed query.
+int pointer_device(const void* ptr);
 void synchronize(const char* what);  // cudaDeviceSynchronize, checked, naming what it waited for
 
 // Owns one cudaMalloc allocation. Reallocating discards the contents.

@@ -23,6 +23,7 @@
 #include "cuda_api.h"
 #include "launch.h"
 #include "octrace/error.h"
+#include "octrace/image_io.h"
 #include "octrace/kernel_types.h"
 #include "octrace/kernel_variants.h"
 #include "octrace/timing.h"
@@ -89,6 +90,7 @@ class CudaScene : public DeviceScene {
   DeviceBuffer lights;  // per frame, kept so frames do not allocate
   DeviceBuffer pixels;  // render output, kept between frames of the same size or smaller
   DeviceBuffer rays, hits;
+  DeviceBuffer counts;    // render_display's four ray counters
   OctKernelGlobals kg{};  // device pointers of the buffers above, and the info
   const KernelVariantFns* kernel = nullptr;
   const void* owner = nullptr;
@@ -162,36 +164,57 @@ class CudaBackend : public Backend {
   RenderTimings render(DeviceScene& ds, const FrameParams& frame,
                        std::vector<OctPixel>& pixels) override {
     CudaScene& s = own(ds, "render");
-    const OctFrame& f = frame.frame;
-    const std::size_t n_pixels = band_pixel_count(f, "cuda");
-    if (f.light_count > frame.lights.size())
-      throw Error(fmt::format("cuda: render: the frame names {} lights but {} were given",
-                              f.light_count, frame.lights.size()));
-    cuda_detail::set_device(device_);
-    RenderTimings t;
-
-    const auto t_up = Clock::now();
-    const std::size_t n_lights = std::max<std::size_t>(f.light_count, 1);
-    s.lights.reserve(n_lights * sizeof(OctLight), "lights");
-    s.lights.upload(frame.lights.data(), f.light_count * sizeof(OctLight), "lights");
-    s.kg.lights = static_cast<const OctLight*>(s.lights.get());  // reserve may have moved it
-    const OctKernelGlobals kg = s.kg;
-    s.pixels.reserve(n_pixels * sizeof(OctPixel), "pixels");
-    t.transfer_ms = ms_since(t_up);
-
-    const std::string what =
-        fmt::format("render kernel (variant {}, {}x{} blocks)", s.variant, block_x_, block_y_);
-    timer_->start();
-    cuda_detail::check(s.kernel->render(kg, f, static_cast<OctPixel*>(s.pixels.get()),
-                                        cuda_detail::LaunchShape{block_x_, block_y_}),
-                       what.c_str());
-    timer_->stop();
-    t.kernel_ms = timer_->elapsed_ms(what.c_str());
-
+    const std::size_t n_pixels = band_pixel_count(frame.frame, "cuda");
+    RenderTimings t = launch_render(s, frame, n_pixels);
     const auto t_down = Clock::now();
     pixels.resize(n_pixels);
     s.pixels.download(pixels.data(), n_pixels * sizeof(OctPixel), "pixels");
     t.transfer_ms += ms_since(t_down);
+    return t;
+  }
+
+  bool renders_display_to_device() const override { return true; }
+
+  // The interop path: the render kernel into the scene's pixel buffer, then the display kernel
+  // from it into the caller's buffer; only the four ray counters come back.
+  RenderTimings render_display(DeviceScene& ds, const FrameParams& frame, void* device_rgba,
+                               std::size_t bytes, RayCounts& rays) override {
+    CudaScene& s = own(ds, "render_display");
+    const std::size_t n_pixels = band_pixel_count(frame.frame, "cuda");
+    if (bytes < n_pixels * 4)
+      throw Error(
+          fmt::format("cuda: render_display: the display buffer has {} bytes, the {} "
+                      "pixels need {}",
+                      bytes, n_pixels, n_pixels * 4));
+    cuda_detail::set_device(device_);
+    const int owner = cuda_detail::pointer_device(device_rgba);
+    if (owner != device_)
+      throw Error(fmt::format(
+          "cuda: render_display: the display buffer is not memory of CUDA "
+          "device {} (it is {})",
+          device_, owner < 0 ? "host or unknown memory" : fmt::format("on device {}", owner)));
+    if (srgb_.capacity() == 0) {
+      const auto& table = srgb8_thresholds();
+      srgb_.reserve(sizeof(table), "sRGB thresholds");
+      srgb_.upload(table.data(), sizeof(table), "sRGB thresholds");
+    }
+    s.counts.reserve(4 * sizeof(unsigned long long), "ray counters");
+    RenderTimings t = launch_render(s, frame, n_pixels);
+    const std::string what = fmt::format("display kernel ({} pixels)", n_pixels);
+    timer_->start();
+    cuda_detail::check(
+        cuda_detail::display_launch(static_cast<const OctPixel*>(s.pixels.get()),
+                                    static_cast<std::uint32_t>(n_pixels),
+                                    static_cast<const float*>(srgb_.get()), device_rgba,
+                                    static_cast<unsigned long long*>(s.counts.get())),
+        what.c_str());
+    timer_->stop();
+    t.kernel_ms += timer_->elapsed_ms(what.c_str());
+    const auto t_down = Clock::now();
+    unsigned long long c[4] = {0, 0, 0, 0};
+    s.counts.download(c, sizeof(c), "ray counters");
+    t.transfer_ms += ms_since(t_down);
+    rays = RayCounts{c[0], c[1], c[2], c[3]};
     return t;
   }
 
@@ -242,6 +265,35 @@ class CudaBackend : public Backend {
   }
 
  private:
+  // Uploads the frame's lights and runs the render kernel into s.pixels (n_pixels of them), timed.
+  RenderTimings launch_render(CudaScene& s, const FrameParams& frame, std::size_t n_pixels) {
+    const OctFrame& f = frame.frame;
+    if (f.light_count > frame.lights.size())
+      throw Error(fmt::format("cuda: render: the frame names {} lights but {} were given",
+                              f.light_count, frame.lights.size()));
+    cuda_detail::set_device(device_);
+    RenderTimings t;
+
+    const auto t_up = Clock::now();
+    const std::size_t n_lights = std::max<std::size_t>(f.light_count, 1);
+    s.lights.reserve(n_lights * sizeof(OctLight), "lights");
+    s.lights.upload(frame.lights.data(), f.light_count * sizeof(OctLight), "lights");
+    s.kg.lights = static_cast<const OctLight*>(s.lights.get());  // reserve may have moved it
+    const OctKernelGlobals kg = s.kg;
+    s.pixels.reserve(n_pixels * sizeof(OctPixel), "pixels");
+    t.transfer_ms = ms_since(t_up);
+
+    const std::string what =
+        fmt::format("render kernel (variant {}, {}x{} blocks)", s.variant, block_x_, block_y_);
+    timer_->start();
+    cuda_detail::check(s.kernel->render(kg, f, static_cast<OctPixel*>(s.pixels.get()),
+                                        cuda_detail::LaunchShape{block_x_, block_y_}),
+                       what.c_str());
+    timer_->stop();
+    t.kernel_ms = timer_->elapsed_ms(what.c_str());
+    return t;
+  }
+
   CudaScene& own(DeviceScene& ds, const char* op) {
     auto* s = dynamic_cast<CudaScene*>(&ds);
     if (s == nullptr || s->owner != this)
@@ -272,6 +324,7 @@ class CudaBackend : public Backend {
   int device_ = 0;
   cuda_detail::DeviceProps props_;
   std::unique_ptr<cuda_detail::EventTimer> timer_;
+  DeviceBuffer srgb_;  // octrace::srgb8_thresholds() for the display kernel, on first use
   std::map<const KernelVariantFns*, KernelAttributes> attributes_;
 };
 

@@ -46,6 +46,13 @@ struct KernelVariantFns {
 // The table, generated from the variant list (cuda_variants.cpp).
 const KernelVariantFns* kernel_variant_fns(std::size_t* count);
 
+// The display kernel (kernel/display.cu): `count` rendered pixels to RGBA8 bytes at `rgba` through
+// oct_srgb8_encode over `thresholds` (octrace::srgb8_thresholds() in device memory), and their ray
+// counts summed into counts[0..3] (primary, shadow, reflection, refraction; cleared first). All
+// pointers are device pointers; returns a cudaError_t without synchronising.
+int display_launch(const OctPixel* pixels, std::uint32_t count, const float* thresholds, void* rgba,
+                   unsigned long long* counts);
+
 // Runs core/kernel/entry/probe.h's entry_probe in one thread into device memory `out` of `capacity`
 // words; returns cudaErrorInvalidValue when capacity is smaller than probe_word_count().
 int probe_launch(std::uint32_t* out, std::uint32_t capacity);

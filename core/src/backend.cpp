@@ -38,6 +38,14 @@ FrameParams frame_band(const FrameParams& frame, std::uint32_t first_row, std::u
   return b;
 }
 
+RenderTimings Backend::render_display(DeviceScene&, const FrameParams&, void*, std::size_t,
+                                      RayCounts&) {
+  throw Error(
+      fmt::format("{}: this backend cannot render into device memory (render_display); "
+                  "render() and upload the pixels instead",
+                  name()));
+}
+
 RayCounts count_rays(const std::vector<OctPixel>& pixels) {
   RayCounts c;
   for (const OctPixel& p : pixels) {

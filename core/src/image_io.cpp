@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -16,8 +17,15 @@
 
 #include "octrace/error.h"
 #include "octrace/file_io.h"
+#include "octrace/kernel_compat_host.h"
 
 namespace octrace {
+
+namespace display {
+// clang-format off
+#include "kernel/display/srgb8.h"
+// clang-format on
+}  // namespace display
 
 void write_file_atomic(const std::string& path, const std::string& bytes) {
   // A temporary in the same folder, renamed over the target, so a reader never sees half a file
@@ -51,10 +59,35 @@ void write_file_atomic(const std::string& path, const std::string& bytes) {
   }
 }
 
-std::uint8_t to_srgb8(float linear) {
+std::uint8_t srgb8_formula(float linear) {
   float v = std::isfinite(linear) ? std::clamp(linear, 0.0f, 1.0f) : 0.0f;
   float s = v <= 0.0031308f ? 12.92f * v : 1.055f * std::pow(v, 1.0f / 2.4f) - 0.055f;
   return static_cast<std::uint8_t>(std::lround(s * 255.0f));
+}
+
+const std::array<float, 255>& srgb8_thresholds() {
+  // thresholds[k - 1]: the smallest float in [0, 1] the formula maps to k or more, by bisection
+  // over the bit patterns of the non-negative floats (ordered as their values are).
+  static const std::array<float, 255> table = [] {
+    std::array<float, 255> t{};
+    for (unsigned k = 1; k <= 255; ++k) {
+      std::uint32_t lo = 0, hi = std::bit_cast<std::uint32_t>(1.0f);  // formula(lo) < k <= (hi)
+      while (hi - lo > 1) {
+        const std::uint32_t mid = lo + (hi - lo) / 2;
+        if (srgb8_formula(std::bit_cast<float>(mid)) >= k)
+          hi = mid;
+        else
+          lo = mid;
+      }
+      t[k - 1] = std::bit_cast<float>(hi);
+    }
+    return t;
+  }();
+  return table;
+}
+
+std::uint8_t to_srgb8(float linear) {
+  return static_cast<std::uint8_t>(display::oct_srgb8_encode(linear, srgb8_thresholds().data()));
 }
 
 namespace {

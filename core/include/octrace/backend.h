@@ -30,6 +30,19 @@ struct RenderTimings {
 inline constexpr std::uint32_t kAllLayoutBits = (1u << OCT_LAYOUT_COUNT) - 1u;
 inline constexpr std::uint32_t kAllTraversalBits = (1u << OCT_TRAVERSAL_COUNT) - 1u;
 
+// The rays a rendered image traced, by type: the sums of OctPixel.rays_* (each counted by the
+// kernel's trace call itself).
+struct RayCounts {
+  std::uint64_t primary = 0, shadow = 0, reflection = 0, refraction = 0;
+  std::uint64_t total() const { return primary + shadow + reflection + refraction; }
+  RayCounts& operator+=(const RayCounts& o) {
+    primary += o.primary;
+    shadow += o.shadow;
+    reflection += o.reflection;
+    refraction += o.refraction;
+    return *this;
+  }
+};
 class Backend {
  public:
   virtual ~Backend() = default;
@@ -45,24 +58,22 @@ class Backend {
                                std::vector<OctPixel>& pixels) = 0;
   virtual RenderTimings trace(DeviceScene& scene, const std::vector<OctRay>& rays,
                               std::vector<OctHit>& hits) = 0;
+
+  // Optional display output (the viewer's CUDA-OpenGL interop, docs/viewer.md): true when
+  // render_display can write a frame's display pixels into memory of this backend's device.
+  virtual bool renders_display_to_device() const { return false; }
+  // Renders `frame` as render() does and writes its display pixels, RGBA8 rows top first (to_srgb8
+  // of each colour channel, alpha 255), to `device_rgba`: memory of this backend's device of at
+  // least `bytes` = 4 * width * row_count bytes (e.g. an OpenGL pixel buffer mapped into CUDA). The
+  // image never crosses to the host; only `rays`, summed on the device, does. The base class
+  // throws Error: a backend without the capability has no device memory to offer.
+  virtual RenderTimings render_display(DeviceScene& scene, const FrameParams& frame,
+                                       void* device_rgba, std::size_t bytes, RayCounts& rays);
   // sizeof / offsetof values as the device compiler lays the shared structs out
   // (core/kernel/entry/probe.h).
   virtual std::vector<std::uint32_t> probe_struct_layout() = 0;
 };
 
-// The rays a rendered image traced, by type: the sums of OctPixel.rays_* (each counted by the
-// kernel's trace call itself).
-struct RayCounts {
-  std::uint64_t primary = 0, shadow = 0, reflection = 0, refraction = 0;
-  std::uint64_t total() const { return primary + shadow + reflection + refraction; }
-  RayCounts& operator+=(const RayCounts& o) {
-    primary += o.primary;
-    shadow += o.shadow;
-    reflection += o.reflection;
-    refraction += o.refraction;
-    return *this;
-  }
-};
 RayCounts count_rays(const std::vector<OctPixel>& pixels);
 
 // The pixels a render of `f` writes: width x row_count, the band of image rows first_row ..

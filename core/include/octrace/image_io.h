@@ -15,7 +15,15 @@ void write_file_atomic(const std::string& path, const std::string& bytes);
 
 // One linear colour channel as the 8-bit sRGB value the PNG stores (clamped to [0, 1]; NaN and
 // infinities give 0). The viewer shows the same bytes.
+// A search in srgb8_thresholds() through the encoding the CUDA display kernel shares
+// (core/kernel/display/srgb8.h), equal to srgb8_formula for every float (tests/test_srgb8.cpp).
 std::uint8_t to_srgb8(float linear);
+
+// The definition: the sRGB transfer function of the clamped value, times 255, rounded.
+std::uint8_t srgb8_formula(float linear);
+// Element k - 1: the smallest linear value srgb8_formula maps to k or more (k = 1 .. 255), the
+// table oct_srgb8_encode searches; computed once from the formula.
+const std::array<float, 255>& srgb8_thresholds();
 
 // 8-bit sRGB PNG from linear rgb pixels (clamped).
 void write_png(const std::string& path, const std::vector<OctPixel>& pixels, std::uint32_t width,
