@@ -149,6 +149,25 @@ step "octrace info" "$EXE" info
 step "cuda backend usable" cuda_usable
 step "ctest cuda+conformance" ctest --test-dir "$BUILD" -R "cuda|Cuda|CUDA|conformance|Conformance" \
   --output-on-failure --timeout 600 -j "$JOBS"
+# The viewer's CUDA-OpenGL interop path (docs/viewer.md). CudaDevice.RenderDisplay* check the
+# device half (the display kernel's bytes equal to_srgb8 of render's pixels) without OpenGL; the
+# CliView test needs an OpenGL context on the GPU: xvfb-run's is Mesa's, so there it checks the
+# fallback and skips with that reason unless OCTRACE_VIEW_GPU_DISPLAY names an X display on the
+# NVIDIA GPU (then a fallback fails). The view step logs which path the viewer took.
+step "ctest viewer interop" ctest --test-dir "$BUILD" \
+  -R "CudaDevice.RenderDisplay|CliView.CudaInterop|CliView.HostBackend" --output-on-failure -V \
+  --timeout 300
+view_interop() {
+  local wrap=(xvfb-run -a)
+  [ -n "${OCTRACE_VIEW_GPU_DISPLAY:-}" ] && wrap=(env "DISPLAY=$OCTRACE_VIEW_GPU_DISPLAY")
+  command -v xvfb-run >/dev/null 2>&1 || [ -n "${OCTRACE_VIEW_GPU_DISPLAY:-}" ] || {
+    echo "no xvfb-run and no OCTRACE_VIEW_GPU_DISPLAY: the viewer cannot open a window"
+    return 1
+  }
+  timeout 120 "${wrap[@]}" "$EXE" view builtin:room --backend cuda --width 512 --height 512 \
+    --frames 30 --screenshot "$RENDERS/view_cuda.png"
+}
+step "view cuda (display path)" view_interop
 step "check points:16000" "$EXE" check builtin:points:16000
 if [ -f "$BUNNY" ]; then
   step "check bunny" "$EXE" check "$BUNNY"

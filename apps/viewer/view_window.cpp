@@ -252,6 +252,36 @@ void capture(int w, int h, ShownFrame& f) {
   f.window_height = static_cast<std::uint32_t>(h);
 }
 
+#if OCTRACE_HAVE_CUDA_GL_INTEROP
+// The interop handshake's window side: when the render thread waits for a mapped buffer, size the
+// pixel buffer (unregistered from CUDA first: re-specifying it would leave the registration
+// stale), register it, map it and hand the pointer over; on any failure say why, and the render
+// thread stays on the host upload.
+void offer_mapped_buffer(RenderThread& worker, Screen& screen, CudaGlBuffer& interop) {
+  const std::size_t want = worker.wanted_target();
+  if (!want) return;
+  if (want != screen.pbo_bytes) {
+    interop.detach();
+    screen.size_pbo(want);
+  }
+  std::string why;
+  if (!interop.attached()) why = interop.attach(screen.pbo);
+  void* ptr = nullptr;
+  std::size_t got = 0;
+  if (why.empty()) try {
+      ptr = interop.map(got);
+    } catch (const std::exception& e) {
+      why = e.what();
+    }
+  if (ptr) {
+    worker.give_target(ptr, got);
+  } else {
+    interop.detach();
+    worker.refuse_target(why);
+  }
+}
+#endif
+
 float g_scroll = 0.0f;  // wheel steps since the last frame (GLFW's callback has no user slot free
                         // once ImGui chains it)
 
@@ -315,29 +345,6 @@ ShownFrame run_view_window(ViewSession& session, const WindowOptions& o) {
     bool p_down = false;
     while (!glfwWindowShouldClose(win)) {
       glfwWaitEventsTimeout(continuous ? 0.005 : 0.5);
-#if OCTRACE_HAVE_CUDA_GL_INTEROP
-      if (const std::size_t want = worker.wanted_target()) {  // map the buffer for the next frame
-        if (want != screen.pbo_bytes) {
-          interop.detach();  // before the storage is re-specified
-          screen.size_pbo(want);
-        }
-        std::string why;
-        if (!interop.attached()) why = interop.attach(screen.pbo);
-        void* ptr = nullptr;
-        std::size_t got = 0;
-        if (why.empty()) try {
-            ptr = interop.map(got);
-          } catch (const std::exception& e) {
-            why = e.what();
-          }
-        if (ptr) {
-          worker.give_target(ptr, got);
-        } else {
-          interop.detach();
-          worker.refuse_target(why);
-        }
-      }
-#endif
       ImGui_ImplOpenGL2_NewFrame();
       ImGui_ImplGlfw_NewFrame();
       ImGui::NewFrame();
@@ -374,7 +381,9 @@ ShownFrame run_view_window(ViewSession& session, const WindowOptions& o) {
           path_said = path;
         }
 #if OCTRACE_HAVE_CUDA_GL_INTEROP
-        if (shown.used_pbo) interop.unmap();  // OpenGL may read the buffer again
+        // A frame finished after a mapping is the frame that used it (the render thread asks for
+        // the next one only after storing this one), so OpenGL may have the buffer back.
+        interop.unmap();
         if (!shown.in_pbo && interop.attached()) interop.detach();
 #endif
         if (shown.in_pbo) {
@@ -385,6 +394,10 @@ ShownFrame run_view_window(ViewSession& session, const WindowOptions& o) {
           ++displayed;
         }
       }
+#if OCTRACE_HAVE_CUDA_GL_INTEROP
+      // After the fetch above, so a buffer is mapped again only once the frame in it was unpacked.
+      if (!interop.mapped()) offer_mapped_buffer(worker, screen, interop);
+#endif
       ImGui::Render();
       glViewport(0, 0, fb_w, fb_h);
       glClearColor(0, 0, 0, 1);
