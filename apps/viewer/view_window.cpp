@@ -344,7 +344,8 @@ ShownFrame run_view_window(ViewSession& session, const WindowOptions& o) {
     glfwGetCursorPos(win, &mx, &my);
     bool p_down = false;
     while (!glfwWindowShouldClose(win)) {
-      glfwWaitEventsTimeout(continuous ? 0.005 : 0.5);
+      // ImGui lays the panel out over its first frames, so those do not wait for events.
+      glfwWaitEventsTimeout(continuous || ImGui::GetFrameCount() < 4 ? 0.005 : 0.5);
       ImGui_ImplOpenGL2_NewFrame();
       ImGui_ImplGlfw_NewFrame();
       ImGui::NewFrame();
