@@ -142,6 +142,27 @@ TEST(CliView, CudaInteropScreenshotIsTheRenderOfTheSameOptions) {
   ADD_FAILURE() << "the CUDA backend did not use the interop path: " << v.out;
 }
 
+// An unchanged view is rendered once, not once per window frame: for 1.5 seconds nothing moves,
+// so the render thread renders the first frame (a second only if the window manager resized the
+// window at the start) and then waits; rendering every frame would show hundreds of 16x16 frames.
+TEST(CliView, AnUnchangedViewIsRenderedOnce) {
+  if (!viewer_built()) GTEST_SKIP() << "octrace was built without the viewer window";
+  if (!have_xvfb()) GTEST_SKIP() << "xvfb-run is not installed (Debian: xvfb)";
+  const Result v = test::run_octrace(
+      "view builtin:sphere:1 --backend tbb --width 16 --height 16 --seconds 1.5", "xvfb-run -a");
+  ASSERT_EQ(v.code, 0) << v.out;
+  const std::size_t line = v.out.find(" frames displayed");
+  ASSERT_NE(line, std::string::npos) << v.out;
+  const std::size_t start = v.out.rfind("view: ", line);
+  ASSERT_NE(start, std::string::npos) << v.out;
+  const int frames = std::stoi(v.out.substr(start + 6, line - start - 6));
+  EXPECT_GE(frames, 1) << v.out;
+  EXPECT_LE(frames, 2) << v.out;
+  const Result bad = test::run_octrace("view builtin:sphere:1 --seconds 0");
+  EXPECT_NE(bad.code, 0);
+  EXPECT_NE(bad.out.find("--seconds"), std::string::npos) << bad.out;
+}
+
 // Without the CUDA backend, or with another backend, the viewer says it uploads the host image.
 TEST(CliView, HostBackendSaysItUploads) {
   if (!viewer_built()) GTEST_SKIP() << "octrace was built without the viewer window";

@@ -25,6 +25,7 @@ struct ViewArgs {
   SceneOptions scene;
   ViewOptions view;
   std::optional<int> frames;
+  std::optional<double> seconds;
   std::string screenshot;
   std::string window_shot;
 };
@@ -32,6 +33,9 @@ struct ViewArgs {
 int run_view(const ViewArgs& a) {
   if (a.frames && *a.frames < 1)
     throw OptionError("--frames", fmt::format("{} is not a positive count", *a.frames));
+  if (a.seconds && !(*a.seconds > 0 && *a.seconds <= 86400))
+    throw OptionError("--seconds", fmt::format("{} is not a duration in (0, 86400]", *a.seconds));
+  if (a.seconds && a.frames) throw OptionError("--seconds", "cannot be combined with --frames");
 #if !OCTRACE_HAVE_VIEWER_WINDOW
   throw Error(
       "view: this octrace was built without the viewer (GLFW 3.3, OpenGL or Dear ImGui was not "
@@ -52,6 +56,7 @@ int run_view(const ViewArgs& a) {
   w.width = a.view.width;
   w.height = a.view.height;
   w.frames = a.frames.value_or(0);
+  w.seconds = a.seconds.value_or(0.0);
   w.capture_window = !a.window_shot.empty();
   const view::ShownFrame shown = view::run_view_window(session, w);
   if (!a.screenshot.empty()) {
@@ -82,6 +87,9 @@ std::function<int()> register_view(CLI::App& app) {
   add_view_options(*sub, args->view);
   sub->add_option("--frames", args->frames,
                   "close once N frames were displayed (and the panel drawn)");
+  sub->add_option("--seconds", args->seconds,
+                  "close after S seconds, rendering only frames that changed (as when a person "
+                  "watches; the log says how many were rendered)");
   sub->add_option("--screenshot", args->screenshot,
                   "with --frames: write the last displayed frame as PNG (as render writes it)");
   sub->add_option("--window-shot", args->window_shot,

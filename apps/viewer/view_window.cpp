@@ -15,6 +15,7 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <condition_variable>
 #include <cstdio>
 #include <mutex>
@@ -343,6 +344,7 @@ ShownFrame run_view_window(ViewSession& session, const WindowOptions& o) {
     double mx, my;
     glfwGetCursorPos(win, &mx, &my);
     bool p_down = false;
+    const auto started = std::chrono::steady_clock::now();
     while (!glfwWindowShouldClose(win)) {
       // ImGui lays the panel out over its first frames, so those do not wait for events.
       glfwWaitEventsTimeout(continuous || ImGui::GetFrameCount() < 4 ? 0.005 : 0.5);
@@ -424,6 +426,10 @@ ShownFrame run_view_window(ViewSession& session, const WindowOptions& o) {
         }
         break;
       }
+      if (o.seconds > 0 &&
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count() >=
+              o.seconds)
+        break;
     }
   }
   ImGui_ImplOpenGL2_Shutdown();

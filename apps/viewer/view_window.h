@@ -12,6 +12,7 @@ namespace octrace::view {
 struct WindowOptions {
   unsigned width = 512, height = 512;  // the window's first size; frames follow its framebuffer
   int frames = 0;  // exit once this many frames were displayed (0: run until the window is closed)
+  double seconds = 0;  // with frames 0: close after this many seconds (0: when the window closes)
   bool capture_window = false;  // read the whole window (frame and panel) back before closing
 };
 
