@@ -20,6 +20,9 @@
 
 #include "bench_main.h"
 #include "octrace/octree.h"
+#include "octrace/octree_layout.h"
+#include "octrace/pipeline.h"
+#include "octrace/prepared_scene.h"
 #include "octrace/scenes.h"
 
 namespace octrace {
@@ -83,6 +86,52 @@ Summary summarize(std::vector<double> v) {
   return Summary{v.front(), n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]), v.back()};
 }
 
+double ms_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// What bench_peer counts as octrace's build (prepare_run: the octree build, the layout packing and
+// the device buffers), timed phase by phase over `repeats` runs after one warm-up, with prepare_run
+// itself timed in the same rounds. Phases: build_octree (default mode, as prepare_run),
+// pack_layout, prepare_scene.
+void pipeline_table(const std::vector<std::string>& scenes, const std::vector<int>& depths,
+                    int max_prims, int repeats, Layout layout) {
+  std::printf(
+      "\n| scene | depth | layout | build_octree ms | pack_layout ms | prepare_scene ms | sum ms | "
+      "prepare_run ms (min..max) |\n|---|---:|---|---:|---:|---:|---:|---:|\n");
+  for (const std::string& spec : scenes) {
+    const Scene scene = load_scene(spec);
+    for (int depth : depths) {
+      PipelineOptions opts;
+      opts.layout = layout;
+      opts.octree = OctreeParams{depth, max_prims};
+      std::vector<double> tb, tl, tp, tr;
+      for (int i = 0; i <= repeats; ++i) {
+        auto t0 = std::chrono::steady_clock::now();
+        const CanonicalOctree tree = build_octree(scene, opts.octree);
+        const double b = ms_since(t0);
+        t0 = std::chrono::steady_clock::now();
+        PackedLayout packed = pack_layout(tree, layout, opts.limits);
+        const double l = ms_since(t0);
+        t0 = std::chrono::steady_clock::now();
+        const PreparedScene prepared = prepare_scene(scene, std::move(packed), scene.features());
+        const double q = ms_since(t0);
+        const double r = prepare_run(scene, opts).build_ms;
+        if (i == 0) continue;  // warm-up
+        tb.push_back(b);
+        tl.push_back(l);
+        tp.push_back(q);
+        tr.push_back(r);
+      }
+      const Summary b = summarize(tb), l = summarize(tl), q = summarize(tp), r = summarize(tr);
+      std::printf("| %s | %d | %s | %.1f | %.1f | %.1f | %.1f | %.1f (%.1f..%.1f) |\n",
+                  spec.c_str(), depth, layout_name(layout), b.median, l.median, q.median,
+                  b.median + l.median + q.median, r.median, r.min, r.max);
+      std::fflush(stdout);
+    }
+  }
+}
+
 int run(int argc, char** argv) {
   CLI::App app{"octrace octree build-time benchmark"};
   std::vector<std::string> scenes;
@@ -94,7 +143,17 @@ int run(int argc, char** argv) {
   app.add_option("--max-prims-per-leaf", max_prims);
   app.add_option("--repeats", repeats, "timed builds per configuration (after one warm-up)");
   app.add_option("--threads", threads, "TBB parallelism for the parallel build (0: all cores)");
+  std::string pipeline;
+  app.add_option(
+      "--pipeline", pipeline,
+      "also time prepare_run's phases with this layout (what bench_peer's build counts)");
+  bool only_pipeline = false;
+  app.add_flag("--pipeline-only", only_pipeline, "skip the serial/parallel build table");
   CLI11_PARSE(app, argc, argv);
+  const bool with_pipeline = !pipeline.empty();
+  const Layout pipeline_layout = with_pipeline ? parse_layout(pipeline) : Layout::Sparse;
+  if (only_pipeline && !with_pipeline)
+    throw OptionError("--pipeline-only", "needs --pipeline LAYOUT");
   if (repeats < 1) throw OptionError("--repeats", "must be at least 1");
   std::unique_ptr<tbb::global_control> limit;
   if (threads > 0)
@@ -103,6 +162,10 @@ int run(int argc, char** argv) {
   const std::size_t used =
       tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism);
   std::printf("TBB threads %zu; measured parallelism %.2f cores\n\n", used, measured_parallelism());
+  if (only_pipeline) {
+    pipeline_table(scenes, depths, max_prims, repeats, pipeline_layout);
+    return 0;
+  }
   std::printf(
       "| scene | primitives | depth | per leaf | nodes | refs | serial ms (min..max) | serial CPU "
       "ms | parallel ms, %zu threads (min..max) | serial / parallel |\n",
@@ -135,6 +198,7 @@ int run(int argc, char** argv) {
       std::fflush(stdout);
     }
   }
+  if (with_pipeline) pipeline_table(scenes, depths, max_prims, repeats, pipeline_layout);
   return 0;
 }
 

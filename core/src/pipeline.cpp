@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <chrono>
+#include <utility>
 
 #include "octrace/error.h"
 
@@ -35,10 +36,11 @@ PreparedRun prepare_run(const Scene& scene, const PipelineOptions& opts) {
                       tree.depth));
   }
   const auto t1 = std::chrono::steady_clock::now();
-  const PackedLayout packed = pack_layout(tree, opts.layout, opts.limits);
+  PackedLayout packed = pack_layout(tree, opts.layout, opts.limits);
   PreparedRun run;
-  run.prepared = prepare_scene(
-      scene, packed, opts.features.value_or(scene.features()) | accuracy_bits(opts.accuracy));
+  run.prepared =
+      prepare_scene(scene, std::move(packed),
+                    opts.features.value_or(scene.features()) | accuracy_bits(opts.accuracy));
   run.prepared.info.traversal = static_cast<std::uint32_t>(opts.traversal);
   const auto t2 = std::chrono::steady_clock::now();
   run.octree_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();

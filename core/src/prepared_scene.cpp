@@ -7,9 +7,11 @@
 #include <cmath>
 #include <cstring>
 #include <numbers>
+#include <utility>
 
 #include "octrace/accuracy.h"
 #include "octrace/error.h"
+#include "parallel_fill.h"
 
 namespace octrace {
 
@@ -27,37 +29,50 @@ void never_empty(std::vector<T>& v) {
 
 PreparedScene prepare_scene(const Scene& scene, const PackedLayout& layout,
                             std::uint32_t features) {
+  PackedLayout copy = layout;
+  return prepare_scene(scene, std::move(copy), features);
+}
+
+// Every large buffer is allocated by sized_for_filling and filled right after, in parallel: on the
+// development VM a first touch page by page cost more than filling them (half of the bunny's
+// prepare_scene), and this is part of the build time that bench_peer compares with Embree's.
+PreparedScene prepare_scene(const Scene& scene, PackedLayout&& layout, std::uint32_t features) {
   PreparedScene p;
-  p.vertices.reserve(scene.vertices.size());
-  for (const auto& v : scene.vertices) p.vertices.push_back(f4(v));
-  p.spheres.reserve(scene.spheres.size());
-  for (const auto& s : scene.spheres) p.spheres.push_back(f4(s.centre, s.radius));
-  p.prims.reserve(scene.prim_count());
-  for (const auto& t : scene.triangles)
-    p.prims.push_back(OctPrim{static_cast<std::int32_t>(t.v[0]), static_cast<std::int32_t>(t.v[1]),
-                              static_cast<std::int32_t>(t.v[2]),
-                              (OCT_PRIM_TRIANGLE << OCT_PRIM_KIND_SHIFT) | t.material});
-  for (std::size_t i = 0; i < scene.spheres.size(); ++i)
-    p.prims.push_back(
-        OctPrim{static_cast<std::int32_t>(i), -1, -1,
-                (OCT_PRIM_SPHERE << OCT_PRIM_KIND_SHIFT) | scene.spheres[i].material});
+  const std::size_t triangles = scene.triangles.size();
+  p.vertices = sized_for_filling<float4>(scene.vertices.size());
+  for_blocks(scene.vertices.size(), [&](std::size_t i) { p.vertices[i] = f4(scene.vertices[i]); });
+  p.spheres = sized_for_filling<float4>(scene.spheres.size());
+  for_blocks(scene.spheres.size(), [&](std::size_t i) {
+    p.spheres[i] = f4(scene.spheres[i].centre, scene.spheres[i].radius);
+  });
   // Shading normals per triangle corner (docs/shading.md); a triangle without them, and every
   // sphere, shades with its geometric normal.
-  p.normals.reserve(scene.normals.size());
-  for (const auto& n : scene.normals) p.normals.push_back(f4(n));
-  p.prim_normals.assign(scene.prim_count(), OctPrimNormals{-1, -1, -1, -1});
-  for (std::size_t i = 0; i < scene.triangles.size(); ++i) {
-    const Triangle& t = scene.triangles[i];
-    if (t.has_normals())
-      p.prim_normals[i] =
-          OctPrimNormals{static_cast<std::int32_t>(t.n[0]), static_cast<std::int32_t>(t.n[1]),
-                         static_cast<std::int32_t>(t.n[2]), -1};
-  }
+  p.prims = sized_for_filling<OctPrim>(scene.prim_count());
+  p.prim_normals = sized_for_filling<OctPrimNormals>(scene.prim_count());
+  for_blocks(scene.prim_count(), [&](std::size_t i) {
+    if (i < triangles) {
+      const Triangle& t = scene.triangles[i];
+      p.prims[i] = OctPrim{static_cast<std::int32_t>(t.v[0]), static_cast<std::int32_t>(t.v[1]),
+                           static_cast<std::int32_t>(t.v[2]),
+                           (OCT_PRIM_TRIANGLE << OCT_PRIM_KIND_SHIFT) | t.material};
+      p.prim_normals[i] = t.has_normals() ? OctPrimNormals{static_cast<std::int32_t>(t.n[0]),
+                                                           static_cast<std::int32_t>(t.n[1]),
+                                                           static_cast<std::int32_t>(t.n[2]), -1}
+                                          : OctPrimNormals{-1, -1, -1, -1};
+    } else {
+      const Sphere& s = scene.spheres[i - triangles];
+      p.prims[i] = OctPrim{static_cast<std::int32_t>(i - triangles), -1, -1,
+                           (OCT_PRIM_SPHERE << OCT_PRIM_KIND_SHIFT) | s.material};
+      p.prim_normals[i] = OctPrimNormals{-1, -1, -1, -1};
+    }
+  });
+  p.normals = sized_for_filling<float4>(scene.normals.size());
+  for_blocks(scene.normals.size(), [&](std::size_t i) { p.normals[i] = f4(scene.normals[i]); });
   for (const auto& m : scene.materials)
     p.materials.push_back(OctMaterial{f4(m.ambient), f4(m.diffuse, m.reflectivity),
                                       f4(m.specular, m.shininess),
                                       float4{m.transparency, m.ior, 0.0f, 0.0f}});
-#define OCT_X_COPY_LAYOUT_BUFFER(type, name) p.name = layout.name;
+#define OCT_X_COPY_LAYOUT_BUFFER(type, name) p.name = std::move(layout.name);
   OCT_LAYOUT_BUFFERS(OCT_X_COPY_LAYOUT_BUFFER)
 #undef OCT_X_COPY_LAYOUT_BUFFER
 
@@ -86,15 +101,17 @@ PreparedScene prepare_scene(const Scene& scene, const PackedLayout& layout,
 }
 
 std::vector<float4> tri_vertices_of(const PreparedScene& scene) {
-  std::vector<float4> out(3 * scene.prims.size(), float4{0, 0, 0, 0});
-  for (std::size_t k = 0; k < scene.prims.size(); ++k) {
+  std::vector<float4> out = sized_for_filling<float4>(3 * scene.prims.size());
+  for_blocks(scene.prims.size(), [&](std::size_t k) {
     const OctPrim& p = scene.prims[k];
-    if ((p.meta >> OCT_PRIM_KIND_SHIFT) != OCT_PRIM_TRIANGLE) continue;
+    const bool triangle = (p.meta >> OCT_PRIM_KIND_SHIFT) == OCT_PRIM_TRIANGLE;
     const std::int32_t v[3] = {p.v0, p.v1, p.v2};
     for (int c = 0; c < 3; ++c)
-      if (v[c] >= 0 && static_cast<std::size_t>(v[c]) < scene.vertices.size())
-        out[3 * k + c] = scene.vertices[static_cast<std::size_t>(v[c])];
-  }
+      out[3 * k + c] =
+          triangle && v[c] >= 0 && static_cast<std::size_t>(v[c]) < scene.vertices.size()
+              ? scene.vertices[static_cast<std::size_t>(v[c])]
+              : float4{0, 0, 0, 0};
+  });
   return out;
 }
 

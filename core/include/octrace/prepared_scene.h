@@ -23,6 +23,8 @@ struct PreparedScene {
 // `features` is normally scene.features(); tests may pass OCT_FEATURE_ALL to force the generic
 // path. Buffers that would be empty get one zeroed element so every backend can bind them.
 PreparedScene prepare_scene(const Scene& scene, const PackedLayout& layout, std::uint32_t features);
+// The same, taking the layout's buffers over instead of copying them (prepare_run).
+PreparedScene prepare_scene(const Scene& scene, PackedLayout&& layout, std::uint32_t features);
 
 // The tri_vertices buffer of `scene` (core/kernel/base/buffer_list.h) from its prims and vertices:
 // three entries per primitive, a triangle's corners or zeros for a sphere (or for a corner index

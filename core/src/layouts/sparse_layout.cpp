@@ -5,8 +5,10 @@
 // fit.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <limits>
 
+#include "../parallel_fill.h"
 #include "layout_internal.h"
 #include "octrace/error.h"
 #include "octrace/host_kernel.h"
@@ -27,10 +29,27 @@ bool stored(const CanonicalOctree& tree, std::size_t i) {
 }  // namespace
 
 void pack_sparse(const CanonicalOctree& tree, const LayoutLimits& limits, PackedLayout& out) {
-  std::vector<std::uint32_t> index(tree.nodes.size(), 0u);
-  std::uint64_t count = 0;
-  for (std::size_t i = 0; i < tree.nodes.size(); ++i)
-    if (stored(tree, i)) index[i] = static_cast<std::uint32_t>(count++);
+  // Every buffer here is written in full right after it is allocated (parallel_fill.h), in
+  // blocks of nodes: each block counts its stored nodes, the counts are summed in order, and each
+  // block then numbers its own from its sum on.
+  const std::size_t nodes = tree.nodes.size();
+  constexpr std::size_t kBlock = 4 * kFillGrain;
+  const std::size_t blocks = (nodes + kBlock - 1) / kBlock;
+  std::vector<std::uint64_t> block_first(blocks + 1, 0);
+  for_blocks(blocks, [&](std::size_t b) {
+    std::uint64_t c = 0;
+    for (std::size_t i = b * kBlock, end = std::min(nodes, (b + 1) * kBlock); i < end; ++i)
+      c += stored(tree, i);
+    block_first[b + 1] = c;
+  });
+  for (std::size_t b = 0; b < blocks; ++b) block_first[b + 1] += block_first[b];
+  const std::uint64_t count = block_first[blocks];
+  std::vector<std::uint32_t> index = sized_for_filling<std::uint32_t>(nodes);
+  for_blocks(blocks, [&](std::size_t b) {
+    std::uint64_t c = block_first[b];
+    for (std::size_t i = b * kBlock, end = std::min(nodes, (b + 1) * kBlock); i < end; ++i)
+      index[i] = stored(tree, i) ? static_cast<std::uint32_t>(c++) : 0u;
+  });
   const std::uint64_t refs = tree.leaf_prims.size();
   const std::uint64_t bytes = sparse_layout_bytes(count, refs);
   // Node indices are 32-bit and primitive offsets are signed 32-bit in the kernel.
@@ -42,12 +61,13 @@ void pack_sparse(const CanonicalOctree& tree, const LayoutLimits& limits, Packed
         "larger --max-prims-per-leaf",
         tree.nodes.size(), mib(bytes), count, kSparseNodeBytes, refs, kSparseRefBytes,
         mib(limits.max_bytes)));
-  out.sparse_nodes.resize(static_cast<std::size_t>(count));
-  out.sparse_prims.resize(static_cast<std::size_t>(refs));
-  for (std::size_t r = 0; r < tree.leaf_prims.size(); ++r)
+  out.sparse_prims = sized_for_filling<std::int32_t>(static_cast<std::size_t>(refs));
+  for_blocks(tree.leaf_prims.size(), [&](std::size_t r) {
     out.sparse_prims[r] = static_cast<std::int32_t>(tree.leaf_prims[r]);
-  for (std::size_t i = 0; i < tree.nodes.size(); ++i) {
-    if (!stored(tree, i)) continue;
+  });
+  out.sparse_nodes = sized_for_filling<OctSparseNode>(static_cast<std::size_t>(count));
+  for_blocks(nodes, [&](std::size_t i) {
+    if (!stored(tree, i)) return;
     const OctreeNode& n = tree.nodes[i];
     OctSparseNode& s = out.sparse_nodes[index[i]];
     if (n.kind == OCT_NODE_INTERNAL) {
@@ -64,7 +84,7 @@ void pack_sparse(const CanonicalOctree& tree, const LayoutLimits& limits, Packed
       s.meta = OCT_SPARSE_LEAF_BIT | (n.kind == OCT_NODE_LEAF ? n.prim_count : 0u);
       s.first = n.kind == OCT_NODE_LEAF ? n.first_prim : 0u;
     }
-  }
+  });
   out.sparse_params.node_count = static_cast<std::uint32_t>(count);
   out.sparse_params.prim_refs = static_cast<std::uint32_t>(refs);
   LayoutStats& st = out.stats;
