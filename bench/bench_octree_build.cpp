@@ -91,21 +91,22 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
 }
 
 // What bench_peer counts as octrace's build (prepare_run: the octree build, the layout packing and
-// the device buffers), timed phase by phase over `repeats` runs after one warm-up, with prepare_run
-// itself timed in the same rounds. Phases: build_octree (default mode, as prepare_run),
-// pack_layout, prepare_scene.
+// the device buffers), timed phase by phase over `repeats` rounds after one warm-up, with
+// prepare_run itself timed in the same rounds. Phases: build_octree (default mode, as prepare_run
+// uses it), pack_layout, for the sparse layout build_sparse_layout (the two in one pass, which
+// prepare_run takes), and prepare_scene.
 void pipeline_table(const std::vector<std::string>& scenes, const std::vector<int>& depths,
                     int max_prims, int repeats, Layout layout) {
   std::printf(
-      "\n| scene | depth | layout | build_octree ms | pack_layout ms | prepare_scene ms | sum ms | "
-      "prepare_run ms (min..max) |\n|---|---:|---|---:|---:|---:|---:|---:|\n");
+      "\n| scene | depth | layout | build_octree ms | pack_layout ms | build_sparse_layout ms | "
+      "prepare_scene ms | prepare_run ms (min..max) |\n|---|---:|---|---:|---:|---:|---:|---:|\n");
   for (const std::string& spec : scenes) {
     const Scene scene = load_scene(spec);
     for (int depth : depths) {
       PipelineOptions opts;
       opts.layout = layout;
       opts.octree = OctreeParams{depth, max_prims};
-      std::vector<double> tb, tl, tp, tr;
+      std::vector<double> tb, tl, tf, tp, tr;
       for (int i = 0; i <= repeats; ++i) {
         auto t0 = std::chrono::steady_clock::now();
         const CanonicalOctree tree = build_octree(scene, opts.octree);
@@ -113,6 +114,12 @@ void pipeline_table(const std::vector<std::string>& scenes, const std::vector<in
         t0 = std::chrono::steady_clock::now();
         PackedLayout packed = pack_layout(tree, layout, opts.limits);
         const double l = ms_since(t0);
+        double f = 0.0;
+        if (layout == Layout::Sparse) {
+          t0 = std::chrono::steady_clock::now();
+          packed = build_sparse_layout(scene, opts.octree, opts.limits);
+          f = ms_since(t0);
+        }
         t0 = std::chrono::steady_clock::now();
         const PreparedScene prepared = prepare_scene(scene, std::move(packed), scene.features());
         const double q = ms_since(t0);
@@ -120,13 +127,15 @@ void pipeline_table(const std::vector<std::string>& scenes, const std::vector<in
         if (i == 0) continue;  // warm-up
         tb.push_back(b);
         tl.push_back(l);
+        tf.push_back(f);
         tp.push_back(q);
         tr.push_back(r);
       }
-      const Summary b = summarize(tb), l = summarize(tl), q = summarize(tp), r = summarize(tr);
+      const Summary b = summarize(tb), l = summarize(tl), f = summarize(tf), q = summarize(tp),
+                    r = summarize(tr);
       std::printf("| %s | %d | %s | %.1f | %.1f | %.1f | %.1f | %.1f (%.1f..%.1f) |\n",
-                  spec.c_str(), depth, layout_name(layout), b.median, l.median, q.median,
-                  b.median + l.median + q.median, r.median, r.min, r.max);
+                  spec.c_str(), depth, layout_name(layout), b.median, l.median, f.median, q.median,
+                  r.median, r.min, r.max);
       std::fflush(stdout);
     }
   }

@@ -32,6 +32,7 @@
 #include "octrace/octree.h"
 #include "octree_cells.h"
 #include "octree_classify.h"
+#include "octree_levels.h"
 
 // The kernel's own Morton rule (and its depth limit), so that host and device keys cannot drift
 // apart.
@@ -141,20 +142,6 @@ DBox to_origin(const glm::vec3& origin, std::size_t triangles, bool parallel, Re
   return DBox{all.lo - to_d(origin), all.hi - to_d(origin)};
 }
 
-// A node while the tree is built: its cube and key, its range of its level's primitive list,
-// and, once its level is classified, what it becomes.
-struct LevelNode {
-  glm::vec3 centre{0.0f};
-  float half = 0.0f;
-  std::uint32_t key = 1;
-  std::uint32_t begin = 0, count = 0;
-  std::int32_t kind = OCT_NODE_EMPTY_LEAF;
-  std::uint32_t first_child = 0;  // internal nodes: index of child 0 in the next level
-  // The node cannot be split (it is at the depth limit or small enough), so its level keeps its
-  // list as bare ids, not as PrimRefs: begin indexes the level's ids.
-  bool by_id = false;
-};
-
 // A run of one node's primitives, classified as one piece of work.
 struct Chunk {
   std::uint32_t node = 0, begin = 0, end = 0;
@@ -199,14 +186,6 @@ bool futile_split(const std::array<std::uint32_t, 8>& child_counts, std::uint32_
   }
   return non_empty >= 2;
 }
-
-// The tree as build_levels leaves it: the nodes of each level in breadth-first order, and the
-// leaf lists in the same order (each level's leaves after the levels above).
-struct Levels {
-  Levels(std::pmr::memory_resource* memory, std::size_t prims) : leaf_prims(memory, 4 * prims) {}
-  std::vector<std::pmr::vector<LevelNode>> nodes;
-  ScratchArray<std::uint32_t> leaf_prims;
-};
 
 // Builds the tree below the root, given as the one node of the first level and `refs`, its list.
 // Each level is classified in chunks (in parallel or not), decided node by node in order, and
@@ -436,6 +415,39 @@ void validate_octree_params(const OctreeParams& p) {
     throw OptionError("--max-prims-per-leaf", fmt::format("{} is below 1", p.max_prims_per_leaf));
 }
 
+void build_octree_levels(const Scene& scene, const OctreeParams& params,
+                         const OctreeBuildOptions& options,
+                         const std::function<void(const Levels&, const LevelsFrame&)>& write) {
+  if (scene.prim_count() > UINT32_MAX)
+    throw Error("octree build: more than 2^32 primitives (ids are 32-bit)");
+  const int threads = tbb::this_task_arena::max_concurrency();
+  LevelsFrame frame;
+  frame.parallel = options.mode == OctreeBuildMode::Parallel ||
+                   (options.mode == OctreeBuildMode::Auto &&
+                    scene.prim_count() >= kParallelMinPrims && threads > 1);
+  frame.threads = frame.parallel ? threads : 1;
+  // The large lists come from `pages` directly; the levels' nodes, which live until the end, from
+  // an arena over it.
+  HugePageResource pages;
+  std::pmr::monotonic_buffer_resource arena(std::size_t{1} << 20, &pages);
+  ScratchArray<PrimRef> refs(&pages, scene.prim_count());
+  refs.reset(scene.prim_count());
+  DBox all = make_refs(scene, frame.parallel, refs);
+  frame.origin = cells::tree_origin(all);
+  if (frame.origin != glm::vec3(0.0f))
+    all = to_origin(frame.origin, scene.triangles.size(), frame.parallel, refs, all);
+  cells::root_cube(all, frame.origin, params.max_depth, frame.centre, frame.half);
+  Levels levels(&pages, scene.prim_count());
+  LevelNode root;
+  root.centre = frame.centre;
+  root.half = frame.half;
+  root.count = static_cast<std::uint32_t>(scene.prim_count());
+  levels.nodes.emplace_back(1, root, &arena);
+  build_levels(Classifier(scene.triangles.size()), params, frame.parallel, &pages, &arena, refs,
+               levels);
+  write(levels, frame);
+}
+
 CanonicalOctree build_octree(const Scene& scene, const OctreeParams& params,
                              const OctreeBuildOptions& options) {
   validate_octree_params(params);
@@ -450,32 +462,13 @@ CanonicalOctree build_octree(const Scene& scene, const OctreeParams& params,
     tree.empty_leaves = 1;
     return tree;
   }
-  if (scene.prim_count() > UINT32_MAX)
-    throw Error("octree build: more than 2^32 primitives (ids are 32-bit)");
-  const int threads = tbb::this_task_arena::max_concurrency();
-  const bool parallel = options.mode == OctreeBuildMode::Parallel ||
-                        (options.mode == OctreeBuildMode::Auto &&
-                         scene.prim_count() >= kParallelMinPrims && threads > 1);
-  // The large lists come from `pages` directly; the levels' nodes, which live until the end, from
-  // an arena over it.
-  HugePageResource pages;
-  std::pmr::monotonic_buffer_resource arena(std::size_t{1} << 20, &pages);
-  ScratchArray<PrimRef> refs(&pages, scene.prim_count());
-  refs.reset(scene.prim_count());
-  DBox all = make_refs(scene, parallel, refs);
-  tree.origin = cells::tree_origin(all);
-  if (tree.origin != glm::vec3(0.0f))
-    all = to_origin(tree.origin, scene.triangles.size(), parallel, refs, all);
-  cells::root_cube(all, tree.origin, params.max_depth, tree.centre, tree.half);
-  Levels levels(&pages, scene.prim_count());
-  LevelNode root;
-  root.centre = tree.centre;
-  root.half = tree.half;
-  root.count = static_cast<std::uint32_t>(scene.prim_count());
-  levels.nodes.emplace_back(1, root, &arena);
-  build_levels(Classifier(scene.triangles.size()), params, parallel, &pages, &arena, refs, levels);
-  emit(levels, parallel, tree);
-  tree.build_threads = parallel ? threads : 1;
+  build_octree_levels(scene, params, options, [&](const Levels& levels, const LevelsFrame& f) {
+    tree.origin = f.origin;
+    tree.centre = f.centre;
+    tree.half = f.half;
+    emit(levels, f.parallel, tree);
+    tree.build_threads = f.threads;
+  });
   return tree;
 }
 

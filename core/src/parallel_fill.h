@@ -22,27 +22,21 @@ std::vector<T> sized_for_filling(std::size_t n) {
   return v;
 }
 
-// Below this many indices a loop runs on the calling thread.
+// Below twice this many indices a buffer's loop runs on the calling thread.
 inline constexpr std::size_t kFillGrain = 8192;
 
-// Runs body(begin, end) over consecutive ranges covering [0, n), of at least kFillGrain indices
-// each, on TBB's threads (or on this one when n is small).
+// Runs f(i) for every i in [0, n), in ranges of at least `grain` indices on TBB's threads, or on
+// this one when n is below 2 * grain. Loops over blocks of work pass a grain of 1.
 template <class F>
-void for_ranges(std::size_t n, const F& body) {
-  if (n < 2 * kFillGrain) {
-    if (n > 0) body(std::size_t{0}, n);
+void for_blocks(std::size_t n, const F& f, std::size_t grain = kFillGrain) {
+  if (n < 2 * grain) {
+    for (std::size_t i = 0; i < n; ++i) f(i);
     return;
   }
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, kFillGrain),
-                    [&](const tbb::blocked_range<std::size_t>& r) { body(r.begin(), r.end()); });
-}
-
-// Runs f(i) for every i in [0, n), as for_ranges splits it.
-template <class F>
-void for_blocks(std::size_t n, const F& f) {
-  for_ranges(n, [&](std::size_t begin, std::size_t end) {
-    for (std::size_t i = begin; i < end; ++i) f(i);
-  });
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, grain),
+                    [&](const tbb::blocked_range<std::size_t>& r) {
+                      for (std::size_t i = r.begin(); i != r.end(); ++i) f(i);
+                    });
 }
 
 }  // namespace octrace

@@ -15,12 +15,18 @@ PreparedRun prepare_run(const Scene& scene, const PipelineOptions& opts) {
   // assumes finite coordinates and indices in range (docs/decisions.md, garbage input).
   scene.validate();
   const auto t0 = std::chrono::steady_clock::now();
-  CanonicalOctree tree;
+  CanonicalOctree tree;  // freed after the clock stops, as the buffers it came from
+  PackedLayout packed;
+  int build_threads = 1;
+  std::chrono::steady_clock::time_point t1;
   if (opts.layout == Layout::Exhaustive) {
     // No structure to traverse; a depth-0 tree still supplies the root cube.
     OctreeParams flat = opts.octree;
     flat.max_depth = 0;
     tree = build_octree(scene, flat);
+    t1 = std::chrono::steady_clock::now();
+    packed = pack_layout(tree, opts.layout, opts.limits);
+    build_threads = tree.build_threads;
   } else {
     if (!traversal_supports(opts.layout, opts.traversal))
       throw OptionError("--traversal",
@@ -28,15 +34,23 @@ PreparedRun prepare_run(const Scene& scene, const PipelineOptions& opts) {
                                     "store no cube to re-read from a queue); use --traversal "
                                     "ordered",
                                     layout_name(opts.layout), traversal_name(opts.traversal)));
-    tree = build_octree(scene, opts.octree);
-    if (opts.traversal == Traversal::Bfs && !bfs_queue_fits(tree.depth))
-      throw OptionError(
-          "--max-depth",
-          fmt::format("a tree of depth {} can overflow the bfs queue; use a smaller depth",
-                      tree.depth));
+    if (opts.layout == Layout::Sparse) {
+      // The tree and its packing in one pass (the same bytes as pack_layout's): octree_ms then
+      // includes the packing.
+      packed = build_sparse_layout(scene, opts.octree, opts.limits, {}, &build_threads);
+      t1 = std::chrono::steady_clock::now();
+    } else {
+      tree = build_octree(scene, opts.octree);
+      if (opts.traversal == Traversal::Bfs && !bfs_queue_fits(tree.depth))
+        throw OptionError(
+            "--max-depth",
+            fmt::format("a tree of depth {} can overflow the bfs queue; use a smaller depth",
+                        tree.depth));
+      t1 = std::chrono::steady_clock::now();
+      packed = pack_layout(tree, opts.layout, opts.limits);
+      build_threads = tree.build_threads;
+    }
   }
-  const auto t1 = std::chrono::steady_clock::now();
-  PackedLayout packed = pack_layout(tree, opts.layout, opts.limits);
   PreparedRun run;
   run.prepared =
       prepare_scene(scene, std::move(packed),
@@ -46,7 +60,7 @@ PreparedRun prepare_run(const Scene& scene, const PipelineOptions& opts) {
   run.octree_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
   run.layout_ms = std::chrono::duration<double, std::milli>(t2 - t1).count();
   run.build_ms = std::chrono::duration<double, std::milli>(t2 - t0).count();
-  run.build_threads = tree.build_threads;
+  run.build_threads = build_threads;
   return run;
 }
 

@@ -87,6 +87,14 @@ std::uint64_t thesis_index_memory(std::uint64_t full_tree, std::uint64_t leaves,
 // would exceed limits.max_bytes.
 PackedLayout pack_layout(const CanonicalOctree& tree, Layout layout, const LayoutLimits& limits);
 
+// pack_layout(build_octree(scene, params, options), Layout::Sparse, limits), byte for byte, in one
+// pass: the sparse layout is written from the builder's levels, without the canonical tree's
+// nodes (prepare_run's path for the sparse layout). *build_threads, when given, receives
+// CanonicalOctree::build_threads. Throws as build_octree and pack_layout do.
+PackedLayout build_sparse_layout(const Scene& scene, const OctreeParams& params,
+                                 const LayoutLimits& limits, const OctreeBuildOptions& options = {},
+                                 int* build_threads = nullptr);
+
 // True when the BFS ring queue (OCT_BFS_QUEUE_SIZE) cannot overflow for a tree of this depth.
 bool bfs_queue_fits(int depth);
 

@@ -26,10 +26,12 @@ struct PipelineOptions {
 
 struct PreparedRun {
   PreparedScene prepared;
-  double build_ms = 0.0;   // octree build plus layout conversion (octree_ms + layout_ms)
-  double octree_ms = 0.0;  // build_octree
-  double layout_ms = 0.0;  // pack_layout and prepare_scene: the layout and the device buffers
-  int build_threads = 1;   // threads the octree build could use (CanonicalOctree::build_threads)
+  double build_ms = 0.0;  // octree build plus layout conversion (octree_ms + layout_ms)
+  // build_octree; for the sparse layout, build_sparse_layout (the build and the packing in one)
+  double octree_ms = 0.0;
+  // pack_layout (except for sparse) and prepare_scene: the layout and the device buffers
+  double layout_ms = 0.0;
+  int build_threads = 1;  // threads the octree build could use (CanonicalOctree::build_threads)
 };
 
 // Validates the scene (Scene::validate: InputError for NaN or Inf coordinates and indices out of

@@ -10,6 +10,10 @@
 #include "octrace/octree.h"
 #include "octrace/octree_layout.h"
 
+namespace octrace {
+struct Levels;
+}
+
 namespace octrace::layout_detail {
 
 constexpr std::uint64_t kNodeBytes = 32;  // sizeof of either thesis record, asserted below
@@ -59,5 +63,7 @@ void fill_stats(const CanonicalOctree& tree, std::uint64_t records, PackedLayout
 void pack_linear(const CanonicalOctree& tree, const LayoutLimits& limits, PackedLayout& out);
 void pack_hash(const CanonicalOctree& tree, const LayoutLimits& limits, PackedLayout& out);
 void pack_sparse(const CanonicalOctree& tree, const LayoutLimits& limits, PackedLayout& out);
+// The same bytes from the builder's levels (octree_levels.h), for build_sparse_layout.
+void pack_sparse_levels(const Levels& levels, const LayoutLimits& limits, PackedLayout& out);
 
 }  // namespace octrace::layout_detail

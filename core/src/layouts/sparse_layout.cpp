@@ -3,17 +3,30 @@
 // stay contiguous and in octant order; empty leaves are dropped and their parents' child masks say
 // so. Leaf lists are copied into one compact array. Refused before allocation when it would not
 // fit.
+//
+// Two writers give the same bytes: pack_sparse from a CanonicalOctree (pack_layout), and
+// build_sparse_layout straight from the builder's levels (octree_levels.h), which are the canonical
+// tree's nodes level by level before build_octree writes them out; prepare_run takes the second
+// and skips the canonical tree's 68 bytes per node. tests/test_octree_layout.cpp compares the two.
+// Both fill their buffers in blocks of nodes: each block counts its stored nodes, the counts are
+// summed in order, and each block then numbers its own from its sum on, so the result does not
+// depend on the thread count.
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <limits>
+#include <utility>
 
+#include "../octree_levels.h"
 #include "../parallel_fill.h"
 #include "layout_internal.h"
 #include "octrace/error.h"
 #include "octrace/host_kernel.h"
 
-namespace octrace::layout_detail {
+namespace octrace {
+
+namespace layout_detail {
 
 namespace {
 
@@ -21,82 +34,221 @@ constexpr std::uint64_t kSparseNodeBytes = sizeof(OctSparseNode);
 constexpr std::uint64_t kSparseRefBytes = sizeof(std::int32_t);
 static_assert(kSparseNodeBytes == 8);
 
+// Nodes numbered per block of this many.
+constexpr std::size_t kBlock = 4 * kFillGrain;
+
 // The root is always stored, even as an empty leaf, so that a tree always has one node.
 bool stored(const CanonicalOctree& tree, std::size_t i) {
   return i == 0 || tree.nodes[i].kind != OCT_NODE_EMPTY_LEAF;
 }
 
-}  // namespace
-
-void pack_sparse(const CanonicalOctree& tree, const LayoutLimits& limits, PackedLayout& out) {
-  // Every buffer here is written in full right after it is allocated (parallel_fill.h), in
-  // blocks of nodes: each block counts its stored nodes, the counts are summed in order, and each
-  // block then numbers its own from its sum on.
-  const std::size_t nodes = tree.nodes.size();
-  constexpr std::size_t kBlock = 4 * kFillGrain;
-  const std::size_t blocks = (nodes + kBlock - 1) / kBlock;
-  std::vector<std::uint64_t> block_first(blocks + 1, 0);
-  for_blocks(blocks, [&](std::size_t b) {
-    std::uint64_t c = 0;
-    for (std::size_t i = b * kBlock, end = std::min(nodes, (b + 1) * kBlock); i < end; ++i)
-      c += stored(tree, i);
-    block_first[b + 1] = c;
-  });
-  for (std::size_t b = 0; b < blocks; ++b) block_first[b + 1] += block_first[b];
-  const std::uint64_t count = block_first[blocks];
-  std::vector<std::uint32_t> index = sized_for_filling<std::uint32_t>(nodes);
-  for_blocks(blocks, [&](std::size_t b) {
-    std::uint64_t c = block_first[b];
-    for (std::size_t i = b * kBlock, end = std::min(nodes, (b + 1) * kBlock); i < end; ++i)
-      index[i] = stored(tree, i) ? static_cast<std::uint32_t>(c++) : 0u;
-  });
-  const std::uint64_t refs = tree.leaf_prims.size();
+// Refuses the layout, naming its size, before anything is allocated. Node indices are 32-bit and
+// primitive offsets are signed 32-bit in the kernel.
+std::uint64_t checked_bytes(std::uint64_t tree_nodes, std::uint64_t count, std::uint64_t refs,
+                            const LayoutLimits& limits) {
   const std::uint64_t bytes = sparse_layout_bytes(count, refs);
-  // Node indices are 32-bit and primitive offsets are signed 32-bit in the kernel.
   if (bytes > limits.max_bytes || count > std::numeric_limits<std::uint32_t>::max() ||
       refs > static_cast<std::uint64_t>(std::numeric_limits<std::int32_t>::max()))
     throw Error(fmt::format(
         "the sparse layout for {} octree nodes needs {:.1f} MiB ({} nodes x {} bytes plus {} leaf "
         "references x {} bytes), over the limit of {:.1f} MiB; use a smaller --max-depth or a "
         "larger --max-prims-per-leaf",
-        tree.nodes.size(), mib(bytes), count, kSparseNodeBytes, refs, kSparseRefBytes,
+        tree_nodes, mib(bytes), count, kSparseNodeBytes, refs, kSparseRefBytes,
         mib(limits.max_bytes)));
-  out.sparse_prims = sized_for_filling<std::int32_t>(static_cast<std::size_t>(refs));
-  for_blocks(tree.leaf_prims.size(), [&](std::size_t r) {
-    out.sparse_prims[r] = static_cast<std::int32_t>(tree.leaf_prims[r]);
-  });
-  out.sparse_nodes = sized_for_filling<OctSparseNode>(static_cast<std::size_t>(count));
-  for_blocks(nodes, [&](std::size_t i) {
-    if (!stored(tree, i)) return;
-    const OctreeNode& n = tree.nodes[i];
-    OctSparseNode& s = out.sparse_nodes[index[i]];
-    if (n.kind == OCT_NODE_INTERNAL) {
-      std::uint32_t mask = 0;
-      s.first = 0;
-      for (std::uint32_t o = 0; o < 8u; ++o) {
-        const auto c = static_cast<std::size_t>(n.children[o]);
-        if (!stored(tree, c)) continue;
-        if (mask == 0) s.first = index[c];
-        mask |= 1u << o;
-      }
-      s.meta = mask;
-    } else {
-      s.meta = OCT_SPARSE_LEAF_BIT | (n.kind == OCT_NODE_LEAF ? n.prim_count : 0u);
-      s.first = n.kind == OCT_NODE_LEAF ? n.first_prim : 0u;
-    }
-  });
+  return bytes;
+}
+
+// The leaf references, as the kernel reads them.
+template <class Ids>
+void copy_refs(const Ids& ids, std::size_t refs, PackedLayout& out) {
+  out.sparse_prims = sized_for_filling<std::int32_t>(refs);
+  for_blocks(refs, [&](std::size_t r) { out.sparse_prims[r] = static_cast<std::int32_t>(ids[r]); });
+}
+
+// A stored internal node's record, given the kinds of its eight children (stored when not empty,
+// which a child never is at index 0) and their sparse indices.
+template <class Kind, class Index>
+OctSparseNode internal_record(const Kind& child_kind, const Index& child_index) {
+  OctSparseNode s{0u, 0u};
+  for (std::uint32_t o = 0; o < 8u; ++o) {
+    if (child_kind(o) == OCT_NODE_EMPTY_LEAF) continue;
+    if (s.meta == 0) s.first = child_index(o);
+    s.meta |= 1u << o;
+  }
+  return s;
+}
+
+OctSparseNode leaf_record(std::int32_t kind, std::uint32_t first, std::uint32_t count) {
+  return kind == OCT_NODE_LEAF ? OctSparseNode{OCT_SPARSE_LEAF_BIT | count, first}
+                               : OctSparseNode{OCT_SPARSE_LEAF_BIT, 0u};
+}
+
+void set_stats(std::uint64_t count, std::uint64_t refs, std::uint64_t bytes, std::uint64_t leaves,
+               std::uint64_t empty_leaves, std::uint64_t internal, int depth, PackedLayout& out) {
   out.sparse_params.node_count = static_cast<std::uint32_t>(count);
   out.sparse_params.prim_refs = static_cast<std::uint32_t>(refs);
   LayoutStats& st = out.stats;
   st.nodes = count;
   st.used_nodes = count;
-  st.leaves = tree.leaves;
-  st.empty_leaves = tree.empty_leaves;  // in the tree; not stored
-  st.internal = tree.internal;
+  st.leaves = leaves;
+  st.empty_leaves = empty_leaves;  // in the tree; not stored
+  st.internal = internal;
   st.leaf_refs = refs;
   st.matrix_entries = 0;
   st.bytes = bytes;
-  st.depth = tree.depth;
+  st.depth = depth;
 }
 
-}  // namespace octrace::layout_detail
+// A block of one level's nodes (a CanonicalOctree is one level here): its range, and the index of
+// its first stored node once the blocks' counts are summed.
+struct NodeRange {
+  std::size_t level = 0, begin = 0, end = 0;
+  std::uint64_t first = 0;
+};
+
+void add_ranges(std::size_t level, std::size_t size, std::vector<NodeRange>& ranges) {
+  for (std::size_t b = 0; b < size; b += kBlock)
+    ranges.push_back(NodeRange{level, b, std::min(size, b + kBlock), 0});
+}
+
+// Numbers the stored nodes: after this, ranges[k].first is the sparse index of range k's first
+// stored node; returns how many are stored.
+template <class Stored>
+std::uint64_t number_ranges(std::vector<NodeRange>& ranges, const Stored& is_stored) {
+  for_blocks(
+      ranges.size(),
+      [&](std::size_t k) {
+        NodeRange& r = ranges[k];
+        r.first = 0;
+        for (std::size_t i = r.begin; i < r.end; ++i) r.first += is_stored(r.level, i);
+      },
+      1);
+  std::uint64_t count = 0;
+  for (NodeRange& r : ranges) r.first = std::exchange(count, count + r.first);
+  return count;
+}
+
+}  // namespace
+
+void pack_sparse(const CanonicalOctree& tree, const LayoutLimits& limits, PackedLayout& out) {
+  const std::size_t nodes = tree.nodes.size();
+  std::vector<NodeRange> ranges;
+  add_ranges(0, nodes, ranges);
+  const std::uint64_t count =
+      number_ranges(ranges, [&](std::size_t, std::size_t i) { return stored(tree, i); });
+  std::vector<std::uint32_t> index = sized_for_filling<std::uint32_t>(nodes);
+  for_blocks(
+      ranges.size(),
+      [&](std::size_t k) {
+        std::uint64_t c = ranges[k].first;
+        for (std::size_t i = ranges[k].begin; i < ranges[k].end; ++i)
+          index[i] = stored(tree, i) ? static_cast<std::uint32_t>(c++) : 0u;
+      },
+      1);
+  const std::uint64_t refs = tree.leaf_prims.size();
+  const std::uint64_t bytes = checked_bytes(nodes, count, refs, limits);
+  copy_refs(tree.leaf_prims, static_cast<std::size_t>(refs), out);
+  out.sparse_nodes = sized_for_filling<OctSparseNode>(static_cast<std::size_t>(count));
+  for_blocks(nodes, [&](std::size_t i) {
+    if (!stored(tree, i)) return;
+    const OctreeNode& n = tree.nodes[i];
+    const auto child = [&](std::uint32_t o) { return static_cast<std::size_t>(n.children[o]); };
+    out.sparse_nodes[index[i]] =
+        n.kind == OCT_NODE_INTERNAL
+            ? internal_record([&](std::uint32_t o) { return tree.nodes[child(o)].kind; },
+                              [&](std::uint32_t o) { return index[child(o)]; })
+            : leaf_record(n.kind, n.first_prim, n.prim_count);
+  });
+  set_stats(count, refs, bytes, tree.leaves, tree.empty_leaves, tree.internal, tree.depth, out);
+}
+
+// The same from the levels: a node's sparse index is its range's first plus the stored nodes
+// before it in the range, so each range writes its own nodes, and an internal node finds its
+// children's indices the same way in the next level.
+void pack_sparse_levels(const Levels& levels, const LayoutLimits& limits, PackedLayout& out) {
+  const auto& lv = levels.nodes;
+  const auto is_stored = [&](std::size_t d, std::size_t i) {
+    return (d == 0 && i == 0) || lv[d][i].kind != OCT_NODE_EMPTY_LEAF;
+  };
+  std::vector<NodeRange> ranges;
+  std::vector<std::size_t> first_range(lv.size() + 1, 0);
+  std::uint64_t nodes = 0;
+  for (std::size_t d = 0; d < lv.size(); ++d) {
+    first_range[d] = ranges.size();
+    add_ranges(d, lv[d].size(), ranges);
+    nodes += lv[d].size();
+  }
+  first_range[lv.size()] = ranges.size();
+  const std::uint64_t count = number_ranges(ranges, is_stored);
+  // Per level, the sparse index of each stored node (0 for the others).
+  std::vector<std::vector<std::uint32_t>> index(lv.size());
+  for (std::size_t d = 0; d < lv.size(); ++d)
+    index[d] = sized_for_filling<std::uint32_t>(lv[d].size());
+  std::vector<std::array<std::uint64_t, 3>> kinds(ranges.size());  // leaves, empty, internal
+  for_blocks(
+      ranges.size(),
+      [&](std::size_t k) {
+        const NodeRange& r = ranges[k];
+        std::uint64_t c = r.first;
+        kinds[k] = {0, 0, 0};
+        for (std::size_t i = r.begin; i < r.end; ++i) {
+          const std::int32_t kind = lv[r.level][i].kind;
+          ++kinds[k][kind == OCT_NODE_LEAF ? 0 : kind == OCT_NODE_EMPTY_LEAF ? 1 : 2];
+          index[r.level][i] = is_stored(r.level, i) ? static_cast<std::uint32_t>(c++) : 0u;
+        }
+      },
+      1);
+  std::uint64_t leaves = 0, empty = 0, internal = 0;
+  for (const auto& k : kinds) {
+    leaves += k[0];
+    empty += k[1];
+    internal += k[2];
+  }
+  const std::uint64_t refs = levels.leaf_prims.size();
+  const std::uint64_t bytes = checked_bytes(nodes, count, refs, limits);
+  copy_refs(levels.leaf_prims, static_cast<std::size_t>(refs), out);
+  out.sparse_nodes = sized_for_filling<OctSparseNode>(static_cast<std::size_t>(count));
+  for_blocks(
+      ranges.size(),
+      [&](std::size_t k) {
+        const NodeRange& r = ranges[k];
+        const std::size_t d = r.level;
+        for (std::size_t i = r.begin; i < r.end; ++i) {
+          if (!is_stored(d, i)) continue;
+          const LevelNode& n = lv[d][i];
+          out.sparse_nodes[index[d][i]] =
+              n.kind == OCT_NODE_INTERNAL
+                  ? internal_record(
+                        [&](std::uint32_t o) { return lv[d + 1][n.first_child + o].kind; },
+                        [&](std::uint32_t o) { return index[d + 1][n.first_child + o]; })
+                  : leaf_record(n.kind, n.begin, n.count);
+        }
+      },
+      1);
+  set_stats(count, refs, bytes, leaves, empty, internal, static_cast<int>(lv.size()) - 1, out);
+}
+
+}  // namespace layout_detail
+
+PackedLayout build_sparse_layout(const Scene& scene, const OctreeParams& params,
+                                 const LayoutLimits& limits, const OctreeBuildOptions& options,
+                                 int* build_threads) {
+  validate_octree_params(params);
+  if (scene.prim_count() == 0) {
+    const CanonicalOctree tree = build_octree(scene, params, options);
+    if (build_threads != nullptr) *build_threads = tree.build_threads;
+    return pack_layout(tree, Layout::Sparse, limits);
+  }
+  PackedLayout out;
+  out.layout = Layout::Sparse;
+  build_octree_levels(scene, params, options, [&](const Levels& levels, const LevelsFrame& f) {
+    out.root_box = float4{f.centre.x, f.centre.y, f.centre.z, f.half};
+    out.root_origin = float4{f.origin.x, f.origin.y, f.origin.z, 0.0f};
+    out.max_depth = static_cast<int>(levels.nodes.size()) - 1;
+    layout_detail::pack_sparse_levels(levels, limits, out);
+    if (build_threads != nullptr) *build_threads = f.threads;
+  });
+  return out;
+}
+
+}  // namespace octrace
