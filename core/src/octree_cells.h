@@ -14,6 +14,8 @@
 // cells as fine as in place, and margins of the same size.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <glm/glm.hpp>
 
 namespace octrace::cells {
@@ -25,9 +27,67 @@ struct DBox {
 
 inline glm::dvec3 to_d(const glm::vec3& v) { return glm::dvec3(v.x, v.y, v.z); }
 
+// The tests below are defined here, inline, so that the builder's classification
+// (octree_classify.h) runs the same tests as triangle_box_overlap without a call per test and with
+// each child's enlarged half-size computed once per node; the answers are the same bit for bit.
+//
+// Overlap tests use the node's cube grown by this fraction of (half + |centre|), some sixteen
+// times the float rounding of a coordinate of that size (6e-8 relative). The cubes themselves are
+// exact; the margin absorbs rounding in the kernel's ray-primitive tests, whose hit points may lie
+// a few ulps off the primitive, and keeps this file correct should a cube ever not be exact.
+// The centre is relative to the tree's origin (tree_origin): the kernel's rounding depends on the
+// distances between a ray's origin and the primitives, not on where the two lie in the world, so
+// a margin that grew with the world coordinates was the size of whole cells for a small scene far
+// from the world origin (1e-2 at 1e4, where the bunny's depth-5 cells are 6e-3 wide: 180 times
+// the leaf references of the same mesh in place).
+inline constexpr double kOverlapRelativeMargin = 1e-6;
+
+inline double max_abs(const glm::vec3& v) {
+  return std::max({std::fabs(static_cast<double>(v.x)), std::fabs(static_cast<double>(v.y)),
+                   std::fabs(static_cast<double>(v.z))});
+}
+
+// Separating-axis test (Akenine-Moller 2001) of a triangle against a cube at the origin with
+// half-size h: the three box normals, the triangle's plane, and the nine cross products of box
+// axes and triangle edges. The cross products with a unit axis are written out (x cross e is
+// (0, -e.z, e.y)), and "the least projection exceeds r" as "every projection does"; each
+// projection and radius is the same floating-point expression as the general cross and dot
+// products give, without their multiplications by zero, so the answers are those of the general
+// form bit for bit. A degenerate triangle keeps the axes that are non-zero, so a segment or a
+// point is tested as such and never rejected wrongly.
+inline bool sat_triangle_cube(const glm::dvec3& v0, const glm::dvec3& v1, const glm::dvec3& v2,
+                              double h) {
+  // Whether the projections p0..p2 lie all beyond r or all beyond -r. Bitwise operators, so that
+  // the test is branch-free; the caller branches once on its result.
+  const auto separated = [](double p0, double p1, double p2, double r) {
+    return ((p0 > r) & (p1 > r) & (p2 > r)) | ((p0 < -r) & (p1 < -r) & (p2 < -r));
+  };
+  for (int a = 0; a < 3; ++a)
+    if (separated(v0[a], v1[a], v2[a], h)) return false;
+  const glm::dvec3 edges[3] = {v1 - v0, v2 - v1, v0 - v2};
+  const glm::dvec3 n = glm::cross(edges[0], edges[1]);
+  if (!(std::fabs(glm::dot(n, v0)) <= h * (std::fabs(n.x) + std::fabs(n.y) + std::fabs(n.z))))
+    return false;
+  for (const glm::dvec3& e : edges) {
+    if (separated(e.y * v0.z - e.z * v0.y, e.y * v1.z - e.z * v1.y, e.y * v2.z - e.z * v2.y,
+                  h * (std::fabs(e.z) + std::fabs(e.y))))
+      return false;
+    if (separated(e.z * v0.x - e.x * v0.z, e.z * v1.x - e.x * v1.z, e.z * v2.x - e.x * v2.z,
+                  h * (std::fabs(e.z) + std::fabs(e.x))))
+      return false;
+    if (separated(e.x * v0.y - e.y * v0.x, e.x * v1.y - e.y * v1.x, e.x * v2.y - e.y * v2.x,
+                  h * (std::fabs(e.y) + std::fabs(e.x))))
+      return false;
+  }
+  return true;
+}
+
 // The half-size of the cube the overlap tests use for a node: the float cube, in double, grown by
 // the overlap margin.
-double enlarged_half(const glm::vec3& centre, float half);
+inline double enlarged_half(const glm::vec3& centre, float half) {
+  const double h = static_cast<double>(half);
+  return h + kOverlapRelativeMargin * (h + max_abs(centre));
+}
 
 // The origin of the tree's cells for a scene with bounds `all`: per axis zero where the scene lies
 // near the world origin on that axis, else a float near the scene's centre such that every

@@ -83,6 +83,10 @@ struct ChildFrame {
   // each): in double for spheres, and as the equivalent float thresholds for triangles.
   double side_lo[3][2], side_hi[3][2];
   float fside_lo[3][2], fside_hi[3][2];
+  // Per child: its centre in double and the half-size its exact triangle test uses
+  // (triangle_box_overlap's, computed once here).
+  glm::dvec3 dcentres[8];
+  double enlarged[8];
   // The children's float cubes themselves, per axis and side.
   float face_lo[3][2], face_hi[3][2];
   // fside_* and face_* per side, one axis per lane.
@@ -91,6 +95,10 @@ struct ChildFrame {
   ChildFrame(const glm::vec3& centre, float parent_half) {
     for (int o = 0; o < 8; ++o) centres[o] = octree_child_centre(centre, parent_half, o);
     half = parent_half * 0.5f;
+    for (int o = 0; o < 8; ++o) {
+      dcentres[o] = to_d(centres[o]);
+      enlarged[o] = enlarged_half(centres[o], half);
+    }
     for (int a = 0; a < 3; ++a) {
       for (int s = 0; s < 2; ++s) {
         const glm::vec3& c = centres[s << a];
@@ -164,9 +172,14 @@ class Classifier {
     // it.
     const unsigned holding = child_holding(f, v0) | child_holding(f, v1) | child_holding(f, v2);
     unsigned result = candidates & holding;
-    for (unsigned rest = candidates & ~holding; rest != 0; rest &= rest - 1) {
+    unsigned rest = candidates & ~holding;
+    if (rest == 0) return result;
+    // triangle_box_overlap, inline: the same expressions, so the same answers.
+    const glm::dvec3 a = to_d(p.v[0]), b = to_d(p.v[1]), c = to_d(p.v[2]);
+    for (; rest != 0; rest &= rest - 1) {
       const int o = std::countr_zero(rest);
-      if (triangle_box_overlap(f.centres[o], f.half, p.v[0], p.v[1], p.v[2])) result |= 1u << o;
+      const glm::dvec3& bc = f.dcentres[o];
+      if (sat_triangle_cube(a - bc, b - bc, c - bc, f.enlarged[o])) result |= 1u << o;
     }
     return result;
   }
