@@ -14,13 +14,11 @@
 
 namespace octrace {
 
-// A vector of n value-initialised elements on prefaulted pages, for for_blocks to overwrite.
-template <class T>
-std::vector<T> sized_for_filling(std::size_t n) {
-  std::vector<T> v = for_filling<T>(n);
-  v.resize(n);
-  return v;
-}
+// Writes one byte of every 4 KiB of [data, data + bytes), memory just allocated and not yet
+// holding objects, on TBB's threads: on the development VM the first write to a page costs
+// microseconds even after prepare_for_writing has faulted it in (the hypervisor maps it then), and
+// spread over the threads that cost is shared instead of paid by one zeroing loop.
+void touch_pages(void* data, std::size_t bytes);
 
 // Below twice this many indices a buffer's loop runs on the calling thread.
 inline constexpr std::size_t kFillGrain = 8192;
@@ -37,6 +35,16 @@ void for_blocks(std::size_t n, const F& f, std::size_t grain = kFillGrain) {
                     [&](const tbb::blocked_range<std::size_t>& r) {
                       for (std::size_t i = r.begin(); i != r.end(); ++i) f(i);
                     });
+}
+
+// A vector of n value-initialised elements on prefaulted and touched pages, for for_blocks to
+// overwrite.
+template <class T>
+std::vector<T> sized_for_filling(std::size_t n) {
+  std::vector<T> v = for_filling<T>(n);
+  touch_pages(v.data(), n * sizeof(T));
+  v.resize(n);
+  return v;
 }
 
 }  // namespace octrace
