@@ -108,22 +108,25 @@ void pipeline_table(const std::vector<std::string>& scenes, const std::vector<in
       opts.octree = OctreeParams{depth, max_prims};
       std::vector<double> tb, tl, tf, tp, tr;
       for (int i = 0; i <= repeats; ++i) {
-        auto t0 = std::chrono::steady_clock::now();
-        const CanonicalOctree tree = build_octree(scene, opts.octree);
-        const double b = ms_since(t0);
-        t0 = std::chrono::steady_clock::now();
-        PackedLayout packed = pack_layout(tree, layout, opts.limits);
-        const double l = ms_since(t0);
-        double f = 0.0;
-        if (layout == Layout::Sparse) {
+        // Each way in its own scope, so that each starts with the memory of the one before freed.
+        double b = 0.0, l = 0.0, f = 0.0, q = 0.0, r = 0.0;
+        {
+          auto t0 = std::chrono::steady_clock::now();
+          const CanonicalOctree tree = build_octree(scene, opts.octree);
+          b = ms_since(t0);
           t0 = std::chrono::steady_clock::now();
-          packed = build_sparse_layout(scene, opts.octree, opts.limits);
+          PackedLayout packed = pack_layout(tree, layout, opts.limits);
+          l = ms_since(t0);
+          t0 = std::chrono::steady_clock::now();
+          const PreparedScene prepared = prepare_scene(scene, std::move(packed), scene.features());
+          q = ms_since(t0);
+        }
+        if (layout == Layout::Sparse) {
+          const auto t0 = std::chrono::steady_clock::now();
+          const PackedLayout packed = build_sparse_layout(scene, opts.octree, opts.limits);
           f = ms_since(t0);
         }
-        t0 = std::chrono::steady_clock::now();
-        const PreparedScene prepared = prepare_scene(scene, std::move(packed), scene.features());
-        const double q = ms_since(t0);
-        const double r = prepare_run(scene, opts).build_ms;
+        r = prepare_run(scene, opts).build_ms;
         if (i == 0) continue;  // warm-up
         tb.push_back(b);
         tl.push_back(l);
@@ -133,7 +136,7 @@ void pipeline_table(const std::vector<std::string>& scenes, const std::vector<in
       }
       const Summary b = summarize(tb), l = summarize(tl), f = summarize(tf), q = summarize(tp),
                     r = summarize(tr);
-      std::printf("| %s | %d | %s | %.1f | %.1f | %.1f | %.1f | %.1f (%.1f..%.1f) |\n",
+      std::printf("| %s | %d | %s | %.2f | %.2f | %.2f | %.2f | %.2f (%.2f..%.2f) |\n",
                   spec.c_str(), depth, layout_name(layout), b.median, l.median, f.median, q.median,
                   r.median, r.min, r.max);
       std::fflush(stdout);
