@@ -1,6 +1,5 @@
 #include "fresh_memory.h"
 
-#include <algorithm>
 #include <cstdint>
 #include <new>
 
@@ -31,7 +30,7 @@ struct MappedHeader {
 
 void* HugePageResource::do_allocate(std::size_t bytes, std::size_t alignment) {
 #if defined(__linux__)
-  if (bytes >= std::max(kMinHintBytes, min_mapped_) && alignment <= kHugePage) {
+  if (bytes >= kMinHintBytes && alignment <= kHugePage) {
     // Room for the header page in front, the block rounded up to whole huge pages, and the slack
     // that lets it start on a huge-page boundary.
     const std::size_t page = static_cast<std::size_t>(sysconf(_SC_PAGESIZE));
@@ -55,7 +54,7 @@ void* HugePageResource::do_allocate(std::size_t bytes, std::size_t alignment) {
 void HugePageResource::do_deallocate(void* p, std::size_t bytes, std::size_t alignment) {
 #if defined(__linux__)
   // do_allocate mapped every block of this size and alignment itself.
-  if (bytes >= std::max(kMinHintBytes, min_mapped_) && alignment <= kHugePage) {
+  if (bytes >= kMinHintBytes && alignment <= kHugePage) {
     const MappedHeader h = static_cast<MappedHeader*>(p)[-1];
     munmap(h.base, h.length);
     return;

@@ -22,14 +22,7 @@ namespace octrace {
 // Blocks of 2 MiB-aligned memory with the huge-page hint, for a std::pmr::monotonic_buffer_resource
 // to carve up; small blocks, and every block off Linux, come from operator new.
 class HugePageResource final : public std::pmr::memory_resource {
- public:
-  // Blocks below min_mapped_bytes (at least 256 KiB) come from operator new. A huge-page block is
-  // zeroed 2 MiB at a time when first touched, so a caller whose blocks are mostly reserved and
-  // never touched (a small scene's generously sized lists) asks for 2 MiB.
-  explicit HugePageResource(std::size_t min_mapped_bytes = 0) : min_mapped_(min_mapped_bytes) {}
-
  private:
-  std::size_t min_mapped_;
   void* do_allocate(std::size_t bytes, std::size_t alignment) override;
   void do_deallocate(void* p, std::size_t bytes, std::size_t alignment) override;
   bool do_is_equal(const std::pmr::memory_resource& other) const noexcept override {

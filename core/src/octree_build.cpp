@@ -429,10 +429,8 @@ void build_octree_levels(const Scene& scene, const OctreeParams& params,
   // The large lists come from `pages` directly; the levels' nodes, which live until the end, from
   // an arena over it. The arena's first block grows with the scene up to 1 MiB: a fixed 1 MiB block
   // is a huge-page mapping whose first touch zeroes 2 MiB, which for a scene of a few hundred
-  // primitives was most of its build. For the same reason a scene below kParallelMinPrims, whose
-  // lists are small and mostly untouched guesses, takes huge pages only for blocks of 2 MiB and
-  // more (the Cornell box: 0.4 ms to 0.01 ms).
-  HugePageResource pages(scene.prim_count() < kParallelMinPrims ? std::size_t{2} << 20 : 0);
+  // primitives was most of its build (the Cornell box: 0.4 ms to 0.01 ms).
+  HugePageResource pages;
   std::pmr::monotonic_buffer_resource arena(
       std::clamp<std::size_t>(64 * scene.prim_count(), 4096, std::size_t{1} << 20), &pages);
   ScratchArray<PrimRef> refs(&pages, scene.prim_count());
