@@ -7,7 +7,7 @@
 // Two writers give the same bytes: pack_sparse from a CanonicalOctree (pack_layout), and
 // build_sparse_layout straight from the builder's levels (octree_levels.h), which are the canonical
 // tree's nodes level by level before build_octree writes them out; prepare_run takes the second
-// and skips the canonical tree's 68 bytes per node. tests/test_octree_layout.cpp compares the two.
+// and skips the canonical tree's 68 bytes per node. tests/test_sparse_fused.cpp compares the two.
 // Both fill their buffers in blocks of nodes: each block counts its stored nodes, the counts are
 // summed in order, and each block then numbers its own from its sum on, so the result does not
 // depend on the thread count.
