@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cstring>
 #include <limits>
 
 #include "common/test_fault.h"
@@ -123,13 +124,17 @@ class OpenclBackend final : public Backend {
       ensure(s.lights, "lights", params.lights.size() * sizeof(OctLight), CL_MEM_READ_ONLY);
       write(s.lights, "lights", params.lights.data(), params.lights.size() * sizeof(OctLight));
     }
-    ensure(s.pixels, "pixels", count * sizeof(OctPixel), CL_MEM_WRITE_ONLY);
+    // On a CPU device the kernel writes straight into the caller's vector (host_view); elsewhere
+    // into a device buffer that is read back below.
+    Mem out_view = host_view("pixels", CL_MEM_WRITE_ONLY, pixels.data(), count * sizeof(OctPixel));
+    if (!out_view) ensure(s.pixels, "pixels", count * sizeof(OctPixel), CL_MEM_WRITE_ONLY);
+    const Mem& out = out_view ? out_view : s.pixels.mem;
     timings.transfer_ms += ms_since(t0);
 
     cl_kernel k = s.render_kernel.get();
     set_mem_arg(k, kArg_lights, s.lights.mem, "oct_render", "lights");
     set_arg(k, kArgCall0, sizeof(OctFrame), &f, "oct_render", "frame");
-    set_mem_arg(k, kArgCall1, s.pixels.mem, "oct_render", "pixels");
+    set_mem_arg(k, kArgCall1, out, "oct_render", "pixels");
     // The range is padded to whole work-groups; work-items outside the frame return at once.
     const std::size_t* local = s.render_local.data();
     const std::size_t global[2] = {round_up(f.width, local[0]), round_up(f.row_count, local[1])};
@@ -140,9 +145,13 @@ class OpenclBackend final : public Backend {
     timings.kernel_ms = ms_since(t1);
 
     auto t2 = SteadyClock::now();
-    check(clEnqueueReadBuffer(queue_.get(), s.pixels.mem.get(), CL_TRUE, 0,
-                              count * sizeof(OctPixel), pixels.data(), 0, nullptr, nullptr),
-          "clEnqueueReadBuffer(pixels)");
+    if (out_view) {
+      sync_host_view(out_view, "pixels", pixels.data(), count * sizeof(OctPixel));
+    } else {
+      check(clEnqueueReadBuffer(queue_.get(), s.pixels.mem.get(), CL_TRUE, 0,
+                                count * sizeof(OctPixel), pixels.data(), 0, nullptr, nullptr),
+            "clEnqueueReadBuffer(pixels)");
+    }
     timings.transfer_ms += ms_since(t2);
     return timings;
   }
@@ -157,15 +166,27 @@ class OpenclBackend final : public Backend {
       throw Error(fmt::format("opencl: trace: {} rays exceed the 32-bit ray count", rays.size()));
     }
     auto t0 = SteadyClock::now();
-    ensure(s.rays, "rays", rays.size() * sizeof(OctRay), CL_MEM_READ_ONLY);
-    write(s.rays, "rays", rays.data(), rays.size() * sizeof(OctRay));
-    ensure(s.hits, "hits", hits.size() * sizeof(OctHit), CL_MEM_WRITE_ONLY);
+    // As in render: on a CPU device the kernel reads the caller's rays and writes its hits in
+    // place.
+    Mem in_view = host_view("rays", CL_MEM_READ_ONLY, rays.data(), rays.size() * sizeof(OctRay));
+    Mem out_view =
+        in_view ? host_view("hits", CL_MEM_WRITE_ONLY, hits.data(), hits.size() * sizeof(OctHit))
+                : Mem();
+    if (!in_view || !out_view) {
+      in_view.reset();
+      out_view.reset();
+      ensure(s.rays, "rays", rays.size() * sizeof(OctRay), CL_MEM_READ_ONLY);
+      write(s.rays, "rays", rays.data(), rays.size() * sizeof(OctRay));
+      ensure(s.hits, "hits", hits.size() * sizeof(OctHit), CL_MEM_WRITE_ONLY);
+    }
+    const Mem& in = in_view ? in_view : s.rays.mem;
+    const Mem& out = out_view ? out_view : s.hits.mem;
     timings.transfer_ms += ms_since(t0);
 
     cl_kernel k = s.trace_kernel.get();
     set_mem_arg(k, kArg_lights, s.lights.mem, "oct_trace", "lights");
-    set_mem_arg(k, kArgCall0, s.rays.mem, "oct_trace", "rays");
-    set_mem_arg(k, kArgCall1, s.hits.mem, "oct_trace", "hits");
+    set_mem_arg(k, kArgCall0, in, "oct_trace", "rays");
+    set_mem_arg(k, kArgCall1, out, "oct_trace", "hits");
     const cl_uint count = static_cast<cl_uint>(rays.size());
     set_arg(k, kArgCall2, sizeof(cl_uint), &count, "oct_trace", "count");
     // The range is padded to whole work-groups; work-items past the last ray return at once.
@@ -178,9 +199,13 @@ class OpenclBackend final : public Backend {
     timings.kernel_ms = ms_since(t1);
 
     auto t2 = SteadyClock::now();
-    check(clEnqueueReadBuffer(queue_.get(), s.hits.mem.get(), CL_TRUE, 0,
-                              hits.size() * sizeof(OctHit), hits.data(), 0, nullptr, nullptr),
-          "clEnqueueReadBuffer(hits)");
+    if (out_view) {
+      sync_host_view(out_view, "hits", hits.data(), hits.size() * sizeof(OctHit));
+    } else {
+      check(clEnqueueReadBuffer(queue_.get(), s.hits.mem.get(), CL_TRUE, 0,
+                                hits.size() * sizeof(OctHit), hits.data(), 0, nullptr, nullptr),
+            "clEnqueueReadBuffer(hits)");
+    }
     timings.transfer_ms += ms_since(t2);
     return timings;
   }
@@ -242,6 +267,35 @@ class OpenclBackend final : public Backend {
   Mem create_input(const char* what, const std::vector<T>& v) {
     return create_buffer(what, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, v.size() * sizeof(T),
                          v.data());
+  }
+
+  // A buffer over the caller's own memory (CL_MEM_USE_HOST_PTR), for a CPU device only: PoCL
+  // then runs the kernel on that memory, which saves a copy of every ray, hit or pixel record per
+  // call (16 MiB of pixels at 512x512). An empty handle (the caller copies instead) on other
+  // devices, for an empty range, or when the driver refuses the pointer.
+  Mem host_view(const char* what, cl_mem_flags flags, const void* host, std::size_t bytes) {
+    if (!limits_.cpu || bytes == 0 || host == nullptr || bytes > max_alloc()) return Mem();
+    if (test_fault(TestFault::OpenclAlloc)) return Mem();
+    cl_int status = CL_SUCCESS;
+    Mem m(clCreateBuffer(dc_.context, flags | CL_MEM_USE_HOST_PTR, bytes, const_cast<void*>(host),
+                         &status));
+    (void)what;
+    if (status != CL_SUCCESS) return Mem();
+    return m;
+  }
+
+  // Makes what the kernel wrote through a host_view visible in the caller's memory: a blocking
+  // map, which OpenCL requires before the host reads a CL_MEM_USE_HOST_PTR buffer and which
+  // returns a pointer into that memory (copied if the driver kept a device copy after all).
+  void sync_host_view(const Mem& view, const char* what, void* host, std::size_t bytes) {
+    cl_int status = CL_SUCCESS;
+    void* p = clEnqueueMapBuffer(queue_.get(), view.get(), CL_TRUE, CL_MAP_READ, 0, bytes, 0,
+                                 nullptr, nullptr, &status);
+    check(status, fmt::format("clEnqueueMapBuffer({})", what));
+    if (p != host) std::memcpy(host, p, bytes);
+    check(clEnqueueUnmapMemObject(queue_.get(), view.get(), p, 0, nullptr, nullptr),
+          fmt::format("clEnqueueUnmapMemObject({})", what));
+    check(finish(), fmt::format("clFinish(unmap {})", what));
   }
 
   void ensure(GrowBuffer& b, const char* what, std::size_t bytes, cl_mem_flags flags) {
