@@ -377,6 +377,15 @@ TEST(Layouts, SoupsWalkLikeTheCanonicalTree) {
   }
 }
 
+// A depth limit reached long before the leaf limit: leaves of dozens of primitives, which the
+// deeper trees above never make (their largest leaves hold five or fewer).
+TEST(Layouts, CrowdedLeavesWalkLikeTheCanonicalTree) {
+  const Scene s = make_soup(400, 4);
+  const CanonicalOctree t = build_octree(s, OctreeParams{2, 4});
+  ASSERT_GT(t.max_leaf_prims, 16u) << "the scene no longer crowds its leaves";
+  check_all_layouts(s, t);
+}
+
 // A scene far from the world origin: its cells are relative to the tree's origin, and the sparse
 // layout's derived cubes must still equal the canonical ones bit for bit.
 TEST(Layouts, FarSoupWalksLikeTheCanonicalTree) {
