@@ -27,7 +27,7 @@ struct RendererData {
   Scene scene;  // keeps the scene alive for the renderer's lifetime
   PipelineOptions popts;
   std::unique_ptr<Backend> backend;  // declared before device_scene, so destroyed after it
-  PreparedRun run;
+  PreparedRun run;  // its prepared buffers may have gone to the backend (Backend::adopt)
   std::unique_ptr<DeviceScene> device_scene;
   double upload_ms = 0.0;
   std::vector<OctPixel> pixels;  // of the last render

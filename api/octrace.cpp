@@ -291,7 +291,9 @@ Renderer::Renderer(const Scene& scene, const Settings& settings)
   detail::check_device_option(settings.device, d.backend->name());
   d.run = prepare_run(s, d.popts);
   const auto t_up = std::chrono::steady_clock::now();
-  d.device_scene = d.backend->upload(d.run.prepared);
+  // The buffers are not needed here again (stats read only info and layout_stats), so a backend
+  // that can keep them takes them (Backend::adopt).
+  d.device_scene = d.backend->adopt(std::move(d.run.prepared));
   d.upload_ms = detail::ms_since(t_up);
   detail::build_stats(d);
 }

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <utility>
 
+#include "backend_or_skip.h"
 #include "octrace/octrace.h"
 #include "octrace/pipeline.h"
 #include "octrace/prepared_scene.h"
@@ -83,6 +84,34 @@ TEST(Api, RenderMatchesTheBackendAndFillsStats) {
 
 // View::first_row / row_count: a band is exactly those rows of the whole image, and one outside
 // the image is an OptionError before anything renders.
+// Backend::adopt (which Renderer uses) renders what upload of a copy renders, and leaves the
+// caller's info and layout_stats as they were, whether the backend takes the buffers (TBB) or
+// copies them (the default).
+class AdoptOn : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(AdoptOn, RendersAsUploadAndKeepsInfoAndStats) {
+  std::unique_ptr<Backend> backend;
+  OCT_BACKEND_OR_SKIP(backend, GetParam());
+  const Scene scene = load_scene("builtin:room");
+  PreparedScene kept = prepare_run(scene, PipelineOptions{}).prepared;
+  PreparedScene given = kept;
+  const FrameParams f = make_frame(*scene.camera, scene.lights, scene.background, 32, 24);
+  std::vector<OctPixel> want, got;
+  auto copied = backend->upload(kept);
+  backend->render(*copied, f, want);
+  auto adopted = backend->adopt(std::move(given));
+  backend->render(*adopted, f, got);
+  ASSERT_EQ(got.size(), want.size());
+  EXPECT_EQ(std::memcmp(got.data(), want.data(), want.size() * sizeof(OctPixel)), 0);
+  EXPECT_EQ(std::memcmp(&given.info, &kept.info, sizeof(OctSceneInfo)), 0);
+  EXPECT_EQ(given.layout_stats.bytes, kept.layout_stats.bytes);
+  EXPECT_EQ(given.layout_stats.nodes, kept.layout_stats.nodes);
+  if (std::string(GetParam()) == "tbb") EXPECT_TRUE(given.sparse_nodes.empty()) << "not taken";
+}
+
+INSTANTIATE_TEST_SUITE_P(Backends, AdoptOn, ::testing::Values("tbb", "opencl", "cuda"),
+                         [](const auto& i) { return std::string(i.param); });
+
 TEST(Api, BandsOfRowsTileTheImage) {
   api::Renderer r(api::Scene::load("builtin:default"));
   api::View v;

@@ -29,10 +29,20 @@ std::size_t scene_bytes(const PreparedScene& s) {
 
 class TbbScene : public DeviceScene {
  public:
-  explicit TbbScene(const PreparedScene& s) : data(s) {
-    const std::size_t chosen = choose_kernel_variant(s.info);
+  explicit TbbScene(const PreparedScene& s) : data(s) { choose(); }
+  // Takes the buffers and leaves the caller's info and layout_stats as they were.
+  explicit TbbScene(PreparedScene&& s) {
+#define OCT_X_TAKE(type, name) data.name = std::move(s.name);
+    OCT_SCENE_BUFFERS(OCT_X_TAKE)
+#undef OCT_X_TAKE
+    data.info = s.info;
+    data.layout_stats = s.layout_stats;
+    choose();
+  }
+  void choose() {
+    const std::size_t chosen = choose_kernel_variant(data.info);
     kernel = &tbb_kernel::variants()[chosen];
-    info = s.info;
+    info = data.info;
     variant = kernel_variants()[chosen].name;
   }
   PreparedScene data;  // the resident copy: host memory is this backend's device memory
@@ -75,12 +85,28 @@ class TbbBackend : public Backend {
       if (test_fault(TestFault::TbbAlloc)) throw std::bad_alloc();
       return std::make_unique<TbbScene>(scene);
     } catch (const std::bad_alloc&) {
-      const double bytes = static_cast<double>(scene_bytes(scene));
-      throw ResourceError(fmt::format(
-          "tbb: out of host memory making the backend's resident copy of the scene ({:.1f} {})",
-          bytes >= 1048576.0 ? bytes / 1048576.0 : bytes / 1024.0,
-          bytes >= 1048576.0 ? "MiB" : "KiB"));
+      throw out_of_memory(scene);
     }
+  }
+
+  // The same checks, and the caller's buffers become the resident scene: no copy.
+  std::unique_ptr<DeviceScene> adopt(PreparedScene&& scene) override {
+    check_backend_supports(*this, scene.info);
+    check_prepared_scene(scene, "tbb");
+    try {
+      if (test_fault(TestFault::TbbAlloc)) throw std::bad_alloc();
+      return std::make_unique<TbbScene>(std::move(scene));
+    } catch (const std::bad_alloc&) {
+      throw out_of_memory(scene);
+    }
+  }
+
+  static ResourceError out_of_memory(const PreparedScene& scene) {
+    const double bytes = static_cast<double>(scene_bytes(scene));
+    return ResourceError(fmt::format(
+        "tbb: out of host memory making the backend's resident copy of the scene ({:.1f} {})",
+        bytes >= 1048576.0 ? bytes / 1048576.0 : bytes / 1024.0,
+        bytes >= 1048576.0 ? "MiB" : "KiB"));
   }
 
   RenderTimings render(DeviceScene& ds, const FrameParams& frame,

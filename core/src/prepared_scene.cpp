@@ -100,17 +100,24 @@ PreparedScene prepare_scene(const Scene& scene, PackedLayout&& layout, std::uint
   return p;
 }
 
+namespace {
+
+// Entry 3 k + c of tri_vertices: corner c of primitive k, or zeros (see tri_vertices_of).
+float4 tri_vertex(const PreparedScene& scene, std::size_t k, int c) {
+  const OctPrim& p = scene.prims[k];
+  const std::int32_t v = c == 0 ? p.v0 : (c == 1 ? p.v1 : p.v2);
+  const bool triangle = (p.meta >> OCT_PRIM_KIND_SHIFT) == OCT_PRIM_TRIANGLE;
+  return triangle && v >= 0 && static_cast<std::size_t>(v) < scene.vertices.size()
+             ? scene.vertices[static_cast<std::size_t>(v)]
+             : float4{0, 0, 0, 0};
+}
+
+}  // namespace
+
 std::vector<float4> tri_vertices_of(const PreparedScene& scene) {
   std::vector<float4> out = sized_for_filling<float4>(3 * scene.prims.size());
   for_blocks(scene.prims.size(), [&](std::size_t k) {
-    const OctPrim& p = scene.prims[k];
-    const bool triangle = (p.meta >> OCT_PRIM_KIND_SHIFT) == OCT_PRIM_TRIANGLE;
-    const std::int32_t v[3] = {p.v0, p.v1, p.v2};
-    for (int c = 0; c < 3; ++c)
-      out[3 * k + c] =
-          triangle && v[c] >= 0 && static_cast<std::size_t>(v[c]) < scene.vertices.size()
-              ? scene.vertices[static_cast<std::size_t>(v[c])]
-              : float4{0, 0, 0, 0};
+    for (int c = 0; c < 3; ++c) out[3 * k + c] = tri_vertex(scene, k, c);
   });
   return out;
 }
@@ -183,14 +190,15 @@ void check_prepared_scene(const PreparedScene& scene, const std::string& backend
   within("vertices", i.vertex_count, scene.vertices.size());
   within("tri_vertices (3 per primitive)", 3 * std::uint64_t{i.prim_count},
          scene.tri_vertices.size());
-  {
-    const std::vector<float4> want = tri_vertices_of(scene);
-    for (std::size_t k = 0; k < std::min(want.size(), scene.tri_vertices.size()); ++k)
-      if (std::memcmp(&want[k], &scene.tri_vertices[k], sizeof(float4)) != 0)
-        throw Error(
-            fmt::format("{} upload: tri_vertices entry {} is not corner {} of primitive "
-                        "{} (tri_vertices_of gives the buffer)",
-                        backend, k, k % 3, k / 3));
+  // Entry by entry, without building the expected buffer (a fresh 48 bytes a primitive).
+  for (std::size_t k = 0;
+       k < std::min<std::size_t>(3 * scene.prims.size(), scene.tri_vertices.size()); ++k) {
+    const float4 want = tri_vertex(scene, k / 3, static_cast<int>(k % 3));
+    if (std::memcmp(&want, &scene.tri_vertices[k], sizeof(float4)) != 0)
+      throw Error(
+          fmt::format("{} upload: tri_vertices entry {} is not corner {} of primitive "
+                      "{} (tri_vertices_of gives the buffer)",
+                      backend, k, k % 3, k / 3));
   }
   within("spheres", i.sphere_count, scene.spheres.size());
   within("materials", i.material_count, scene.materials.size());

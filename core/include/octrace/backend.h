@@ -53,6 +53,11 @@ class Backend {
   virtual std::uint32_t supported_traversals() const = 0;
 
   virtual std::unique_ptr<DeviceScene> upload(const PreparedScene& scene) = 0;
+  // upload, for a caller that no longer needs the buffers: a backend whose device memory is host
+  // memory (TBB) keeps them instead of copying them (24 to 30 ms and 15 MB of the bunny's upload
+  // on the development VM, most of it faulting in fresh pages). Afterwards `scene` still holds its
+  // info and layout_stats, but its buffers may be empty. The default uploads a copy.
+  virtual std::unique_ptr<DeviceScene> adopt(PreparedScene&& scene) { return upload(scene); }
   // pixels is resized to width * height, row order, top row first.
   virtual RenderTimings render(DeviceScene& scene, const FrameParams& frame,
                                std::vector<OctPixel>& pixels) = 0;
