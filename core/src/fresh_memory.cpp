@@ -1,6 +1,7 @@
 #include "fresh_memory.h"
 
 #include <cstdint>
+#include <mutex>
 #include <new>
 
 #if defined(__linux__)
@@ -24,6 +25,61 @@ struct MappedHeader {
   void* base;
   std::size_t length;
 };
+
+// Blocks given back, kept mapped for the next allocation instead of unmapped: a build's lists are
+// freed when it ends, and the next build (a benchmark's repeats, an animation's frames, the next
+// scene) would otherwise map, fault in and zero the same memory again. On the development VM
+// that was a fifth of a small scene's build (the teapot's: 2 MiB zeroed per block, plus the
+// mapping and unmapping). At most kCacheBlocks blocks and kCacheBytes in all are kept; what does
+// not fit is unmapped as before. What a reused block holds is whatever its last user wrote, which
+// is fine for the callers' lists, which write every element before reading it (ScratchArray), and
+// for the monotonic arena, whose objects are constructed.
+constexpr std::size_t kCacheBlocks = 16;
+constexpr std::size_t kCacheBytes = std::size_t{64} << 20;
+
+struct CachedBlock {
+  void* block = nullptr;
+  std::size_t body = 0;  // usable bytes from block on, a multiple of kHugePage
+};
+
+class BlockCache {
+ public:
+  // A cached block of at least `body` bytes (the smallest such), or nullptr.
+  void* take(std::size_t body) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    std::size_t best = count_;
+    for (std::size_t i = 0; i < count_; ++i)
+      if (blocks_[i].body >= body && (best == count_ || blocks_[i].body < blocks_[best].body))
+        best = i;
+    if (best == count_) return nullptr;
+    void* block = blocks_[best].block;
+    bytes_ -= blocks_[best].body;
+    blocks_[best] = blocks_[--count_];
+    return block;
+  }
+  // Keeps the block if there is room; false if the caller must unmap it.
+  bool give(void* block, std::size_t body) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (count_ == kCacheBlocks || bytes_ + body > kCacheBytes) return false;
+    blocks_[count_++] = CachedBlock{block, body};
+    bytes_ += body;
+    return true;
+  }
+
+ private:
+  std::mutex mutex_;
+  CachedBlock blocks_[kCacheBlocks];
+  std::size_t count_ = 0, bytes_ = 0;
+};
+
+// Never destroyed: blocks freed during static destruction still find it, and the process's exit
+// releases what it holds.
+BlockCache& block_cache() {
+  static BlockCache* const cache = new BlockCache;
+  return *cache;
+}
+
+std::size_t huge_body(std::size_t bytes) { return (bytes + kHugePage - 1) / kHugePage * kHugePage; }
 #endif
 
 }  // namespace
@@ -33,8 +89,9 @@ void* HugePageResource::do_allocate(std::size_t bytes, std::size_t alignment) {
   if (bytes >= kMinHintBytes && alignment <= kHugePage) {
     // Room for the header page in front, the block rounded up to whole huge pages, and the slack
     // that lets it start on a huge-page boundary.
+    const std::size_t body = huge_body(bytes);
+    if (void* cached = block_cache().take(body)) return cached;
     const std::size_t page = static_cast<std::size_t>(sysconf(_SC_PAGESIZE));
-    const std::size_t body = (bytes + kHugePage - 1) / kHugePage * kHugePage;
     const std::size_t length = body + kHugePage + page;
     void* base = mmap(nullptr, length, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
     if (base == MAP_FAILED) throw std::bad_alloc();
@@ -56,6 +113,10 @@ void HugePageResource::do_deallocate(void* p, std::size_t bytes, std::size_t ali
   // do_allocate mapped every block of this size and alignment itself.
   if (bytes >= kMinHintBytes && alignment <= kHugePage) {
     const MappedHeader h = static_cast<MappedHeader*>(p)[-1];
+    // The header records the mapping; the usable body runs from p to its end, less the slack.
+    const std::size_t body =
+        h.length - static_cast<std::size_t>(static_cast<char*>(p) - static_cast<char*>(h.base));
+    if (block_cache().give(p, body / kHugePage * kHugePage)) return;
     munmap(h.base, h.length);
     return;
   }
