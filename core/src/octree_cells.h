@@ -16,6 +16,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <glm/glm.hpp>
 
 namespace octrace::cells {
@@ -80,6 +82,59 @@ inline bool sat_triangle_cube(const glm::dvec3& v0, const glm::dvec3& v1, const 
       return false;
   }
   return true;
+}
+
+// Two doubles in one vector register (SSE2 on x86-64, NEON on ARM64), through the GCC and Clang
+// vector extension, and the lane masks their comparisons give.
+using Double2 = double __attribute__((vector_size(16)));
+using Mask2 = std::int64_t __attribute__((vector_size(16)));
+
+inline Double2 abs2(Double2 v) {
+  Mask2 bits;
+  std::memcpy(&bits, &v, sizeof v);
+  bits &= Mask2{INT64_MAX, INT64_MAX};
+  std::memcpy(&v, &bits, sizeof v);
+  return v;
+}
+
+// sat_triangle_cube for two cubes at once, lane l of (cx, cy, cz) and h being cube l's centre and
+// half-size: bit l of the result is set when sat_triangle_cube(a - c_l, b - c_l, c - c_l, h_l)
+// would return true. Each lane evaluates the same floating-point expressions in the same order
+// (the differences, glm's cross and dot products as they are written in glm, each projection and
+// radius), only all of them instead of stopping at the first separating axis: the octree builder
+// runs this test for most primitives that straddle a node's children, and there the scalar test's
+// early exits mispredicted and took a third of a small scene's build. tests/test_octree_exact.cpp
+// checks that the builder's trees are those of the scalar test.
+inline unsigned sat_triangle_cubes2(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c,
+                                    Double2 cx, Double2 cy, Double2 cz, Double2 h) {
+  const auto separated = [](Double2 p0, Double2 p1, Double2 p2, Double2 r) {
+    return ((p0 > r) & (p1 > r) & (p2 > r)) | ((p0 < -r) & (p1 < -r) & (p2 < -r));
+  };
+  const Double2 v0x = a.x - cx, v0y = a.y - cy, v0z = a.z - cz;
+  const Double2 v1x = b.x - cx, v1y = b.y - cy, v1z = b.z - cz;
+  const Double2 v2x = c.x - cx, v2y = c.y - cy, v2z = c.z - cz;
+  Mask2 sep =
+      separated(v0x, v1x, v2x, h) | separated(v0y, v1y, v2y, h) | separated(v0z, v1z, v2z, h);
+  const Double2 ex[3] = {v1x - v0x, v2x - v1x, v0x - v2x};
+  const Double2 ey[3] = {v1y - v0y, v2y - v1y, v0y - v2y};
+  const Double2 ez[3] = {v1z - v0z, v2z - v1z, v0z - v2z};
+  // glm::cross(edges[0], edges[1]) and glm::dot(n, v0).
+  const Double2 nx = ey[0] * ez[1] - ey[1] * ez[0];
+  const Double2 ny = ez[0] * ex[1] - ez[1] * ex[0];
+  const Double2 nz = ex[0] * ey[1] - ex[1] * ey[0];
+  const Double2 d = nx * v0x + ny * v0y + nz * v0z;
+  // !(|d| <= r) in the scalar test, so a NaN separates here too.
+  sep |= ~(abs2(d) <= h * (abs2(nx) + abs2(ny) + abs2(nz)));
+  for (int k = 0; k < 3; ++k) {
+    const Double2 x = ex[k], y = ey[k], z = ez[k];
+    sep |=
+        separated(y * v0z - z * v0y, y * v1z - z * v1y, y * v2z - z * v2y, h * (abs2(z) + abs2(y)));
+    sep |=
+        separated(z * v0x - x * v0z, z * v1x - x * v1z, z * v2x - x * v2z, h * (abs2(z) + abs2(x)));
+    sep |=
+        separated(x * v0y - y * v0x, x * v1y - y * v1x, x * v2y - y * v2x, h * (abs2(y) + abs2(x)));
+  }
+  return static_cast<unsigned>((sep[0] == 0) | (sep[1] == 0) << 1);
 }
 
 // The half-size of the cube the overlap tests use for a node: the float cube, in double, grown by

@@ -174,12 +174,19 @@ class Classifier {
     unsigned result = candidates & holding;
     unsigned rest = candidates & ~holding;
     if (rest == 0) return result;
-    // triangle_box_overlap, inline: the same expressions, so the same answers.
+    // triangle_box_overlap for the rest, two children at a time (sat_triangle_cubes2: the same
+    // expressions, so the same answers). An odd child out runs in both lanes.
     const glm::dvec3 a = to_d(p.v[0]), b = to_d(p.v[1]), c = to_d(p.v[2]);
-    for (; rest != 0; rest &= rest - 1) {
-      const int o = std::countr_zero(rest);
-      const glm::dvec3& bc = f.dcentres[o];
-      if (sat_triangle_cube(a - bc, b - bc, c - bc, f.enlarged[o])) result |= 1u << o;
+    while (rest != 0) {
+      const int o0 = std::countr_zero(rest);
+      rest &= rest - 1;
+      const int o1 = rest != 0 ? std::countr_zero(rest) : o0;
+      rest &= rest - 1;
+      const unsigned lanes = sat_triangle_cubes2(
+          a, b, c, Double2{f.dcentres[o0].x, f.dcentres[o1].x},
+          Double2{f.dcentres[o0].y, f.dcentres[o1].y}, Double2{f.dcentres[o0].z, f.dcentres[o1].z},
+          Double2{f.enlarged[o0], f.enlarged[o1]});
+      result |= (lanes & 1u) << o0 | (lanes >> 1) << o1;
     }
     return result;
   }
