@@ -135,7 +135,8 @@ TEST(OctreeExact, SoupsNearAndFarFromTheOriginAreTheExactTestsTrees) {
 }
 
 TEST(OctreeExact, BuiltinScenesAreTheExactTestsTrees) {
-  for (const char* spec : {"builtin:boxes", "builtin:room", "builtin:default"}) {
+  for (const char* spec :
+       {"builtin:boxes", "builtin:room", "builtin:default", "builtin:points:3000"}) {
     SCOPED_TRACE(spec);
     expect_exact(load_scene(spec), OctreeParams{8, 2});
   }

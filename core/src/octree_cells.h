@@ -137,6 +137,23 @@ inline unsigned sat_triangle_cubes2(const glm::dvec3& a, const glm::dvec3& b, co
   return static_cast<unsigned>((sep[0] == 0) | (sep[1] == 0) << 1);
 }
 
+// sphere_box_overlap's test (Arvo's, strict: octree_cells.cpp) for two cubes at once, lane l of
+// (cx, cy, cz) and h being cube l's centre and half-size, for the sphere (c, r) with r already
+// |radius|: bit l of the result is set when that test says the sphere overlaps cube l. The same
+// expressions lane by lane; an axis on which the centre lies inside the cube adds 0.0 where the
+// scalar test adds nothing, which changes no sum of non-negative terms.
+inline unsigned sphere_cubes2(const glm::dvec3& c, double r, Double2 cx, Double2 cy, Double2 cz,
+                              Double2 h) {
+  const auto term = [&](double x, Double2 centre) {
+    const Double2 lo = centre - h, hi = centre + h;
+    const Double2 below = lo - x, above = x - hi;
+    return x < lo ? below * below : (x > hi ? above * above : Double2{0.0, 0.0});
+  };
+  const Double2 d2 = term(c.x, cx) + term(c.y, cy) + term(c.z, cz);
+  const Mask2 inside = d2 < r * r;
+  return static_cast<unsigned>((inside[0] != 0) | (inside[1] != 0) << 1);
+}
+
 // The half-size of the cube the overlap tests use for a node: the float cube, in double, grown by
 // the overlap margin.
 inline double enlarged_half(const glm::vec3& centre, float half) {

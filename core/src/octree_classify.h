@@ -202,10 +202,18 @@ class Classifier {
       candidates &= kSideOctants[a][s];
     }
     if (at_most_one(candidates)) return candidates;
+    // sphere_box_overlap for each candidate, two at a time (sphere_cubes2: the same expressions).
     unsigned result = 0;
-    for (unsigned rest = candidates; rest != 0; rest &= rest - 1) {
-      const int o = std::countr_zero(rest);
-      if (sphere_box_overlap(f.centres[o], f.half, centre, radius)) result |= 1u << o;
+    const Double2 h{static_cast<double>(f.half), static_cast<double>(f.half)};
+    for (unsigned rest = candidates; rest != 0;) {
+      const int o0 = std::countr_zero(rest);
+      rest &= rest - 1;
+      const int o1 = rest != 0 ? std::countr_zero(rest) : o0;
+      rest &= rest - 1;
+      const unsigned lanes = sphere_cubes2(c, r, Double2{f.dcentres[o0].x, f.dcentres[o1].x},
+                                           Double2{f.dcentres[o0].y, f.dcentres[o1].y},
+                                           Double2{f.dcentres[o0].z, f.dcentres[o1].z}, h);
+      result |= (lanes & 1u) << o0 | (lanes >> 1) << o1;
     }
     return result;
   }
