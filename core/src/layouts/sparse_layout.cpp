@@ -111,18 +111,29 @@ void add_ranges(std::size_t level, std::size_t size, std::vector<NodeRange>& ran
     ranges.push_back(NodeRange{level, b, std::min(size, b + kBlock), 0});
 }
 
+// Runs f(k) for every range, on TBB's threads when there are at least two full blocks of nodes in
+// all. A small tree has one short range per level, and handing those to TBB cost more than
+// writing them (the teapot's packing: a tenth of its build).
+template <class F>
+void for_ranges(const std::vector<NodeRange>& ranges, const F& f) {
+  std::size_t nodes = 0;
+  for (const NodeRange& r : ranges) nodes += r.end - r.begin;
+  if (nodes < 2 * kBlock) {
+    for (std::size_t k = 0; k < ranges.size(); ++k) f(k);
+    return;
+  }
+  for_blocks(ranges.size(), f, 1);
+}
+
 // Numbers the stored nodes: after this, ranges[k].first is the sparse index of range k's first
 // stored node; returns how many are stored.
 template <class Stored>
 std::uint64_t number_ranges(std::vector<NodeRange>& ranges, const Stored& is_stored) {
-  for_blocks(
-      ranges.size(),
-      [&](std::size_t k) {
-        NodeRange& r = ranges[k];
-        r.first = 0;
-        for (std::size_t i = r.begin; i < r.end; ++i) r.first += is_stored(r.level, i);
-      },
-      1);
+  for_ranges(ranges, [&](std::size_t k) {
+    NodeRange& r = ranges[k];
+    r.first = 0;
+    for (std::size_t i = r.begin; i < r.end; ++i) r.first += is_stored(r.level, i);
+  });
   std::uint64_t count = 0;
   for (NodeRange& r : ranges) r.first = std::exchange(count, count + r.first);
   return count;
@@ -137,14 +148,11 @@ void pack_sparse(const CanonicalOctree& tree, const LayoutLimits& limits, Packed
   const std::uint64_t count =
       number_ranges(ranges, [&](std::size_t, std::size_t i) { return stored(tree, i); });
   std::vector<std::uint32_t> index = sized_for_filling<std::uint32_t>(nodes);
-  for_blocks(
-      ranges.size(),
-      [&](std::size_t k) {
-        std::uint64_t c = ranges[k].first;
-        for (std::size_t i = ranges[k].begin; i < ranges[k].end; ++i)
-          index[i] = stored(tree, i) ? static_cast<std::uint32_t>(c++) : 0u;
-      },
-      1);
+  for_ranges(ranges, [&](std::size_t k) {
+    std::uint64_t c = ranges[k].first;
+    for (std::size_t i = ranges[k].begin; i < ranges[k].end; ++i)
+      index[i] = stored(tree, i) ? static_cast<std::uint32_t>(c++) : 0u;
+  });
   const std::uint64_t refs = tree.leaf_prims.size();
   const std::uint64_t bytes = checked_bytes(nodes, count, refs, limits);
   copy_refs(tree.leaf_prims, static_cast<std::size_t>(refs), out);
@@ -185,19 +193,16 @@ void pack_sparse_levels(const Levels& levels, const LayoutLimits& limits, Packed
   for (std::size_t d = 0; d < lv.size(); ++d)
     index[d] = sized_for_filling<std::uint32_t>(lv[d].size());
   std::vector<std::array<std::uint64_t, 3>> kinds(ranges.size());  // leaves, empty, internal
-  for_blocks(
-      ranges.size(),
-      [&](std::size_t k) {
-        const NodeRange& r = ranges[k];
-        std::uint64_t c = r.first;
-        kinds[k] = {0, 0, 0};
-        for (std::size_t i = r.begin; i < r.end; ++i) {
-          const std::int32_t kind = lv[r.level][i].kind;
-          ++kinds[k][kind == OCT_NODE_LEAF ? 0 : kind == OCT_NODE_EMPTY_LEAF ? 1 : 2];
-          index[r.level][i] = is_stored(r.level, i) ? static_cast<std::uint32_t>(c++) : 0u;
-        }
-      },
-      1);
+  for_ranges(ranges, [&](std::size_t k) {
+    const NodeRange& r = ranges[k];
+    std::uint64_t c = r.first;
+    kinds[k] = {0, 0, 0};
+    for (std::size_t i = r.begin; i < r.end; ++i) {
+      const std::int32_t kind = lv[r.level][i].kind;
+      ++kinds[k][kind == OCT_NODE_LEAF ? 0 : kind == OCT_NODE_EMPTY_LEAF ? 1 : 2];
+      index[r.level][i] = is_stored(r.level, i) ? static_cast<std::uint32_t>(c++) : 0u;
+    }
+  });
   std::uint64_t leaves = 0, empty = 0, internal = 0;
   for (const auto& k : kinds) {
     leaves += k[0];
@@ -208,23 +213,19 @@ void pack_sparse_levels(const Levels& levels, const LayoutLimits& limits, Packed
   const std::uint64_t bytes = checked_bytes(nodes, count, refs, limits);
   copy_refs(levels.leaf_prims, static_cast<std::size_t>(refs), out);
   out.sparse_nodes = sized_for_filling<OctSparseNode>(static_cast<std::size_t>(count));
-  for_blocks(
-      ranges.size(),
-      [&](std::size_t k) {
-        const NodeRange& r = ranges[k];
-        const std::size_t d = r.level;
-        for (std::size_t i = r.begin; i < r.end; ++i) {
-          if (!is_stored(d, i)) continue;
-          const LevelNode& n = lv[d][i];
-          out.sparse_nodes[index[d][i]] =
-              n.kind == OCT_NODE_INTERNAL
-                  ? internal_record(
-                        [&](std::uint32_t o) { return lv[d + 1][n.first_child + o].kind; },
-                        [&](std::uint32_t o) { return index[d + 1][n.first_child + o]; })
-                  : leaf_record(n.kind, n.begin, n.count);
-        }
-      },
-      1);
+  for_ranges(ranges, [&](std::size_t k) {
+    const NodeRange& r = ranges[k];
+    const std::size_t d = r.level;
+    for (std::size_t i = r.begin; i < r.end; ++i) {
+      if (!is_stored(d, i)) continue;
+      const LevelNode& n = lv[d][i];
+      out.sparse_nodes[index[d][i]] =
+          n.kind == OCT_NODE_INTERNAL
+              ? internal_record([&](std::uint32_t o) { return lv[d + 1][n.first_child + o].kind; },
+                                [&](std::uint32_t o) { return index[d + 1][n.first_child + o]; })
+              : leaf_record(n.kind, n.begin, n.count);
+    }
+  });
   set_stats(count, refs, bytes, leaves, empty, internal, static_cast<int>(lv.size()) - 1, out);
 }
 
