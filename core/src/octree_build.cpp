@@ -297,7 +297,7 @@ void build_levels(const Classifier& classifier, const OctreeParams& params, bool
           n.first_child = static_cast<std::uint32_t>(child);
           for (int o = 0; o < 8; ++o) {
             LevelNode& ch = next[child++];
-            ch.centre = octree_child_centre(n.centre, n.half, o);
+            ch.centre = cells::child_centre(n.centre, n.half, o);
             ch.half = n.half * 0.5f;
             ch.key = morton_child_key(n.key, static_cast<std::uint32_t>(o));
             ch.count = counts[static_cast<std::size_t>(o)];

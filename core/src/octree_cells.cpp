@@ -185,10 +185,7 @@ void root_cube(const DBox& all, const glm::vec3& origin, int max_depth, glm::vec
 using cells::to_d;
 
 glm::vec3 octree_child_centre(const glm::vec3& centre, float half, int octant) {
-  const float q = half * 0.5f;
-  return glm::vec3((octant & 1) ? centre.x + q : centre.x - q,
-                   (octant & 2) ? centre.y + q : centre.y - q,
-                   (octant & 4) ? centre.z + q : centre.z - q);
+  return cells::child_centre(centre, half, octant);
 }
 
 bool triangle_box_overlap(const glm::vec3& centre, float half, const glm::vec3& a,

@@ -154,6 +154,15 @@ inline unsigned sphere_cubes2(const glm::dvec3& c, double r, Double2 cx, Double2
   return static_cast<unsigned>((inside[0] != 0) | (inside[1] != 0) << 1);
 }
 
+// octree_child_centre (octrace/octree.h), inline for the builder's loops; the public function
+// returns this.
+inline glm::vec3 child_centre(const glm::vec3& centre, float half, int octant) {
+  const float q = half * 0.5f;
+  return glm::vec3((octant & 1) ? centre.x + q : centre.x - q,
+                   (octant & 2) ? centre.y + q : centre.y - q,
+                   (octant & 4) ? centre.z + q : centre.z - q);
+}
+
 // The half-size of the cube the overlap tests use for a node: the float cube, in double, grown by
 // the overlap margin.
 inline double enlarged_half(const glm::vec3& centre, float half) {

@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <cstring>
 #include <glm/glm.hpp>
+#include <limits>
 #include <type_traits>
 
 #include "octrace/octree.h"
@@ -17,18 +18,33 @@
 
 namespace octrace::cells {
 
+// std::nextafter(f, -INFINITY) and std::nextafter(f, INFINITY) for a float that is not NaN, without
+// the library call (a node's classification frame takes up to twelve): one step of the bit
+// pattern away from or towards zero, and the smallest subnormal of the right sign from a zero.
+inline float next_float_down(float f) {
+  if (f == -INFINITY) return f;
+  if (f == 0.0f) return -std::numeric_limits<float>::denorm_min();
+  std::uint32_t bits;
+  std::memcpy(&bits, &f, sizeof bits);
+  bits = f > 0.0f ? bits - 1u : bits + 1u;
+  std::memcpy(&f, &bits, sizeof f);
+  return f;
+}
+
+inline float next_float_up(float f) { return -next_float_down(-f); }
+
 // The largest float not above d, and the smallest not below it. For a float x, x <= d exactly
 // when x <= float_at_or_below(d), so the candidate tests below can compare float bounds against
 // float thresholds and decide exactly what the double comparison would.
 inline float float_at_or_below(double d) {
   float f = static_cast<float>(d);
-  if (static_cast<double>(f) > d) f = std::nextafter(f, -INFINITY);
+  if (static_cast<double>(f) > d) f = next_float_down(f);
   return f;
 }
 
 inline float float_at_or_above(double d) {
   float f = static_cast<float>(d);
-  if (static_cast<double>(f) < d) f = std::nextafter(f, INFINITY);
+  if (static_cast<double>(f) < d) f = next_float_up(f);
   return f;
 }
 
@@ -93,7 +109,7 @@ struct ChildFrame {
   Float4 vside_lo[2], vside_hi[2], vface_lo[2], vface_hi[2];
 
   ChildFrame(const glm::vec3& centre, float parent_half) {
-    for (int o = 0; o < 8; ++o) centres[o] = octree_child_centre(centre, parent_half, o);
+    for (int o = 0; o < 8; ++o) centres[o] = child_centre(centre, parent_half, o);
     half = parent_half * 0.5f;
     for (int o = 0; o < 8; ++o) {
       dcentres[o] = to_d(centres[o]);
@@ -102,7 +118,7 @@ struct ChildFrame {
     for (int a = 0; a < 3; ++a) {
       for (int s = 0; s < 2; ++s) {
         const glm::vec3& c = centres[s << a];
-        const double h = enlarged_half(c, half);
+        const double h = enlarged[s << a];
         side_lo[a][s] = static_cast<double>(c[a]) - h;
         side_hi[a][s] = static_cast<double>(c[a]) + h;
         fside_lo[a][s] = float_at_or_above(side_lo[a][s]);
