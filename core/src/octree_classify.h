@@ -105,6 +105,8 @@ struct ChildFrame {
   double enlarged[8];
   // The children's float cubes themselves, per axis and side.
   float face_lo[3][2], face_hi[3][2];
+  // The same in double, as the sphere test computes them (centre -+ half, no margin).
+  double dface_lo[3][2], dface_hi[3][2];
   // fside_* and face_* per side, one axis per lane.
   Float4 vside_lo[2], vside_hi[2], vface_lo[2], vface_hi[2];
 
@@ -125,6 +127,8 @@ struct ChildFrame {
         fside_hi[a][s] = float_at_or_below(side_hi[a][s]);
         face_lo[a][s] = c[a] - half;
         face_hi[a][s] = c[a] + half;
+        dface_lo[a][s] = dcentres[s << a][a] - static_cast<double>(half);
+        dface_hi[a][s] = dcentres[s << a][a] + static_cast<double>(half);
       }
     }
     for (int s = 0; s < 2; ++s) {
@@ -211,13 +215,35 @@ class Classifier {
     const glm::dvec3 c = to_d(centre);
     const double r = std::fabs(static_cast<double>(radius));
     unsigned candidates = 0xff;
+    // Bitwise operators instead of && and ?:, so that the answers, close to random for the
+    // straddling spheres, are not branched on.
     for (int a = 0; a < 3; ++a) {
       const double lo = c[a] - r, hi = c[a] + r;
-      const unsigned s = (lo <= f.side_hi[a][0] && hi >= f.side_lo[a][0] ? 1u : 0u) |
-                         (lo <= f.side_hi[a][1] && hi >= f.side_lo[a][1] ? 2u : 0u);
+      const unsigned s = (static_cast<unsigned>(lo <= f.side_hi[a][0]) &
+                          static_cast<unsigned>(hi >= f.side_lo[a][0])) |
+                         (static_cast<unsigned>(lo <= f.side_hi[a][1]) &
+                          static_cast<unsigned>(hi >= f.side_lo[a][1]))
+                             << 1;
       candidates &= kSideOctants[a][s];
     }
     if (at_most_one(candidates)) return candidates;
+    // The exact test adds (lo - x)^2 on an axis where the centre x lies below the cube's lower
+    // face lo (and (x - hi)^2 above the upper one) to a sum of such non-negative terms, and
+    // rounding is monotonic: where that difference, computed as the test computes it, is at least
+    // r, the sum is at least r * r and the test says no. Such sides drop out before any test (in
+    // the thesis's cloud, the neighbours that a sphere only touches). What is left is tested; a
+    // single child left is tested too, since more than one reached the enlarged cubes above.
+    for (int a = 0; a < 3; ++a) {
+      unsigned s = 0;
+      for (int side = 0; side < 2; ++side) {
+        const double lo = f.dface_lo[a][side], hi = f.dface_hi[a][side];
+        const unsigned out =
+            (static_cast<unsigned>(c[a] < lo) & static_cast<unsigned>(lo - c[a] >= r)) |
+            (static_cast<unsigned>(c[a] > hi) & static_cast<unsigned>(c[a] - hi >= r));
+        s |= (out ^ 1u) << side;
+      }
+      candidates &= kSideOctants[a][s];
+    }
     // sphere_box_overlap for each candidate, two at a time (sphere_cubes2: the same expressions).
     unsigned result = 0;
     const Double2 h{static_cast<double>(f.half), static_cast<double>(f.half)};
