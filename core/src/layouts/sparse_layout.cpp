@@ -170,11 +170,61 @@ void pack_sparse(const CanonicalOctree& tree, const LayoutLimits& limits, Packed
   set_stats(count, refs, bytes, tree.leaves, tree.empty_leaves, tree.internal, tree.depth, out);
 }
 
+namespace {
+
+// pack_sparse_levels for a tree of fewer than 2 * kBlock nodes, on this thread: one pass counts
+// the stored nodes of each level, and one writes them. A level's stored nodes are the non-empty
+// children of the level above's internal nodes, in order, so a counter running over those
+// children gives each internal node the sparse index of its first stored child, without the
+// per-node index arrays that the blocks below need (a third of a small tree's packing).
+void pack_sparse_levels_serial(const Levels& levels, std::uint64_t nodes,
+                               const LayoutLimits& limits, PackedLayout& out) {
+  const auto& lv = levels.nodes;
+  std::vector<std::uint64_t> stored(lv.size(), 0);
+  std::uint64_t leaves = 0, empty = 0, internal = 0, count = 0;
+  for (std::size_t d = 0; d < lv.size(); ++d) {
+    for (std::size_t i = 0; i < lv[d].size(); ++i) {
+      const std::int32_t kind = lv[d][i].kind;
+      leaves += kind == OCT_NODE_LEAF;
+      empty += kind == OCT_NODE_EMPTY_LEAF;
+      internal += kind == OCT_NODE_INTERNAL;
+      stored[d] += (d == 0 && i == 0) || kind != OCT_NODE_EMPTY_LEAF;
+    }
+    count += stored[d];
+  }
+  const std::uint64_t refs = levels.leaf_prims.size();
+  const std::uint64_t bytes = checked_bytes(nodes, count, refs, limits);
+  copy_refs(levels.leaf_prims, static_cast<std::size_t>(refs), out);
+  out.sparse_nodes = sized_for_filling<OctSparseNode>(static_cast<std::size_t>(count));
+  std::uint64_t at = 0;
+  for (std::size_t d = 0; d < lv.size(); ++d) {
+    auto child_at = static_cast<std::uint32_t>(at + stored[d]);  // the next level's next node
+    for (std::size_t i = 0; i < lv[d].size(); ++i) {
+      const LevelNode& n = lv[d][i];
+      if (n.kind == OCT_NODE_INTERNAL) {
+        out.sparse_nodes[at++] =
+            internal_record([&](std::uint32_t o) { return lv[d + 1][n.first_child + o].kind; },
+                            [&](std::uint32_t) { return child_at; });
+        for (std::uint32_t o = 0; o < 8u; ++o)
+          child_at += lv[d + 1][n.first_child + o].kind != OCT_NODE_EMPTY_LEAF;
+      } else if ((d == 0 && i == 0) || n.kind != OCT_NODE_EMPTY_LEAF) {
+        out.sparse_nodes[at++] = leaf_record(n.kind, n.begin, n.count);
+      }
+    }
+  }
+  set_stats(count, refs, bytes, leaves, empty, internal, static_cast<int>(lv.size()) - 1, out);
+}
+
+}  // namespace
+
 // The same from the levels: a node's sparse index is its range's first plus the stored nodes
 // before it in the range, so each range writes its own nodes, and an internal node finds its
 // children's indices the same way in the next level.
 void pack_sparse_levels(const Levels& levels, const LayoutLimits& limits, PackedLayout& out) {
   const auto& lv = levels.nodes;
+  std::uint64_t all_nodes = 0;
+  for (const auto& level : lv) all_nodes += level.size();
+  if (all_nodes < 2 * kBlock) return pack_sparse_levels_serial(levels, all_nodes, limits, out);
   const auto is_stored = [&](std::size_t d, std::size_t i) {
     return (d == 0 && i == 0) || lv[d][i].kind != OCT_NODE_EMPTY_LEAF;
   };
