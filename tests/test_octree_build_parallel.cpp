@@ -106,6 +106,7 @@ TEST(OctreeBuildParallel, AutoGoesParallelOnlyForLargeScenes) {
   tbb::task_arena arena(2);
   arena.execute([] {
     EXPECT_EQ(build_octree(make_soup(500, 3), OctreeParams{6, 4}).build_threads, 1);
+    EXPECT_EQ(build_octree(make_soup(2000, 3), OctreeParams{6, 4}).build_threads, 2);
     EXPECT_EQ(build_octree(make_soup(40000, 3, 0.2f), OctreeParams{6, 4}).build_threads, 2);
   });
   tbb::task_arena single(1);

@@ -49,15 +49,20 @@ using cells::enlarged_half;
 using cells::PrimRef;
 using cells::to_d;
 
-// OctreeBuildMode::Auto builds smaller scenes on the calling thread. The threshold is the earlier
-// std::thread build's, kept: such a tree takes a few milliseconds at most, and its parallel
-// speed-up has not been measured (the development machine had no idle core to show one).
-constexpr std::size_t kParallelMinPrims = 20000;
+// OctreeBuildMode::Auto builds smaller scenes on the calling thread. On the development VM, in
+// runs where the second core was free, two threads built the teapot (6,320 triangles) 1.3 to 1.5
+// times as fast as one and the 948-triangle bunny 1.2 to 1.3 times; in runs where another job had
+// it, they took 0 to 10% longer. A 36-triangle scene took up to twice as long (of 15 us), so the
+// threshold keeps scenes of a few dozen primitives serial.
+constexpr std::size_t kParallelMinPrims = 512;
 
 // A node's primitives are classified in chunks of at most this many, the unit of parallel work.
 // Small enough that the root's list keeps every thread busy, large enough that the per-chunk setup
-// (the children's cubes) is noise.
+// (the children's cubes) is noise. A parallel build of a small scene cuts its root's list into
+// eight chunks, of at least kMinChunkPrims: else the first levels of a scene of a few thousand
+// primitives would run on one thread. The chunks decide only who classifies what, not the result.
 constexpr std::uint32_t kChunkPrims = 2048;
+constexpr std::uint32_t kMinChunkPrims = 256;
 
 // A level's nodes are decided in blocks of this many, the unit of parallel work there.
 constexpr std::uint32_t kBlockNodes = 1024;
@@ -202,19 +207,22 @@ void build_levels(const Classifier& classifier, const OctreeParams& params, bool
   ScratchArray<Chunk> chunks(pages, refs.size() / 64);
   ScratchArray<NodeBlock> blocks(pages, refs.size() / kBlockNodes + 1);
   const auto leaf_limit = static_cast<std::uint32_t>(params.max_prims_per_leaf);
+  const std::uint32_t chunk_prims = parallel ? static_cast<std::uint32_t>(std::clamp<std::size_t>(
+                                                   refs.size() / 8, kMinChunkPrims, kChunkPrims))
+                                             : kChunkPrims;
   for (int depth = 0;; ++depth) {
     std::pmr::vector<LevelNode>& level = out.nodes.back();
     std::size_t chunk_count = 0;
     for (const LevelNode& n : level)
       if (depth < params.max_depth && n.count > leaf_limit)
-        chunk_count += (n.count + kChunkPrims - 1) / kChunkPrims;
+        chunk_count += (n.count + chunk_prims - 1) / chunk_prims;
     chunks.reset(chunk_count);
     chunk_count = 0;
     for (std::uint32_t i = 0; depth < params.max_depth && i < level.size(); ++i) {
       const LevelNode& n = level[i];
       if (n.count <= leaf_limit) continue;
-      for (std::uint32_t b = n.begin, end = n.begin + n.count; b < end; b += kChunkPrims)
-        chunks[chunk_count++] = Chunk{i, b, std::min(b + kChunkPrims, end)};
+      for (std::uint32_t b = n.begin, end = n.begin + n.count; b < end; b += chunk_prims)
+        chunks[chunk_count++] = Chunk{i, b, std::min(b + chunk_prims, end)};
     }
     sets.reset(refs.size());
     for_each_index(parallel, chunks.size(), [&](std::size_t c) {
