@@ -1,5 +1,7 @@
 #include "fresh_memory.h"
 
+#include <algorithm>
+#include <bit>
 #include <cstdint>
 #include <mutex>
 #include <new>
@@ -82,6 +84,48 @@ BlockCache& block_cache() {
 std::size_t huge_body(std::size_t bytes) { return (bytes + kHugePage - 1) / kHugePage * kHugePage; }
 #endif
 
+// The same for the blocks below kMinHintBytes, which come from operator new: glibc gives the top
+// of its heap back to the system when a build frees them, and the next build faulted the same
+// pages in again, 4 KiB at a time (the 948-triangle bunny: 53 faults per build, about 10 us each
+// on the development VM, as long as the rest of its build). Blocks are rounded up to powers of
+// two from 4 KiB, all aligned to kSmallAlign, and up to kSmallPerClass of each size are kept
+// (4 MiB at most).
+constexpr std::size_t kSmallAlign = 64;
+constexpr int kSmallMinLog = 12;
+constexpr int kSmallClasses = 7;  // 4 KiB .. 256 KiB
+constexpr std::size_t kSmallPerClass = 8;
+static_assert((std::size_t{1} << (kSmallMinLog + kSmallClasses - 1)) >= kMinHintBytes);
+
+int small_class(std::size_t bytes) {
+  return std::max(static_cast<int>(std::bit_width(std::max<std::size_t>(bytes, 1) - 1)),
+                  kSmallMinLog) -
+         kSmallMinLog;
+}
+
+class SmallCache {
+ public:
+  void* take(int c) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    return count_[c] == 0 ? nullptr : blocks_[c][--count_[c]];
+  }
+  bool give(int c, void* p) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (count_[c] == kSmallPerClass) return false;
+    blocks_[c][count_[c]++] = p;
+    return true;
+  }
+
+ private:
+  std::mutex mutex_;
+  void* blocks_[kSmallClasses][kSmallPerClass] = {};
+  std::size_t count_[kSmallClasses] = {};
+};
+
+SmallCache& small_cache() {
+  static SmallCache* const cache = new SmallCache;
+  return *cache;
+}
+
 }  // namespace
 
 void* HugePageResource::do_allocate(std::size_t bytes, std::size_t alignment) {
@@ -105,6 +149,11 @@ void* HugePageResource::do_allocate(std::size_t bytes, std::size_t alignment) {
     return block;
   }
 #endif
+  if (bytes < kMinHintBytes && alignment <= kSmallAlign) {
+    const int c = small_class(bytes);
+    if (void* cached = small_cache().take(c)) return cached;
+    return ::operator new (std::size_t{1} << (kSmallMinLog + c), std::align_val_t(kSmallAlign));
+  }
   return ::operator new(bytes, std::align_val_t(alignment));
 }
 
@@ -122,6 +171,11 @@ void HugePageResource::do_deallocate(void* p, std::size_t bytes, std::size_t ali
   }
 #endif
   // Unsized: clang does not declare the sized form without -fsized-deallocation.
+  if (bytes < kMinHintBytes && alignment <= kSmallAlign) {
+    if (!small_cache().give(small_class(bytes), p))
+      ::operator delete(p, std::align_val_t(kSmallAlign));
+    return;
+  }
   ::operator delete(p, std::align_val_t(alignment));
 }
 
