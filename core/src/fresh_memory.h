@@ -20,7 +20,9 @@
 namespace octrace {
 
 // Blocks of 2 MiB-aligned memory with the huge-page hint, for a std::pmr::monotonic_buffer_resource
-// to carve up; small blocks, and every block off Linux, come from operator new.
+// to carve up; small blocks, and every block off Linux, come from operator new. Freed blocks are
+// kept, process-wide and up to a bound, for the next allocation (fresh_memory.cpp), so a block may
+// hold a previous user's bytes.
 class HugePageResource final : public std::pmr::memory_resource {
  private:
   void* do_allocate(std::size_t bytes, std::size_t alignment) override;
