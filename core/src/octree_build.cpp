@@ -50,10 +50,10 @@ using cells::PrimRef;
 using cells::to_d;
 
 // OctreeBuildMode::Auto builds smaller scenes on the calling thread. On the development VM, in
-// runs where the second core was free, two threads built the teapot (6,320 triangles) 1.3 to 1.5
-// times as fast as one and the 948-triangle bunny 1.2 to 1.3 times; in runs where another job had
-// it, they took 0 to 10% longer. A 36-triangle scene took up to twice as long (of 15 us), so the
-// threshold keeps scenes of a few dozen primitives serial.
+// runs where the second core was free for part of the time, two threads built the teapot (6,320
+// triangles) 1.2 to 1.5 times as fast as one and the 948-triangle bunny 1.2 to 1.3 times; in runs
+// where another job had it, they took 0 to 10% longer. A 36-triangle scene took up to twice as long
+// (of 15 us), so the threshold keeps scenes of a few dozen primitives serial.
 constexpr std::size_t kParallelMinPrims = 512;
 
 // A node's primitives are classified in chunks of at most this many, the unit of parallel work.
