@@ -229,10 +229,10 @@ void build_levels(const Classifier& classifier, const OctreeParams& params, bool
       Chunk& ch = chunks[c];
       const LevelNode& n = level[ch.node];
       const ChildFrame frame(n.centre, n.half);
+      classifier.children(frame, &refs[ch.begin], ch.end - ch.begin, &sets[ch.begin]);
       std::uint64_t fields[2] = {0, 0};
       for (std::uint32_t r = ch.begin; r < ch.end; ++r) {
-        const unsigned s = classifier.children(frame, refs[r]);
-        sets[r] = static_cast<std::uint8_t>(s);
+        const unsigned s = sets[r];
         fields[0] += kCountFields[s][0];
         fields[1] += kCountFields[s][1];
       }

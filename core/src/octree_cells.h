@@ -97,16 +97,22 @@ inline Double2 abs2(Double2 v) {
   return v;
 }
 
-// sat_triangle_cube for two cubes at once, lane l of (cx, cy, cz) and h being cube l's centre and
-// half-size: bit l of the result is set when sat_triangle_cube(a - c_l, b - c_l, c - c_l, h_l)
-// would return true. Each lane evaluates the same floating-point expressions in the same order
-// (the differences, glm's cross and dot products as they are written in glm, each projection and
-// radius), only all of them instead of stopping at the first separating axis: the octree builder
-// runs this test for most primitives that straddle a node's children, and there the scalar test's
-// early exits mispredicted and took a third of a small scene's build. tests/test_octree_exact.cpp
-// checks that the builder's trees are those of the scalar test.
-inline unsigned sat_triangle_cubes2(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c,
-                                    Double2 cx, Double2 cy, Double2 cz, Double2 h) {
+// One point per lane.
+struct Point2 {
+  Double2 x, y, z;
+};
+
+// sat_triangle_cube for two (triangle, cube) pairs at once, lane l holding triangle l's corners a,
+// b, c and cube l's centre (cx, cy, cz) and half-size h: bit l of the result is set when
+// sat_triangle_cube(a_l - c_l, b_l - c_l, c_l - c_l, h_l) would return true. Each lane evaluates
+// the same floating-point expressions in the same order (the differences, glm's cross and dot
+// products as they are written in glm, each projection and radius), only all of them instead of
+// stopping at the first separating axis: the octree builder runs this test for most primitives
+// that straddle a node's children, and there the scalar test's early exits mispredicted and took a
+// third of a small scene's build. tests/test_octree_exact.cpp checks that the builder's trees are
+// those of the scalar test.
+inline unsigned sat_triangle_cubes2(const Point2& a, const Point2& b, const Point2& c, Double2 cx,
+                                    Double2 cy, Double2 cz, Double2 h) {
   const auto separated = [](Double2 p0, Double2 p1, Double2 p2, Double2 r) {
     return ((p0 > r) & (p1 > r) & (p2 > r)) | ((p0 < -r) & (p1 < -r) & (p2 < -r));
   };

@@ -4,6 +4,7 @@
 // the exact tests' answer, so the tree is theirs. Private to core/src.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <bit>
 #include <cmath>
@@ -169,15 +170,51 @@ class Classifier {
  public:
   explicit Classifier(std::size_t triangles) : triangles_(triangles) {}
 
-  // The children (bit o for octant o) that list the primitive. A box that reaches one child only
-  // needs no exact test: whatever part of the primitive lies in the parent lies in that child, so
-  // listing it is conservative either way. Otherwise each candidate child is tested exactly.
-  unsigned children(const ChildFrame& f, const PrimRef& p) const {
-    return p.id < triangles_ ? triangle_children(f, p) : sphere_children(f, p.v[0], p.v[1].x);
+  // The children (bit o for octant o) that list each of the n primitives from p on, into
+  // sets[0..n): the exact tests' answers, which the shortcuts give where they decide. The exact
+  // triangle tests left after the shortcuts are collected over a batch of primitives and run two
+  // at a time, each lane its own triangle and child, so that no lane idles where a triangle has an
+  // odd number of them (most have one to three).
+  void children(const ChildFrame& f, const PrimRef* p, std::uint32_t n, std::uint8_t* sets) const {
+    constexpr std::uint32_t kBatch = 64;
+    std::uint8_t test_prim[8 * kBatch], test_child[8 * kBatch];
+    for (std::uint32_t b = 0; b < n; b += kBatch) {
+      const std::uint32_t e = std::min(n, b + kBatch);
+      std::uint32_t tests = 0;
+      for (std::uint32_t i = b; i < e; ++i) {
+        unsigned rest = 0;
+        const unsigned s = p[i].id < triangles_ ? triangle_shortcuts(f, p[i], rest)
+                                                : sphere_children(f, p[i].v[0], p[i].v[1].x);
+        sets[i] = static_cast<std::uint8_t>(s);
+        for (; rest != 0; rest &= rest - 1) {
+          test_prim[tests] = static_cast<std::uint8_t>(i - b);
+          test_child[tests++] = static_cast<std::uint8_t>(std::countr_zero(rest));
+        }
+      }
+      for (std::uint32_t t = 0; t < tests; t += 2) {
+        const std::uint32_t u = t + 1 < tests ? t + 1 : t;  // an odd test out runs in both lanes
+        const PrimRef &p0 = p[b + test_prim[t]], &p1 = p[b + test_prim[u]];
+        const int o0 = test_child[t], o1 = test_child[u];
+        const auto corner = [&](int k) {
+          return Point2{Double2{p0.v[k].x, p1.v[k].x}, Double2{p0.v[k].y, p1.v[k].y},
+                        Double2{p0.v[k].z, p1.v[k].z}};
+        };
+        const unsigned lanes = sat_triangle_cubes2(
+            corner(0), corner(1), corner(2), Double2{f.dcentres[o0].x, f.dcentres[o1].x},
+            Double2{f.dcentres[o0].y, f.dcentres[o1].y},
+            Double2{f.dcentres[o0].z, f.dcentres[o1].z}, Double2{f.enlarged[o0], f.enlarged[o1]});
+        sets[b + test_prim[t]] |= static_cast<std::uint8_t>((lanes & 1u) << o0);
+        sets[b + test_prim[u]] |= static_cast<std::uint8_t>((lanes >> 1) << o1);
+      }
+    }
   }
 
  private:
-  static unsigned triangle_children(const ChildFrame& f, const PrimRef& p) {
+  // A triangle's children as far as the shortcuts decide them; `rest` gets the children that
+  // still need the exact test. A box that reaches one child only needs no exact test: whatever
+  // part of the primitive lies in the parent lies in that child, so listing it is conservative
+  // either way.
+  static unsigned triangle_shortcuts(const ChildFrame& f, const PrimRef& p, unsigned& rest) {
     const Float4 v0 = load_corner(p.v[0]), v1 = load_corner(p.v[1]), v2 = load_corner(p.v[2]);
     // The triangle's bounds are exact (minimum and maximum of floats), so comparing them with the
     // float thresholds decides what the double comparison would. No branches, as above.
@@ -186,29 +223,14 @@ class Classifier {
     const Int4 upper = (lo <= f.vside_hi[1]) & (hi >= f.vside_lo[1]);
     const Int4 bits = (lower & Int4{1, 2, 4, 0}) | (upper & Int4{8, 16, 32, 0});
     const unsigned candidates = kReachedOctants[static_cast<unsigned>(bits[0] | bits[1] | bits[2])];
+    rest = 0;
     if (at_most_one(candidates)) return candidates;
     // A child that holds a corner of the triangle in its float cube overlaps it by at least the
     // margin, far more than the exact test's rounding, so that test would say yes: no need to run
     // it.
     const unsigned holding = child_holding(f, v0) | child_holding(f, v1) | child_holding(f, v2);
-    unsigned result = candidates & holding;
-    unsigned rest = candidates & ~holding;
-    if (rest == 0) return result;
-    // triangle_box_overlap for the rest, two children at a time (sat_triangle_cubes2: the same
-    // expressions, so the same answers). An odd child out runs in both lanes.
-    const glm::dvec3 a = to_d(p.v[0]), b = to_d(p.v[1]), c = to_d(p.v[2]);
-    while (rest != 0) {
-      const int o0 = std::countr_zero(rest);
-      rest &= rest - 1;
-      const int o1 = rest != 0 ? std::countr_zero(rest) : o0;
-      rest &= rest - 1;
-      const unsigned lanes = sat_triangle_cubes2(
-          a, b, c, Double2{f.dcentres[o0].x, f.dcentres[o1].x},
-          Double2{f.dcentres[o0].y, f.dcentres[o1].y}, Double2{f.dcentres[o0].z, f.dcentres[o1].z},
-          Double2{f.enlarged[o0], f.enlarged[o1]});
-      result |= (lanes & 1u) << o0 | (lanes >> 1) << o1;
-    }
-    return result;
+    rest = candidates & ~holding;
+    return candidates & holding;
   }
 
   static unsigned sphere_children(const ChildFrame& f, const glm::vec3& centre, float radius) {
