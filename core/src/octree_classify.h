@@ -4,12 +4,14 @@
 // the exact tests' answer, so the tree is theirs. Private to core/src.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <bit>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <glm/glm.hpp>
+#include <limits>
 #include <type_traits>
 
 #include "octrace/octree.h"
@@ -17,18 +19,33 @@
 
 namespace octrace::cells {
 
+// std::nextafter(f, -INFINITY) and std::nextafter(f, INFINITY) for a float that is not NaN, without
+// the library call (a node's classification frame takes up to twelve): one step of the bit
+// pattern away from or towards zero, and the smallest subnormal of the right sign from a zero.
+inline float next_float_down(float f) {
+  if (f == -INFINITY) return f;
+  if (f == 0.0f) return -std::numeric_limits<float>::denorm_min();
+  std::uint32_t bits;
+  std::memcpy(&bits, &f, sizeof bits);
+  bits = f > 0.0f ? bits - 1u : bits + 1u;
+  std::memcpy(&f, &bits, sizeof f);
+  return f;
+}
+
+inline float next_float_up(float f) { return -next_float_down(-f); }
+
 // The largest float not above d, and the smallest not below it. For a float x, x <= d exactly
 // when x <= float_at_or_below(d), so the candidate tests below can compare float bounds against
 // float thresholds and decide exactly what the double comparison would.
 inline float float_at_or_below(double d) {
   float f = static_cast<float>(d);
-  if (static_cast<double>(f) > d) f = std::nextafter(f, -INFINITY);
+  if (static_cast<double>(f) > d) f = next_float_down(f);
   return f;
 }
 
 inline float float_at_or_above(double d) {
   float f = static_cast<float>(d);
-  if (static_cast<double>(f) < d) f = std::nextafter(f, INFINITY);
+  if (static_cast<double>(f) < d) f = next_float_up(f);
   return f;
 }
 
@@ -89,11 +106,13 @@ struct ChildFrame {
   double enlarged[8];
   // The children's float cubes themselves, per axis and side.
   float face_lo[3][2], face_hi[3][2];
+  // The same in double, as the sphere test computes them (centre -+ half, no margin).
+  double dface_lo[3][2], dface_hi[3][2];
   // fside_* and face_* per side, one axis per lane.
   Float4 vside_lo[2], vside_hi[2], vface_lo[2], vface_hi[2];
 
   ChildFrame(const glm::vec3& centre, float parent_half) {
-    for (int o = 0; o < 8; ++o) centres[o] = octree_child_centre(centre, parent_half, o);
+    for (int o = 0; o < 8; ++o) centres[o] = child_centre(centre, parent_half, o);
     half = parent_half * 0.5f;
     for (int o = 0; o < 8; ++o) {
       dcentres[o] = to_d(centres[o]);
@@ -102,13 +121,15 @@ struct ChildFrame {
     for (int a = 0; a < 3; ++a) {
       for (int s = 0; s < 2; ++s) {
         const glm::vec3& c = centres[s << a];
-        const double h = enlarged_half(c, half);
+        const double h = enlarged[s << a];
         side_lo[a][s] = static_cast<double>(c[a]) - h;
         side_hi[a][s] = static_cast<double>(c[a]) + h;
         fside_lo[a][s] = float_at_or_above(side_lo[a][s]);
         fside_hi[a][s] = float_at_or_below(side_hi[a][s]);
         face_lo[a][s] = c[a] - half;
         face_hi[a][s] = c[a] + half;
+        dface_lo[a][s] = dcentres[s << a][a] - static_cast<double>(half);
+        dface_hi[a][s] = dcentres[s << a][a] + static_cast<double>(half);
       }
     }
     for (int s = 0; s < 2; ++s) {
@@ -149,15 +170,51 @@ class Classifier {
  public:
   explicit Classifier(std::size_t triangles) : triangles_(triangles) {}
 
-  // The children (bit o for octant o) that list the primitive. A box that reaches one child only
-  // needs no exact test: whatever part of the primitive lies in the parent lies in that child, so
-  // listing it is conservative either way. Otherwise each candidate child is tested exactly.
-  unsigned children(const ChildFrame& f, const PrimRef& p) const {
-    return p.id < triangles_ ? triangle_children(f, p) : sphere_children(f, p.v[0], p.v[1].x);
+  // The children (bit o for octant o) that list each of the n primitives from p on, into
+  // sets[0..n): the exact tests' answers, which the shortcuts give where they decide. The exact
+  // triangle tests left after the shortcuts are collected over a batch of primitives and run two
+  // at a time, each lane its own triangle and child, so that no lane idles where a triangle has an
+  // odd number of them (most have one to three).
+  void children(const ChildFrame& f, const PrimRef* p, std::uint32_t n, std::uint8_t* sets) const {
+    constexpr std::uint32_t kBatch = 64;
+    std::uint8_t test_prim[8 * kBatch], test_child[8 * kBatch];
+    for (std::uint32_t b = 0; b < n; b += kBatch) {
+      const std::uint32_t e = std::min(n, b + kBatch);
+      std::uint32_t tests = 0;
+      for (std::uint32_t i = b; i < e; ++i) {
+        unsigned rest = 0;
+        const unsigned s = p[i].id < triangles_ ? triangle_shortcuts(f, p[i], rest)
+                                                : sphere_children(f, p[i].v[0], p[i].v[1].x);
+        sets[i] = static_cast<std::uint8_t>(s);
+        for (; rest != 0; rest &= rest - 1) {
+          test_prim[tests] = static_cast<std::uint8_t>(i - b);
+          test_child[tests++] = static_cast<std::uint8_t>(std::countr_zero(rest));
+        }
+      }
+      for (std::uint32_t t = 0; t < tests; t += 2) {
+        const std::uint32_t u = t + 1 < tests ? t + 1 : t;  // an odd test out runs in both lanes
+        const PrimRef &p0 = p[b + test_prim[t]], &p1 = p[b + test_prim[u]];
+        const int o0 = test_child[t], o1 = test_child[u];
+        const auto corner = [&](int k) {
+          return Point2{Double2{p0.v[k].x, p1.v[k].x}, Double2{p0.v[k].y, p1.v[k].y},
+                        Double2{p0.v[k].z, p1.v[k].z}};
+        };
+        const unsigned lanes = sat_triangle_cubes2(
+            corner(0), corner(1), corner(2), Double2{f.dcentres[o0].x, f.dcentres[o1].x},
+            Double2{f.dcentres[o0].y, f.dcentres[o1].y},
+            Double2{f.dcentres[o0].z, f.dcentres[o1].z}, Double2{f.enlarged[o0], f.enlarged[o1]});
+        sets[b + test_prim[t]] |= static_cast<std::uint8_t>((lanes & 1u) << o0);
+        sets[b + test_prim[u]] |= static_cast<std::uint8_t>((lanes >> 1) << o1);
+      }
+    }
   }
 
  private:
-  static unsigned triangle_children(const ChildFrame& f, const PrimRef& p) {
+  // A triangle's children as far as the shortcuts decide them; `rest` gets the children that
+  // still need the exact test. A box that reaches one child only needs no exact test: whatever
+  // part of the primitive lies in the parent lies in that child, so listing it is conservative
+  // either way.
+  static unsigned triangle_shortcuts(const ChildFrame& f, const PrimRef& p, unsigned& rest) {
     const Float4 v0 = load_corner(p.v[0]), v1 = load_corner(p.v[1]), v2 = load_corner(p.v[2]);
     // The triangle's bounds are exact (minimum and maximum of floats), so comparing them with the
     // float thresholds decides what the double comparison would. No branches, as above.
@@ -166,39 +223,61 @@ class Classifier {
     const Int4 upper = (lo <= f.vside_hi[1]) & (hi >= f.vside_lo[1]);
     const Int4 bits = (lower & Int4{1, 2, 4, 0}) | (upper & Int4{8, 16, 32, 0});
     const unsigned candidates = kReachedOctants[static_cast<unsigned>(bits[0] | bits[1] | bits[2])];
+    rest = 0;
     if (at_most_one(candidates)) return candidates;
     // A child that holds a corner of the triangle in its float cube overlaps it by at least the
     // margin, far more than the exact test's rounding, so that test would say yes: no need to run
     // it.
     const unsigned holding = child_holding(f, v0) | child_holding(f, v1) | child_holding(f, v2);
-    unsigned result = candidates & holding;
-    unsigned rest = candidates & ~holding;
-    if (rest == 0) return result;
-    // triangle_box_overlap, inline: the same expressions, so the same answers.
-    const glm::dvec3 a = to_d(p.v[0]), b = to_d(p.v[1]), c = to_d(p.v[2]);
-    for (; rest != 0; rest &= rest - 1) {
-      const int o = std::countr_zero(rest);
-      const glm::dvec3& bc = f.dcentres[o];
-      if (sat_triangle_cube(a - bc, b - bc, c - bc, f.enlarged[o])) result |= 1u << o;
-    }
-    return result;
+    rest = candidates & ~holding;
+    return candidates & holding;
   }
 
   static unsigned sphere_children(const ChildFrame& f, const glm::vec3& centre, float radius) {
     const glm::dvec3 c = to_d(centre);
     const double r = std::fabs(static_cast<double>(radius));
     unsigned candidates = 0xff;
+    // Bitwise operators instead of && and ?:, so that the answers, close to random for the
+    // straddling spheres, are not branched on.
     for (int a = 0; a < 3; ++a) {
       const double lo = c[a] - r, hi = c[a] + r;
-      const unsigned s = (lo <= f.side_hi[a][0] && hi >= f.side_lo[a][0] ? 1u : 0u) |
-                         (lo <= f.side_hi[a][1] && hi >= f.side_lo[a][1] ? 2u : 0u);
+      const unsigned s = (static_cast<unsigned>(lo <= f.side_hi[a][0]) &
+                          static_cast<unsigned>(hi >= f.side_lo[a][0])) |
+                         (static_cast<unsigned>(lo <= f.side_hi[a][1]) &
+                          static_cast<unsigned>(hi >= f.side_lo[a][1]))
+                             << 1;
       candidates &= kSideOctants[a][s];
     }
     if (at_most_one(candidates)) return candidates;
+    // The exact test adds (lo - x)^2 on an axis where the centre x lies below the cube's lower
+    // face lo (and (x - hi)^2 above the upper one) to a sum of such non-negative terms, and
+    // rounding is monotonic: where that difference, computed as the test computes it, is at least
+    // r, the sum is at least r * r and the test says no. Such sides drop out before any test (in
+    // the thesis's cloud, the neighbours that a sphere only touches). What is left is tested; a
+    // single child left is tested too, since more than one reached the enlarged cubes above.
+    for (int a = 0; a < 3; ++a) {
+      unsigned s = 0;
+      for (int side = 0; side < 2; ++side) {
+        const double lo = f.dface_lo[a][side], hi = f.dface_hi[a][side];
+        const unsigned out =
+            (static_cast<unsigned>(c[a] < lo) & static_cast<unsigned>(lo - c[a] >= r)) |
+            (static_cast<unsigned>(c[a] > hi) & static_cast<unsigned>(c[a] - hi >= r));
+        s |= (out ^ 1u) << side;
+      }
+      candidates &= kSideOctants[a][s];
+    }
+    // sphere_box_overlap for each candidate, two at a time (sphere_cubes2: the same expressions).
     unsigned result = 0;
-    for (unsigned rest = candidates; rest != 0; rest &= rest - 1) {
-      const int o = std::countr_zero(rest);
-      if (sphere_box_overlap(f.centres[o], f.half, centre, radius)) result |= 1u << o;
+    const Double2 h{static_cast<double>(f.half), static_cast<double>(f.half)};
+    for (unsigned rest = candidates; rest != 0;) {
+      const int o0 = std::countr_zero(rest);
+      rest &= rest - 1;
+      const int o1 = rest != 0 ? std::countr_zero(rest) : o0;
+      rest &= rest - 1;
+      const unsigned lanes = sphere_cubes2(c, r, Double2{f.dcentres[o0].x, f.dcentres[o1].x},
+                                           Double2{f.dcentres[o0].y, f.dcentres[o1].y},
+                                           Double2{f.dcentres[o0].z, f.dcentres[o1].z}, h);
+      result |= (lanes & 1u) << o0 | (lanes >> 1) << o1;
     }
     return result;
   }

@@ -111,18 +111,29 @@ void add_ranges(std::size_t level, std::size_t size, std::vector<NodeRange>& ran
     ranges.push_back(NodeRange{level, b, std::min(size, b + kBlock), 0});
 }
 
+// Runs f(k) for every range, on TBB's threads when there are at least two full blocks of nodes in
+// all. A small tree has one short range per level, and handing those to TBB cost more than
+// writing them (the teapot's packing: a tenth of its build).
+template <class F>
+void for_ranges(const std::vector<NodeRange>& ranges, const F& f) {
+  std::size_t nodes = 0;
+  for (const NodeRange& r : ranges) nodes += r.end - r.begin;
+  if (nodes < 2 * kBlock) {
+    for (std::size_t k = 0; k < ranges.size(); ++k) f(k);
+    return;
+  }
+  for_blocks(ranges.size(), f, 1);
+}
+
 // Numbers the stored nodes: after this, ranges[k].first is the sparse index of range k's first
 // stored node; returns how many are stored.
 template <class Stored>
 std::uint64_t number_ranges(std::vector<NodeRange>& ranges, const Stored& is_stored) {
-  for_blocks(
-      ranges.size(),
-      [&](std::size_t k) {
-        NodeRange& r = ranges[k];
-        r.first = 0;
-        for (std::size_t i = r.begin; i < r.end; ++i) r.first += is_stored(r.level, i);
-      },
-      1);
+  for_ranges(ranges, [&](std::size_t k) {
+    NodeRange& r = ranges[k];
+    r.first = 0;
+    for (std::size_t i = r.begin; i < r.end; ++i) r.first += is_stored(r.level, i);
+  });
   std::uint64_t count = 0;
   for (NodeRange& r : ranges) r.first = std::exchange(count, count + r.first);
   return count;
@@ -137,14 +148,11 @@ void pack_sparse(const CanonicalOctree& tree, const LayoutLimits& limits, Packed
   const std::uint64_t count =
       number_ranges(ranges, [&](std::size_t, std::size_t i) { return stored(tree, i); });
   std::vector<std::uint32_t> index = sized_for_filling<std::uint32_t>(nodes);
-  for_blocks(
-      ranges.size(),
-      [&](std::size_t k) {
-        std::uint64_t c = ranges[k].first;
-        for (std::size_t i = ranges[k].begin; i < ranges[k].end; ++i)
-          index[i] = stored(tree, i) ? static_cast<std::uint32_t>(c++) : 0u;
-      },
-      1);
+  for_ranges(ranges, [&](std::size_t k) {
+    std::uint64_t c = ranges[k].first;
+    for (std::size_t i = ranges[k].begin; i < ranges[k].end; ++i)
+      index[i] = stored(tree, i) ? static_cast<std::uint32_t>(c++) : 0u;
+  });
   const std::uint64_t refs = tree.leaf_prims.size();
   const std::uint64_t bytes = checked_bytes(nodes, count, refs, limits);
   copy_refs(tree.leaf_prims, static_cast<std::size_t>(refs), out);
@@ -162,11 +170,61 @@ void pack_sparse(const CanonicalOctree& tree, const LayoutLimits& limits, Packed
   set_stats(count, refs, bytes, tree.leaves, tree.empty_leaves, tree.internal, tree.depth, out);
 }
 
+namespace {
+
+// pack_sparse_levels for a tree of fewer than 2 * kBlock nodes, on this thread: one pass counts
+// the stored nodes of each level, and one writes them. A level's stored nodes are the non-empty
+// children of the level above's internal nodes, in order, so a counter running over those
+// children gives each internal node the sparse index of its first stored child, without the
+// per-node index arrays that the blocks below need (a third of a small tree's packing).
+void pack_sparse_levels_serial(const Levels& levels, std::uint64_t nodes,
+                               const LayoutLimits& limits, PackedLayout& out) {
+  const auto& lv = levels.nodes;
+  std::vector<std::uint64_t> stored(lv.size(), 0);
+  std::uint64_t leaves = 0, empty = 0, internal = 0, count = 0;
+  for (std::size_t d = 0; d < lv.size(); ++d) {
+    for (std::size_t i = 0; i < lv[d].size(); ++i) {
+      const std::int32_t kind = lv[d][i].kind;
+      leaves += kind == OCT_NODE_LEAF;
+      empty += kind == OCT_NODE_EMPTY_LEAF;
+      internal += kind == OCT_NODE_INTERNAL;
+      stored[d] += (d == 0 && i == 0) || kind != OCT_NODE_EMPTY_LEAF;
+    }
+    count += stored[d];
+  }
+  const std::uint64_t refs = levels.leaf_prims.size();
+  const std::uint64_t bytes = checked_bytes(nodes, count, refs, limits);
+  copy_refs(levels.leaf_prims, static_cast<std::size_t>(refs), out);
+  out.sparse_nodes = sized_for_filling<OctSparseNode>(static_cast<std::size_t>(count));
+  std::uint64_t at = 0;
+  for (std::size_t d = 0; d < lv.size(); ++d) {
+    auto child_at = static_cast<std::uint32_t>(at + stored[d]);  // the next level's next node
+    for (std::size_t i = 0; i < lv[d].size(); ++i) {
+      const LevelNode& n = lv[d][i];
+      if (n.kind == OCT_NODE_INTERNAL) {
+        out.sparse_nodes[at++] =
+            internal_record([&](std::uint32_t o) { return lv[d + 1][n.first_child + o].kind; },
+                            [&](std::uint32_t) { return child_at; });
+        for (std::uint32_t o = 0; o < 8u; ++o)
+          child_at += lv[d + 1][n.first_child + o].kind != OCT_NODE_EMPTY_LEAF;
+      } else if ((d == 0 && i == 0) || n.kind != OCT_NODE_EMPTY_LEAF) {
+        out.sparse_nodes[at++] = leaf_record(n.kind, n.begin, n.count);
+      }
+    }
+  }
+  set_stats(count, refs, bytes, leaves, empty, internal, static_cast<int>(lv.size()) - 1, out);
+}
+
+}  // namespace
+
 // The same from the levels: a node's sparse index is its range's first plus the stored nodes
 // before it in the range, so each range writes its own nodes, and an internal node finds its
 // children's indices the same way in the next level.
 void pack_sparse_levels(const Levels& levels, const LayoutLimits& limits, PackedLayout& out) {
   const auto& lv = levels.nodes;
+  std::uint64_t all_nodes = 0;
+  for (const auto& level : lv) all_nodes += level.size();
+  if (all_nodes < 2 * kBlock) return pack_sparse_levels_serial(levels, all_nodes, limits, out);
   const auto is_stored = [&](std::size_t d, std::size_t i) {
     return (d == 0 && i == 0) || lv[d][i].kind != OCT_NODE_EMPTY_LEAF;
   };
@@ -185,19 +243,16 @@ void pack_sparse_levels(const Levels& levels, const LayoutLimits& limits, Packed
   for (std::size_t d = 0; d < lv.size(); ++d)
     index[d] = sized_for_filling<std::uint32_t>(lv[d].size());
   std::vector<std::array<std::uint64_t, 3>> kinds(ranges.size());  // leaves, empty, internal
-  for_blocks(
-      ranges.size(),
-      [&](std::size_t k) {
-        const NodeRange& r = ranges[k];
-        std::uint64_t c = r.first;
-        kinds[k] = {0, 0, 0};
-        for (std::size_t i = r.begin; i < r.end; ++i) {
-          const std::int32_t kind = lv[r.level][i].kind;
-          ++kinds[k][kind == OCT_NODE_LEAF ? 0 : kind == OCT_NODE_EMPTY_LEAF ? 1 : 2];
-          index[r.level][i] = is_stored(r.level, i) ? static_cast<std::uint32_t>(c++) : 0u;
-        }
-      },
-      1);
+  for_ranges(ranges, [&](std::size_t k) {
+    const NodeRange& r = ranges[k];
+    std::uint64_t c = r.first;
+    kinds[k] = {0, 0, 0};
+    for (std::size_t i = r.begin; i < r.end; ++i) {
+      const std::int32_t kind = lv[r.level][i].kind;
+      ++kinds[k][kind == OCT_NODE_LEAF ? 0 : kind == OCT_NODE_EMPTY_LEAF ? 1 : 2];
+      index[r.level][i] = is_stored(r.level, i) ? static_cast<std::uint32_t>(c++) : 0u;
+    }
+  });
   std::uint64_t leaves = 0, empty = 0, internal = 0;
   for (const auto& k : kinds) {
     leaves += k[0];
@@ -208,23 +263,19 @@ void pack_sparse_levels(const Levels& levels, const LayoutLimits& limits, Packed
   const std::uint64_t bytes = checked_bytes(nodes, count, refs, limits);
   copy_refs(levels.leaf_prims, static_cast<std::size_t>(refs), out);
   out.sparse_nodes = sized_for_filling<OctSparseNode>(static_cast<std::size_t>(count));
-  for_blocks(
-      ranges.size(),
-      [&](std::size_t k) {
-        const NodeRange& r = ranges[k];
-        const std::size_t d = r.level;
-        for (std::size_t i = r.begin; i < r.end; ++i) {
-          if (!is_stored(d, i)) continue;
-          const LevelNode& n = lv[d][i];
-          out.sparse_nodes[index[d][i]] =
-              n.kind == OCT_NODE_INTERNAL
-                  ? internal_record(
-                        [&](std::uint32_t o) { return lv[d + 1][n.first_child + o].kind; },
-                        [&](std::uint32_t o) { return index[d + 1][n.first_child + o]; })
-                  : leaf_record(n.kind, n.begin, n.count);
-        }
-      },
-      1);
+  for_ranges(ranges, [&](std::size_t k) {
+    const NodeRange& r = ranges[k];
+    const std::size_t d = r.level;
+    for (std::size_t i = r.begin; i < r.end; ++i) {
+      if (!is_stored(d, i)) continue;
+      const LevelNode& n = lv[d][i];
+      out.sparse_nodes[index[d][i]] =
+          n.kind == OCT_NODE_INTERNAL
+              ? internal_record([&](std::uint32_t o) { return lv[d + 1][n.first_child + o].kind; },
+                                [&](std::uint32_t o) { return index[d + 1][n.first_child + o]; })
+              : leaf_record(n.kind, n.begin, n.count);
+    }
+  });
   set_stats(count, refs, bytes, leaves, empty, internal, static_cast<int>(lv.size()) - 1, out);
 }
 
