@@ -40,12 +40,12 @@ oct_device_inline int triangle_edges(oct_private const OctRayState* ray, OctVec3
   if ((*u <= 0.0f || *v <= 0.0f || *w <= 0.0f) && (*u >= 0.0f || *v >= 0.0f || *w >= 0.0f))
     return 0;
 #else
-  /* Mixed signs miss. The six comparisons are combined with | and & rather than || and &&, so that
-   * the test is one branch instead of a chain of up to six whose outcomes change from triangle to
-   * triangle (the same truth table, NaN included: each comparison is then false). */
-  int some_neg = (*u < 0.0f) | (*v < 0.0f) | (*w < 0.0f);
-  int some_pos = (*u > 0.0f) | (*v > 0.0f) | (*w > 0.0f);
-  if (some_neg & some_pos) return 0;
+  /* Mixed signs miss: some edge function below zero and some above. Tested as min < 0 and max > 0,
+   * one branch instead of the chain of up to six that (u < 0 || v < 0 || w < 0) && (u > 0 || ...)
+   * compiles to, whose outcomes change from triangle to triangle. The same truth table, NaN
+   * included: fmin and fmax skip a NaN operand, as each comparison with one is false. */
+  float lo = oct_fminf(oct_fminf(*u, *v), *w), hi = oct_fmaxf(oct_fmaxf(*u, *v), *w);
+  if ((lo < 0.0f) & (hi > 0.0f)) return 0;
 #endif
   float zs0 = ray->sz * az, zs1 = ray->sz * bz, zs2 = ray->sz * cz;
   *t_scaled = *u * zs0 + *v * zs1 + *w * zs2;
