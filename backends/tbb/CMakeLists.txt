@@ -43,10 +43,7 @@ foreach(_variant IN LISTS OCTRACE_KERNEL_VARIANTS)
     if(NOT _mask STREQUAL "")
       target_compile_definitions(${_wide} PRIVATE "OCT_FEATURES_FIXED=(${_mask})")
     endif()
-    # -funroll-loops: 1.3% to 1.8% faster sparse:ordered traces of the bunny and the teapot in a
-    # quiet A/B (docs/benchmarks.md, 2026-12-18); unrolling reorders no floating-point operation.
-    target_compile_options(${_wide} PRIVATE ${OCTRACE_KERNEL_FP_FLAGS} -march=x86-64-v3 -funroll-loops
-                                            -Wall -Wextra)
+    target_compile_options(${_wide} PRIVATE ${OCTRACE_KERNEL_FP_FLAGS} -march=x86-64-v3 -Wall -Wextra)
     target_sources(octrace_backend_tbb PRIVATE $<TARGET_OBJECTS:${_wide}>)
     string(APPEND _oct_wide_inc "OCT_TBB_WIDE(${_name})\n")
   endif()
