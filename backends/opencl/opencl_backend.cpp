@@ -126,7 +126,7 @@ class OpenclBackend final : public Backend {
     }
     // On a CPU device the kernel writes straight into the caller's vector (host_view); elsewhere
     // into a device buffer that is read back below.
-    Mem out_view = host_view("pixels", CL_MEM_WRITE_ONLY, pixels.data(), count * sizeof(OctPixel));
+    Mem out_view = host_view(CL_MEM_WRITE_ONLY, pixels.data(), count * sizeof(OctPixel));
     if (!out_view) ensure(s.pixels, "pixels", count * sizeof(OctPixel), CL_MEM_WRITE_ONLY);
     const Mem& out = out_view ? out_view : s.pixels.mem;
     timings.transfer_ms += ms_since(t0);
@@ -168,10 +168,9 @@ class OpenclBackend final : public Backend {
     auto t0 = SteadyClock::now();
     // As in render: on a CPU device the kernel reads the caller's rays and writes its hits in
     // place.
-    Mem in_view = host_view("rays", CL_MEM_READ_ONLY, rays.data(), rays.size() * sizeof(OctRay));
+    Mem in_view = host_view(CL_MEM_READ_ONLY, rays.data(), rays.size() * sizeof(OctRay));
     Mem out_view =
-        in_view ? host_view("hits", CL_MEM_WRITE_ONLY, hits.data(), hits.size() * sizeof(OctHit))
-                : Mem();
+        in_view ? host_view(CL_MEM_WRITE_ONLY, hits.data(), hits.size() * sizeof(OctHit)) : Mem();
     if (!in_view || !out_view) {
       in_view.reset();
       out_view.reset();
@@ -273,13 +272,12 @@ class OpenclBackend final : public Backend {
   // then runs the kernel on that memory, which saves a copy of every ray, hit or pixel record per
   // call (16 MiB of pixels at 512x512). An empty handle (the caller copies instead) on other
   // devices, for an empty range, or when the driver refuses the pointer.
-  Mem host_view(const char* what, cl_mem_flags flags, const void* host, std::size_t bytes) {
+  Mem host_view(cl_mem_flags flags, const void* host, std::size_t bytes) {
     if (!limits_.cpu || bytes == 0 || host == nullptr || bytes > max_alloc()) return Mem();
     if (test_fault(TestFault::OpenclAlloc)) return Mem();
     cl_int status = CL_SUCCESS;
     Mem m(clCreateBuffer(dc_.context, flags | CL_MEM_USE_HOST_PTR, bytes, const_cast<void*>(host),
                          &status));
-    (void)what;
     if (status != CL_SUCCESS) return Mem();
     return m;
   }
