@@ -82,8 +82,6 @@ TEST(Api, RenderMatchesTheBackendAndFillsStats) {
   EXPECT_EQ(j.at("rays").at("primary"), 24u * 16u);
 }
 
-// View::first_row / row_count: a band is exactly those rows of the whole image, and one outside
-// the image is an OptionError before anything renders.
 // Backend::adopt (which Renderer uses) renders what upload of a copy renders, and leaves the
 // caller's info and layout_stats as they were, whether the backend takes the buffers (TBB) or
 // copies them (the default).
@@ -112,6 +110,8 @@ TEST_P(AdoptOn, RendersAsUploadAndKeepsInfoAndStats) {
 INSTANTIATE_TEST_SUITE_P(Backends, AdoptOn, ::testing::Values("tbb", "opencl", "cuda"),
                          [](const auto& i) { return std::string(i.param); });
 
+// View::first_row / row_count: a band is exactly those rows of the whole image, and one outside
+// the image is an OptionError before anything renders.
 TEST(Api, BandsOfRowsTileTheImage) {
   api::Renderer r(api::Scene::load("builtin:default"));
   api::View v;
