@@ -26,10 +26,15 @@ set(OCTRACE_HOST_FP_FLAGS -ffp-contract=off -fno-fast-math)
 # CUDA's default --fmad=true is the analogue there; it cannot run here. Never for a release build:
 # cross-backend bitwise checks assume contraction off.
 option(OCTRACE_KERNEL_CONTRACT "Build the kernel with FP contraction on (the case-3 check only)" OFF)
+# The kernel also takes -fno-trapping-math: no octrace code reads or traps on the IEEE exception
+# flags, and without it GCC refuses to if-convert (and so to vectorize) a loop whose float
+# operations it has sunk into a branch, as the packet traversal's per-lane triangle test
+# (core/kernel/octree/traverse_packet.h). It changes no result: every operation still rounds as
+# IEEE 754 says, NaN and signed zeros included.
 if(OCTRACE_KERNEL_CONTRACT)
-  set(OCTRACE_KERNEL_FP_FLAGS -ffp-contract=fast -mfma -fno-fast-math)
+  set(OCTRACE_KERNEL_FP_FLAGS -ffp-contract=fast -mfma -fno-fast-math -fno-trapping-math)
 else()
-  set(OCTRACE_KERNEL_FP_FLAGS ${OCTRACE_HOST_FP_FLAGS})
+  set(OCTRACE_KERNEL_FP_FLAGS ${OCTRACE_HOST_FP_FLAGS} -fno-trapping-math)
 endif()
 
 if(OCTRACE_SANITIZE)

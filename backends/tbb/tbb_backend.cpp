@@ -4,7 +4,9 @@
 #include <tbb/info.h>
 #include <tbb/version.h>
 
+#include <cstdlib>
 #include <new>
+#include <string_view>
 #include <thread>
 
 #include "common/test_fault.h"
@@ -25,6 +27,15 @@ std::size_t scene_bytes(const PreparedScene& s) {
   OCT_SCENE_BUFFERS(OCT_X_BYTES)
 #undef OCT_X_BYTES
   return bytes;
+}
+
+// Whether trace and render walk the tree eight rays at a time (core/kernel/octree/
+// traverse_packet.h): yes unless OCTRACE_TBB_PACKETS=off, which traces ray by ray, as the OpenCL
+// and CUDA backends do, for the test that both give the same bits and for measuring what packets
+// gain. Read at each call.
+bool use_packets() {
+  const char* v = std::getenv("OCTRACE_TBB_PACKETS");
+  return v == nullptr || std::string_view(v) != "off";
 }
 
 class TbbScene : public DeviceScene {
@@ -116,7 +127,7 @@ class TbbBackend : public Backend {
     pixels.resize(band_pixel_count(frame.frame, "tbb"));
     const OctKernelGlobals kg = s.globals();
     const auto t0 = SteadyClock::now();
-    s.kernel->render(kg, frame.frame, pixels.data(), tile_w_, tile_h_);
+    s.kernel->render(kg, frame.frame, pixels.data(), tile_w_, tile_h_, use_packets());
     RenderTimings t;
     t.kernel_ms = ms_since(t0);
     return t;
@@ -129,7 +140,8 @@ class TbbBackend : public Backend {
     hits.resize(rays.size());
     const OctKernelGlobals kg = s.globals();
     const auto t0 = SteadyClock::now();
-    s.kernel->trace(kg, rays.data(), static_cast<std::uint32_t>(rays.size()), hits.data());
+    s.kernel->trace(kg, rays.data(), static_cast<std::uint32_t>(rays.size()), hits.data(),
+                    use_packets());
     RenderTimings t;
     t.kernel_ms = ms_since(t0);
     return t;

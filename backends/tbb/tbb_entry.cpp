@@ -27,21 +27,41 @@ namespace octrace::tbb_kernel {
 namespace {
 
 void render(const OctKernelGlobals& kg, const OctFrame& frame, OctPixel* out, unsigned tile_w,
-            unsigned tile_h) {
+            unsigned tile_h, bool packets) {
   tbb::parallel_for(
       tbb::blocked_range2d<std::uint32_t>(0, frame.row_count, tile_h, 0, frame.width, tile_w),
       [&](const tbb::blocked_range2d<std::uint32_t>& r) {
-        for (std::uint32_t y = r.rows().begin(); y != r.rows().end(); ++y)
-          for (std::uint32_t x = r.cols().begin(); x != r.cols().end(); ++x)
-            entry_render_pixel(&kg, frame, x, y, out);
+        for (std::uint32_t y = r.rows().begin(); y != r.rows().end(); ++y) {
+          if (!packets) {
+            for (std::uint32_t x = r.cols().begin(); x != r.cols().end(); ++x)
+              entry_render_pixel(&kg, frame, x, y, out);
+            continue;
+          }
+          // The tile's row in packets of OCT_PACKET_LANES pixels (the last one may be shorter).
+          for (std::uint32_t x = r.cols().begin(); x < r.cols().end(); x += OCT_PACKET_LANES)
+            entry_render_packet(&kg, frame, x, y, r.cols().end() - x, out);
+        }
       });
 }
 
-void trace(const OctKernelGlobals& kg, const OctRay* rays, std::uint32_t count, OctHit* out) {
-  tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, count, 64),
+void trace(const OctKernelGlobals& kg, const OctRay* rays, std::uint32_t count, OctHit* out,
+           bool packets) {
+  if (!packets) {
+    tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, count, 64),
+                      [&](const tbb::blocked_range<std::uint32_t>& r) {
+                        for (std::uint32_t i = r.begin(); i != r.end(); ++i)
+                          entry_trace_ray(&kg, rays, i, out);
+                      });
+    return;
+  }
+  // Packets of OCT_PACKET_LANES consecutive rays, 8 packets per task at least.
+  const std::uint32_t packets_total = (count + OCT_PACKET_LANES - 1u) / OCT_PACKET_LANES;
+  tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, packets_total, 8),
                     [&](const tbb::blocked_range<std::uint32_t>& r) {
-                      for (std::uint32_t i = r.begin(); i != r.end(); ++i)
-                        entry_trace_ray(&kg, rays, i, out);
+                      for (std::uint32_t p = r.begin(); p != r.end(); ++p) {
+                        const std::uint32_t first = p * OCT_PACKET_LANES;
+                        entry_trace_packet(&kg, rays, first, count - first, out);
+                      }
                     });
 }
 

@@ -11,9 +11,14 @@
 namespace octrace::tbb_kernel {
 
 struct Variant {
+  // packets: each tile row's primary rays walk the tree eight at a time (entry_render_packet),
+  // else one by one (entry_render_pixel); the same pixels either way, bit for bit.
   void (*render)(const OctKernelGlobals& kg, const OctFrame& frame, OctPixel* out, unsigned tile_w,
-                 unsigned tile_h);
-  void (*trace)(const OctKernelGlobals& kg, const OctRay* rays, std::uint32_t count, OctHit* out);
+                 unsigned tile_h, bool packets);
+  // packets: consecutive rays walk the tree eight at a time (entry_trace_packet), else one by one
+  // (entry_trace_ray); the same records either way, bit for bit.
+  void (*trace)(const OctKernelGlobals& kg, const OctRay* rays, std::uint32_t count, OctHit* out,
+                bool packets);
   void (*probe)(std::uint32_t* out);
 };
 

@@ -9,11 +9,25 @@
 #include "kernel/integrator/path.h"
 #include "kernel/integrator/trace.h"
 
+/* The record `trace` hands back for a ray's closest hit, and a pixel keeps for its primary ray. */
+oct_device_inline OctHit entry_hit_record(oct_private const OctHitState* hit) {
+  OctHit h;
+  h.prim = hit->prim;
+  h.t = hit->prim >= 0 ? hit->t : OCT_INFINITY;
+  h.nodes_visited = hit->nodes_visited;
+  h.flags = hit->flags;
+  return h;
+}
+
 /* One pixel of a frame: the mean of the Whitted paths (integrator/path.h) of its frame.spp primary
  * rays (camera/camera.h). (x, row) is the pixel's place in the launch's band, image pixel
- * (x, frame.first_row + row); out holds the band's width x row_count pixels. */
-oct_device_inline void entry_render_pixel(oct_private const OctKernelGlobals* kg, OctFrame frame,
-                                          uint32_t x, uint32_t row, oct_global OctPixel* out) {
+ * (x, frame.first_row + row); out holds the band's width x row_count pixels. With primary_traced,
+ * `primary` is the closest hit of the pixel's sample-0 ray, already traced (entry_render_packet);
+ * else it is traced here. */
+oct_device_inline void entry_render_pixel_traced(oct_private const OctKernelGlobals* kg,
+                                                 OctFrame frame, uint32_t x, uint32_t row,
+                                                 oct_global OctPixel* out, OctHitState primary,
+                                                 int primary_traced) {
   if (x >= frame.width || row >= frame.row_count) return;
   uint32_t y = frame.first_row + row;
   if (y >= frame.height) return;
@@ -26,26 +40,55 @@ oct_device_inline void entry_render_pixel(oct_private const OctKernelGlobals* kg
   px.pad0 = 0u;
   px.pad1 = 0u;
   px.pad2 = 0u;
-  OctHitState hit = hit_init();
-  OctVec3 color = path_radiance(kg, frame, org, camera_sample_dir(frame, x, y, 0u), &hit, &px);
+  OctHitState hit = primary;
+  OctVec3 color =
+      path_radiance(kg, frame, org, camera_sample_dir(frame, x, y, 0u), &hit, primary_traced, &px);
   /* More samples add to the colour and the ray counters; the hit record (and with it the nodes
    * and primitives per ray) stays sample 0's, the ray that camera_rays() gives the host. */
   for (uint32_t s = 1u; s < frame.spp; ++s) {
     OctHitState other = hit_init();
-    color = vec3_add(color,
-                     path_radiance(kg, frame, org, camera_sample_dir(frame, x, y, s), &other, &px));
+    color = vec3_add(
+        color, path_radiance(kg, frame, org, camera_sample_dir(frame, x, y, s), &other, 0, &px));
   }
   if (frame.spp > 1u) color = vec3_scale(color, 1.0f / (float)frame.spp);
   px.color.x = color.x;
   px.color.y = color.y;
   px.color.z = color.z;
   px.color.w = 1.0f;
-  px.hit.prim = hit.prim;
-  px.hit.t = hit.prim >= 0 ? hit.t : OCT_INFINITY;
-  px.hit.nodes_visited = hit.nodes_visited;
-  px.hit.flags = hit.flags;
+  px.hit = entry_hit_record(&hit);
   px.prims_tested = hit.prims_tested;
   out[row * frame.width + x] = px;
+}
+
+oct_device_inline void entry_render_pixel(oct_private const OctKernelGlobals* kg, OctFrame frame,
+                                          uint32_t x, uint32_t row, oct_global OctPixel* out) {
+  entry_render_pixel_traced(kg, frame, x, row, out, hit_init(), 0);
+}
+
+/* Pixels x0 .. x0 + count - 1 of a row (count at most OCT_PACKET_LANES, clipped to the frame), as
+ * entry_render_pixel renders them, their sample-0 rays traced as one packet
+ * (trace_closest_packet): the same pixels, bit for bit. */
+oct_device_inline void entry_render_packet(oct_private const OctKernelGlobals* kg, OctFrame frame,
+                                           uint32_t x0, uint32_t row, uint32_t count,
+                                           oct_global OctPixel* out) {
+  OctRayState rs[OCT_PACKET_LANES];
+  OctHitState hs[OCT_PACKET_LANES];
+  uint32_t live = 0u;
+  if (x0 >= frame.width || row >= frame.row_count || frame.first_row + row >= frame.height) return;
+  if (count > frame.width - x0) count = frame.width - x0;
+  if (count > OCT_PACKET_LANES) count = OCT_PACKET_LANES;
+  OctVec3 org = vec3_from_float4(frame.eye);
+  for (uint32_t l = 0u; l < OCT_PACKET_LANES; ++l) {
+    hs[l] = hit_init();
+    if (l >= count) continue;
+    OctVec3 dir = camera_sample_dir(frame, x0 + l, frame.first_row + row, 0u);
+    if (!ray_is_valid(org, dir, 0.0f, OCT_INFINITY)) continue;
+    rs[l] = trace_ray_setup(kg, org, dir, 0.0f, OCT_INFINITY);
+    live |= 1u << l;
+  }
+  trace_closest_packet(kg, rs, live, count, hs);
+  for (uint32_t l = 0u; l < count; ++l)
+    entry_render_pixel_traced(kg, frame, x0 + l, row, out, hs[l], 1);
 }
 
 /* One ray of a user-supplied set (octrace trace, conformance tests); i must be below the set's
@@ -58,12 +101,31 @@ oct_device_inline void entry_trace_ray(oct_private const OctKernelGlobals* kg,
   OctHitState hit = trace_closest(kg, vec3_make(r.org_tmin.x, r.org_tmin.y, r.org_tmin.z),
                                   vec3_make(r.dir_tmax.x, r.dir_tmax.y, r.dir_tmax.z), r.org_tmin.w,
                                   r.dir_tmax.w, &traced);
-  OctHit h;
-  h.prim = hit.prim;
-  h.t = hit.prim >= 0 ? hit.t : OCT_INFINITY;
-  h.nodes_visited = hit.nodes_visited;
-  h.flags = hit.flags;
-  out[i] = h;
+  out[i] = entry_hit_record(&hit);
+}
+
+/* Rays first .. first + count - 1 of a user-supplied set (count at most OCT_PACKET_LANES) as
+ * entry_trace_ray traces them, as one packet (trace_closest_packet): the same records, bit for
+ * bit. */
+oct_device_inline void entry_trace_packet(oct_private const OctKernelGlobals* kg,
+                                          oct_global const OctRay* rays, uint32_t first,
+                                          uint32_t count, oct_global OctHit* out) {
+  OctRayState rs[OCT_PACKET_LANES];
+  OctHitState hs[OCT_PACKET_LANES];
+  uint32_t live = 0u;
+  if (count > OCT_PACKET_LANES) count = OCT_PACKET_LANES;
+  for (uint32_t l = 0u; l < OCT_PACKET_LANES; ++l) {
+    hs[l] = hit_init();
+    if (l >= count) continue;
+    OctRay r = rays[first + l];
+    OctVec3 org = vec3_make(r.org_tmin.x, r.org_tmin.y, r.org_tmin.z);
+    OctVec3 dir = vec3_make(r.dir_tmax.x, r.dir_tmax.y, r.dir_tmax.z);
+    if (!ray_is_valid(org, dir, r.org_tmin.w, r.dir_tmax.w)) continue;
+    rs[l] = trace_ray_setup(kg, org, dir, r.org_tmin.w, r.dir_tmax.w);
+    live |= 1u << l;
+  }
+  trace_closest_packet(kg, rs, live, count, hs);
+  for (uint32_t l = 0u; l < count; ++l) out[first + l] = entry_hit_record(&hs[l]);
 }
 
 #endif

@@ -10,33 +10,36 @@
 #include "kernel/base/vec3.h"
 #include "kernel/geom/ray.h"
 
-oct_device_inline float sphere_intersect(oct_private const OctRayState* ray, float4 sphere) {
-  OctVec3 centre = vec3_from_float4(sphere);
+/* sphere_intersect from the ray's components (origin o, direction d, range tmin..tmax). With
+ * early_exit (a constant) a miss returns at once; without, every value is computed and the answer
+ * chosen at the end, so that a loop over a packet's lanes (octree/traverse_packet.h) has no branch
+ * and gets the values the one-ray test gets. */
+oct_device_inline float sphere_intersect_parts(float ox, float oy, float oz, float dx, float dy,
+                                               float dz, float tmin, float tmax, float4 sphere,
+                                               int early_exit) {
+  OctVec3 dir = vec3_make(dx, dy, dz);
+  OctVec3 f = vec3_sub(vec3_make(ox, oy, oz), vec3_from_float4(sphere));
   float r = sphere.w;
-  OctVec3 f = vec3_sub(ray->org, centre);
-  float a = vec3_dot(ray->dir, ray->dir);
-  float beta = -vec3_dot(f, ray->dir);
-  OctVec3 l = vec3_add(f, vec3_scale(ray->dir, beta / a));
+  float a = vec3_dot(dir, dir);
+  float beta = -vec3_dot(f, dir);
+  OctVec3 l = vec3_add(f, vec3_scale(dir, beta / a));
   float disc = a * (r * r - vec3_dot(l, l));
-  if (!(disc >= 0.0f)) return -1.0f;
+  int meets = disc >= 0.0f;
+  if (early_exit && !meets) return -1.0f;
   float c = vec3_dot(f, f) - r * r;
-  float q = beta + (beta < 0.0f ? -oct_sqrtf(disc) : oct_sqrtf(disc));
-  float t0, t1;
-  if (q == 0.0f) {
-    t0 = 0.0f;
-    t1 = 0.0f;
-  } else {
-    t0 = c / q;
-    t1 = q / a;
-  }
-  if (t0 > t1) {
-    float tmp = t0;
-    t0 = t1;
-    t1 = tmp;
-  }
-  if (t0 > ray->tmin && t0 < ray->tmax) return t0;
-  if (t1 > ray->tmin && t1 < ray->tmax) return t1;
-  return -1.0f;
+  float sq = oct_sqrtf(meets ? disc : 0.0f);
+  float q = beta + (beta < 0.0f ? -sq : sq);
+  float t0 = q == 0.0f ? 0.0f : c / q;
+  float t1 = q == 0.0f ? 0.0f : q / a;
+  float lo = t0 > t1 ? t1 : t0, hi = t0 > t1 ? t0 : t1;
+  float t = (hi > tmin && hi < tmax) ? hi : -1.0f;
+  t = (lo > tmin && lo < tmax) ? lo : t;
+  return meets ? t : -1.0f;
+}
+
+oct_device_inline float sphere_intersect(oct_private const OctRayState* ray, float4 sphere) {
+  return sphere_intersect_parts(ray->org.x, ray->org.y, ray->org.z, ray->dir.x, ray->dir.y,
+                                ray->dir.z, ray->tmin, ray->tmax, sphere, 1);
 }
 
 /* The textbook quadratic of --sphere quadratic: b^2 - 4ac cancels for a

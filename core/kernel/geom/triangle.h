@@ -12,42 +12,46 @@
 
 /* The sheared edge functions u, v, w (the scaled barycentrics of p0, p1, p2), the scaled distance
  * t * det, and a bound on the rounding error of t * det (pbrt-v4 section 6.8.7, scaled by det) so
- * that a hit too close to the origin to be told from t = 0 can be refused. Returns 0 when the ray
- * misses the triangle's interior and edges. */
-oct_device_inline int triangle_edges(oct_private const OctRayState* ray, OctVec3 p0, OctVec3 p1,
-                                     OctVec3 p2, oct_private float* u, oct_private float* v,
-                                     oct_private float* w, oct_private float* t_scaled,
-                                     oct_private float* t_scaled_err) {
-  OctVec3 a = vec3_sub(p0, ray->org);
-  OctVec3 b = vec3_sub(p1, ray->org);
-  OctVec3 c = vec3_sub(p2, ray->org);
-  float az = vec3_get(a, ray->kz), bz = vec3_get(b, ray->kz), cz = vec3_get(c, ray->kz);
+ * that a hit too close to the origin to be told from t = 0 can be refused, from the corners
+ * relative to the ray's origin and already permuted to its axes (a = p0 - org, (ax_, ay_, az) its
+ * kx, ky, kz components; likewise b, c). Returns 0 when the ray misses the triangle's interior
+ * and edges; with early_exit (a constant) it returns as soon as it knows, else it computes every
+ * output all the same, so that a loop over a packet's lanes (octree/traverse_packet.h) has no
+ * branch and gets the very values the one-ray test gets. sx, sy, sz: the ray's shear (geom/ray.h).
+ */
+oct_device_inline int triangle_edges_sheared(float sx, float sy, float sz, float ax_, float ay_,
+                                             float az, float bx_, float by_, float bz, float cx_,
+                                             float cy_, float cz, int early_exit,
+                                             oct_private float* u, oct_private float* v,
+                                             oct_private float* w, oct_private float* t_scaled,
+                                             oct_private float* t_scaled_err) {
   /* The shear is one explicit fused multiply-add per coordinate. Written as x - s*z, a compiler
    * that contracts (GCC -ffp-contract=fast, OpenCL FP_CONTRACT ON, nvcc --fmad=true) fuses it in
    * some inlined copies and not in others, so a vertex's sheared coordinates could differ between
    * the triangles that share it, and 3.6% of rays at shared edges fell through (numerics.md case 3;
    * docs/accuracy.md). */
-  float ax = oct_fmaf(-ray->sx, az, vec3_get(a, ray->kx));
-  float ay = oct_fmaf(-ray->sy, az, vec3_get(a, ray->ky));
-  float bx = oct_fmaf(-ray->sx, bz, vec3_get(b, ray->kx));
-  float by = oct_fmaf(-ray->sy, bz, vec3_get(b, ray->ky));
-  float cx = oct_fmaf(-ray->sx, cz, vec3_get(c, ray->kx));
-  float cy = oct_fmaf(-ray->sy, cz, vec3_get(c, ray->ky));
+  float ax = oct_fmaf(-sx, az, ax_);
+  float ay = oct_fmaf(-sy, az, ay_);
+  float bx = oct_fmaf(-sx, bz, bx_);
+  float by = oct_fmaf(-sy, bz, by_);
+  float cx = oct_fmaf(-sx, cz, cx_);
+  float cy = oct_fmaf(-sy, cz, cy_);
   *u = oct_difference_of_products(cx, by, cy, bx);
   *v = oct_difference_of_products(ax, cy, ay, cx);
   *w = oct_difference_of_products(bx, ay, by, ax);
 #ifdef OCT_TEST_LEAKY_EDGES /* test hook (test_conformance_mutation.cpp): strict, leaky edges */
-  if ((*u <= 0.0f || *v <= 0.0f || *w <= 0.0f) && (*u >= 0.0f || *v >= 0.0f || *w >= 0.0f))
-    return 0;
+  int inside =
+      !((*u <= 0.0f || *v <= 0.0f || *w <= 0.0f) && (*u >= 0.0f || *v >= 0.0f || *w >= 0.0f));
 #else
   /* Mixed signs miss: some edge function below zero and some above. Tested as min < 0 and max > 0,
    * one branch instead of the chain of up to six that (u < 0 || v < 0 || w < 0) && (u > 0 || ...)
-   * compiles to, whose outcomes change from triangle to triangle. The same truth table, NaN
-   * included: fmin and fmax skip a NaN operand, as each comparison with one is false. */
+   * compiles to, whose outcomes change from triangle to triangle. A NaN edge function (an
+   * overflow) may pass here, but it makes t NaN, which triangle_t refuses. */
   float lo = oct_fminf(oct_fminf(*u, *v), *w), hi = oct_fmaxf(oct_fmaxf(*u, *v), *w);
-  if ((lo < 0.0f) & (hi > 0.0f)) return 0;
+  int inside = !((lo < 0.0f) & (hi > 0.0f));
 #endif
-  float zs0 = ray->sz * az, zs1 = ray->sz * bz, zs2 = ray->sz * cz;
+  if (early_exit && !inside) return 0;
+  float zs0 = sz * az, zs1 = sz * bz, zs2 = sz * cz;
   *t_scaled = *u * zs0 + *v * zs1 + *w * zs2;
   /* Error bound of t_scaled from the errors of the sheared coordinates and edge functions. The
    * sheared x and y are lengths; the scaled depths zs = z / dir_z are in units of the ray's t. The
@@ -65,30 +69,48 @@ oct_device_inline int triangle_edges(oct_private const OctRayState* ray, OctVec3
   float delta_x = OCT_GAMMA5 * (max_xt + max_z);
   float delta_y = OCT_GAMMA5 * (max_yt + max_z);
   float delta_e = 2.0f * (OCT_GAMMA2 * max_xt * max_yt + delta_y * max_xt + delta_x * max_yt);
-  *t_scaled_err = 3.0f * (OCT_GAMMA3 * max_e * max_zt + delta_e * max_zt + delta_z * max_e);
+  float err = 3.0f * (OCT_GAMMA3 * max_e * max_zt + delta_e * max_zt + delta_z * max_e);
   /* With every corner ahead of the origin by more than its depth's own rounding, t is a convex
    * combination of the corners' depths (u, v, w share a sign), so it is positive whatever the
    * errors of the edge functions: the bound only matters for a triangle that reaches back to the
    * origin, as the one a secondary ray leaves does. Without this, a needle (aspect 1e7) seen from
    * afar is refused, its edge functions' bound exceeding their values. */
   float min_zt = oct_fminf(oct_fminf(zs0, zs1), zs2);
-  if (min_zt > delta_z) *t_scaled_err = 0.0f;
-  return 1;
+  *t_scaled_err = min_zt > delta_z ? 0.0f : err;
+  return inside;
 }
 
-/* The distance t in (tmin, tmax), or a negative value for a miss. A t that does not exceed its
- * own error bound is a miss too: a secondary ray leaving this surface from an error-bounded origin
- * (geom/surface.h) must not find it again at t ~ 0. */
+/* triangle_edges_sheared of the ray against corners p0, p1, p2, with the early exit. */
+oct_device_inline int triangle_edges(oct_private const OctRayState* ray, OctVec3 p0, OctVec3 p1,
+                                     OctVec3 p2, oct_private float* u, oct_private float* v,
+                                     oct_private float* w, oct_private float* t_scaled,
+                                     oct_private float* t_scaled_err) {
+  OctVec3 a = vec3_sub(p0, ray->org);
+  OctVec3 b = vec3_sub(p1, ray->org);
+  OctVec3 c = vec3_sub(p2, ray->org);
+  return triangle_edges_sheared(
+      ray->sx, ray->sy, ray->sz, vec3_get(a, ray->kx), vec3_get(a, ray->ky), vec3_get(a, ray->kz),
+      vec3_get(b, ray->kx), vec3_get(b, ray->ky), vec3_get(b, ray->kz), vec3_get(c, ray->kx),
+      vec3_get(c, ray->ky), vec3_get(c, ray->kz), 1, u, v, w, t_scaled, t_scaled_err);
+}
+
+/* The distance t = t_scaled / det in (tmin, tmax), or -1 for a miss, without a branch. A t that
+ * does not exceed its own error bound is a miss too: a secondary ray leaving this surface from an
+ * error-bounded origin (geom/surface.h) must not find it again at t ~ 0. */
+oct_device_inline float triangle_t(float tmin, float tmax, float u, float v, float w,
+                                   float t_scaled, float t_scaled_err) {
+  float det = u + v + w;
+  float t = t_scaled / det;
+  int hit = (det != 0.0f) & (t > tmin) & (t < tmax) & !(t <= t_scaled_err / oct_fabsf(det));
+  return hit ? t : -1.0f;
+}
+
+/* The distance t in (tmin, tmax), or a negative value for a miss. */
 oct_device_inline float triangle_intersect(oct_private const OctRayState* ray, OctVec3 p0,
                                            OctVec3 p1, OctVec3 p2) {
   float u, v, w, t_scaled, t_scaled_err;
   if (!triangle_edges(ray, p0, p1, p2, &u, &v, &w, &t_scaled, &t_scaled_err)) return -1.0f;
-  float det = u + v + w;
-  if (det == 0.0f) return -1.0f;
-  float t = t_scaled / det;
-  if (!(t > ray->tmin && t < ray->tmax)) return -1.0f;
-  if (t <= t_scaled_err / oct_fabsf(det)) return -1.0f;
-  return t;
+  return triangle_t(ray->tmin, ray->tmax, u, v, w, t_scaled, t_scaled_err);
 }
 
 /* Barycentric coordinates (b0, b1, b2) of the ray's crossing of the triangle's plane, from the

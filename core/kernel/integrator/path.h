@@ -68,10 +68,12 @@ oct_device_inline OctVec3 refract_direction(OctVec3 d, OctVec3 n, float eta, flo
 }
 
 /* The colour of the primary ray (org, dir); its closest hit goes to *primary, every traced ray is
- * counted in px's rays_* fields. */
+ * counted in px's rays_* fields. With primary_traced, *primary already holds that hit (the
+ * caller traced the ray, trace_closest's or trace_closest_packet's record of it), and it is
+ * counted without being traced again. */
 oct_device_inline OctVec3 path_radiance(oct_private const OctKernelGlobals* kg, OctFrame frame,
                                         OctVec3 org, OctVec3 dir, oct_private OctHitState* primary,
-                                        oct_private OctPixel* px) {
+                                        int primary_traced, oct_private OctPixel* px) {
   OctPathRay stack[OCT_PATH_STACK_SIZE];
   int top = 0;
   uint32_t max_bounces =
@@ -84,7 +86,13 @@ oct_device_inline OctVec3 path_radiance(oct_private const OctKernelGlobals* kg, 
     oct_private uint32_t* counter = r.kind == OCT_RAY_PRIMARY      ? &px->rays_primary
                                     : r.kind == OCT_RAY_REFLECTION ? &px->rays_reflection
                                                                    : &px->rays_refraction;
-    OctHitState hit = trace_closest(kg, r.org, r.dir, r.tmin, OCT_INFINITY, counter);
+    OctHitState hit;
+    if (r.kind == OCT_RAY_PRIMARY && primary_traced) {
+      hit = *primary;
+      *counter += 1u;
+    } else {
+      hit = trace_closest(kg, r.org, r.dir, r.tmin, OCT_INFINITY, counter);
+    }
     if (r.kind == OCT_RAY_PRIMARY) *primary = hit;
     if (hit.prim < 0) {
       color = vec3_add(color, vec3_scale(background, r.weight));

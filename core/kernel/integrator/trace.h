@@ -11,6 +11,7 @@
 #include "kernel/geom/hit.h"
 #include "kernel/geom/ray.h"
 #include "kernel/octree/traverse.h"
+#include "kernel/octree/traverse_packet.h"
 
 /* ray_setup plus the scene's slab choice: --box plain drops the far-distance widening. */
 oct_device_inline OctRayState trace_ray_setup(oct_private const OctKernelGlobals* kg, OctVec3 org,
@@ -29,6 +30,28 @@ oct_device_inline OctHitState trace_closest(oct_private const OctKernelGlobals* 
   OctRayState ray = trace_ray_setup(kg, org, dir, tmin, tmax);
   traverse(kg, &ray, &hit, 0);
   return hit;
+}
+
+/* The closest hits of lanes 0 .. count - 1 (count at most OCT_PACKET_LANES) of a packet: lane l
+ * holds a ray when bit l of live is set, set up in rays[l] (trace_ray_setup of a ray that
+ * ray_is_valid accepts), and its hit goes to hits[l], which the caller initialised (hit_init).
+ * With the ordered traversal, rays whose directions share their signs walk the tree as one packet
+ * (octree/traverse_packet.h); otherwise, with every other traversal, and for a single ray, each
+ * walks alone. Either way each lane's hit, counters included, is trace_closest's for its ray, bit
+ * for bit (traverse_packet.h). For a backend whose work items are CPU threads with SIMD
+ * registers (the TBB backend); OpenCL and CUDA trace one ray per work item and let the device
+ * spread work items over its lanes. */
+oct_device_inline void trace_closest_packet(oct_private const OctKernelGlobals* kg,
+                                            oct_private const OctRayState* rays, uint32_t live,
+                                            uint32_t count, oct_private OctHitState* hits) {
+  OctPacket pk;
+  if (count > 1u && !layout_is_flat(kg) && OCT_TRAVERSAL_IS(kg, OCT_TRAVERSAL_ORDERED) &&
+      packet_setup(kg, rays, live, &pk)) {
+    traverse_packet(kg, rays, &pk, hits);
+    return;
+  }
+  for (uint32_t l = 0u; l < count; ++l)
+    if ((live >> l) & 1u) traverse(kg, &rays[l], &hits[l], 0);
 }
 
 /* 1 when some primitive is hit in (tmin, tmax). */

@@ -1,0 +1,322 @@
+/* Ordered traversal of a packet of rays: up to OCT_PACKET_LANES rays whose directions share their
+ * signs walk the tree together, front to back in the order those signs give (the order
+ * traverse_ordered.h derives, the same for every lane), so that the walk's work per node (the
+ * node's planes, the child mask, the child fetch, the stack) is paid once per packet instead of
+ * once per ray. Rays from one origin through neighbouring pixels enter nearly the same cells, which
+ * is what a camera's primary rays are and what `trace` of a camera's rays gets (entry/entry.h).
+ *
+ * Each lane keeps its own closest hit. A child is pushed with the lanes whose own box test passes
+ * and whose own cut (traverse_ordered.h's ordered_may_improve) admits its entry distance, and with
+ * each lane's entry distance, so that a popped child is walked only for the lanes that can still
+ * find a closer hit there; a leaf tests its primitives for exactly those lanes, each with its own
+ * ray and the one-ray test's arithmetic (geom/primitive.h). Seen from one lane, then, the walk is
+ * its one-ray walk: the nodes where it is among the walking lanes come in the same depth-first,
+ * front-to-back order (the order is the packet's shared one, which is the lane's own), each with
+ * the cut that lane's earlier leaves left, so it tests the same primitives, counts the same
+ * nodes and ends with the same hit, bit for bit; the nodes it is carried through for the other
+ * lanes cost it nothing. tests/test_tbb_packets.cpp holds the TBB backend to that.
+ *
+ * Stack: as traverse_ordered.h, one entry per pushed child, at most 7 (d - 1) + 8. */
+#ifndef OCT_KERNEL_OCTREE_TRAVERSE_PACKET_H
+#define OCT_KERNEL_OCTREE_TRAVERSE_PACKET_H
+
+#include "kernel/base/kernel_globals.h"
+#include "kernel/base/vec3.h"
+#include "kernel/geom/box.h"
+#include "kernel/geom/hit.h"
+#include "kernel/geom/primitive.h"
+#include "kernel/geom/ray.h"
+#include "kernel/octree/cell_ray.h"
+#include "kernel/octree/layout.h"
+#include "kernel/octree/node_ref.h"
+#include "kernel/octree/traverse_ordered.h"
+
+/* Rays per packet: one AVX2 register of floats, and a row segment of a camera's rays. */
+#define OCT_PACKET_LANES 8
+
+/* The packet's rays in the tree's frame (octree/cell_ray.h), one array per component so that the
+ * per-lane loops below are plain loops over arrays. */
+typedef struct OctPacket {
+  float org[3][OCT_PACKET_LANES];
+  float inv[3][OCT_PACKET_LANES];
+  float tmin[OCT_PACKET_LANES];
+  float tmax[OCT_PACKET_LANES];
+  float far_scale[OCT_PACKET_LANES];
+  /* For the triangle test (geom/triangle.h), when every live lane has the same axes (kx, ky, kz):
+   * the world-frame origin permuted to them, and each lane's shear. */
+  float sorg[3][OCT_PACKET_LANES];
+  float shear[3][OCT_PACKET_LANES];
+  /* For the sphere test: the world-frame origin and the direction. */
+  float worg[3][OCT_PACKET_LANES];
+  float wdir[3][OCT_PACKET_LANES];
+  int k[3];
+  uint32_t same_axes;
+  uint32_t flip; /* ordered_flip, the same for every live lane */
+  uint32_t live; /* bit l set: lane l holds a ray */
+} OctPacket;
+
+/* ordered_planes for every lane. */
+typedef struct OctPacketPlanes {
+  float tn[3][2][OCT_PACKET_LANES];
+  float tf[3][2][OCT_PACKET_LANES];
+} OctPacketPlanes;
+
+/* 1 when the packet can walk together: every live lane's direction has the same signs. */
+oct_device_inline int packet_setup(oct_private const OctKernelGlobals* kg,
+                                   oct_private const OctRayState* rays, uint32_t live,
+                                   oct_private OctPacket* pk) {
+  int first = 1;
+  pk->live = live;
+  pk->flip = 0u;
+  pk->same_axes = 1u;
+  pk->k[0] = 0;
+  pk->k[1] = 1;
+  pk->k[2] = 2;
+  for (int l = 0; l < OCT_PACKET_LANES; ++l) {
+    OctRayState cell;
+    if (((live >> l) & 1u) == 0u) {
+      /* An empty lane gets a ray that no box test passes (tmin > tmax); its bit is never set. */
+      pk->org[0][l] = 0.0f;
+      pk->org[1][l] = 0.0f;
+      pk->org[2][l] = 0.0f;
+      pk->inv[0][l] = 1.0f;
+      pk->inv[1][l] = 1.0f;
+      pk->inv[2][l] = 1.0f;
+      pk->tmin[l] = 1.0f;
+      pk->tmax[l] = 0.0f;
+      pk->far_scale[l] = 1.0f;
+      for (int a = 0; a < 3; ++a) {
+        pk->sorg[a][l] = 0.0f;
+        pk->shear[a][l] = 0.0f;
+        pk->worg[a][l] = 0.0f;
+        pk->wdir[a][l] = 1.0f;
+      }
+      continue;
+    }
+    uint32_t flip = ordered_flip(&rays[l]);
+    if (first) {
+      pk->flip = flip;
+      pk->k[0] = rays[l].kx;
+      pk->k[1] = rays[l].ky;
+      pk->k[2] = rays[l].kz;
+    }
+    if (flip != pk->flip) return 0;
+    if (rays[l].kx != pk->k[0] || rays[l].ky != pk->k[1] || rays[l].kz != pk->k[2])
+      pk->same_axes = 0u;
+    first = 0;
+    pk->sorg[0][l] = vec3_get(rays[l].org, rays[l].kx);
+    pk->sorg[1][l] = vec3_get(rays[l].org, rays[l].ky);
+    pk->sorg[2][l] = vec3_get(rays[l].org, rays[l].kz);
+    pk->shear[0][l] = rays[l].sx;
+    pk->shear[1][l] = rays[l].sy;
+    pk->shear[2][l] = rays[l].sz;
+    pk->worg[0][l] = rays[l].org.x;
+    pk->worg[1][l] = rays[l].org.y;
+    pk->worg[2][l] = rays[l].org.z;
+    pk->wdir[0][l] = rays[l].dir.x;
+    pk->wdir[1][l] = rays[l].dir.y;
+    pk->wdir[2][l] = rays[l].dir.z;
+    cell = octree_cell_ray(kg, &rays[l]);
+    pk->org[0][l] = cell.org.x;
+    pk->org[1][l] = cell.org.y;
+    pk->org[2][l] = cell.org.z;
+    pk->inv[0][l] = cell.inv_dir.x;
+    pk->inv[1][l] = cell.inv_dir.y;
+    pk->inv[2][l] = cell.inv_dir.z;
+    pk->tmin[l] = cell.tmin;
+    pk->tmax[l] = cell.tmax;
+    pk->far_scale[l] = cell.far_scale;
+  }
+  return 1;
+}
+
+/* ordered_planes of a node for every lane; the near/far choice per axis is the packet's shared
+ * sign (pk->flip), which is each lane's own. */
+oct_device_inline void packet_planes(float4 box, oct_private const OctPacket* pk,
+                                     oct_private OctPacketPlanes* p) {
+  float c[3];
+  c[0] = box.x;
+  c[1] = box.y;
+  c[2] = box.z;
+  for (int a = 0; a < 3; ++a) {
+    float lo_plane = c[a] - box.w, hi_plane = c[a] + box.w;
+    int neg = (int)((pk->flip >> a) & 1u);
+    for (int l = 0; l < OCT_PACKET_LANES; ++l) {
+      float o = pk->org[a][l], inv = pk->inv[a][l], fs = pk->far_scale[l];
+      float lo = (lo_plane - o) * inv;
+      float mid = (c[a] - o) * inv;
+      float hi = (hi_plane - o) * inv;
+      p->tn[a][0][l] = neg ? mid : lo;
+      p->tf[a][0][l] = (neg ? lo : mid) * fs;
+      p->tn[a][1][l] = neg ? hi : mid;
+      p->tf[a][1][l] = (neg ? mid : hi) * fs;
+    }
+  }
+}
+
+/* The lanes of `lanes` that enter the child in `octant` (ordered_child_hit) at a distance their
+ * cut admits (ordered_may_improve), with each lane's entry distance in enter[]. */
+oct_device_inline uint32_t packet_child_lanes(oct_private const OctPacketPlanes* p,
+                                              oct_private const OctPacket* pk,
+                                              oct_private const float* cut, uint32_t octant,
+                                              uint32_t lanes, oct_private float* enter) {
+  uint32_t bx = octant & 1u, by = (octant >> 1) & 1u, bz = (octant >> 2) & 1u;
+  uint32_t hit = 0u;
+  for (int l = 0; l < OCT_PACKET_LANES; ++l) {
+    float t0 = pk->tmin[l], t1 = pk->tmax[l];
+    t0 = p->tn[0][bx][l] > t0 ? p->tn[0][bx][l] : t0;
+    t1 = p->tf[0][bx][l] < t1 ? p->tf[0][bx][l] : t1;
+    t0 = p->tn[1][by][l] > t0 ? p->tn[1][by][l] : t0;
+    t1 = p->tf[1][by][l] < t1 ? p->tf[1][by][l] : t1;
+    t0 = p->tn[2][bz][l] > t0 ? p->tn[2][bz][l] : t0;
+    t1 = p->tf[2][bz][l] < t1 ? p->tf[2][bz][l] : t1;
+    enter[l] = t0;
+    hit |= ((t0 <= t1) & (t0 <= cut[l])) ? (1u << l) : 0u;
+  }
+  return hit & lanes;
+}
+
+/* Each lane of `lanes` counts the test of primitive `id` and keeps t[l] if it is a hit. */
+oct_device_inline void packet_offer(oct_private const float* t, int id, uint32_t lanes,
+                                    oct_private OctHitState* hits) {
+  for (int l = 0; l < OCT_PACKET_LANES; ++l) {
+    if (((lanes >> l) & 1u) == 0u) continue;
+    hits[l].prims_tested += 1u;
+    if (t[l] >= 0.0f) hit_offer(&hits[l], id, t[l]);
+  }
+}
+
+/* triangle_intersect of triangle `id` for every lane at once (triangle_edges_sheared without its
+ * early exit, then triangle_t: the one-ray test's values), into t[]. The corners are permuted once
+ * to the packet's shared axes; subtracting the permuted origin gives the components triangle_edges
+ * takes from p - org. */
+oct_device_inline void packet_triangle(oct_private const OctKernelGlobals* kg,
+                                       oct_private const OctPacket* pk, int id,
+                                       oct_private float* t) {
+  OctVec3 p[3];
+  float q[3][3];
+  p[0] = vec3_from_float4(oct_fetch(kg, tri_vertices, 3 * id));
+  p[1] = vec3_from_float4(oct_fetch(kg, tri_vertices, 3 * id + 1));
+  p[2] = vec3_from_float4(oct_fetch(kg, tri_vertices, 3 * id + 2));
+  for (int v = 0; v < 3; ++v)
+    for (int a = 0; a < 3; ++a) q[v][a] = vec3_get(p[v], pk->k[a]);
+  for (int l = 0; l < OCT_PACKET_LANES; ++l) {
+    float u, v, w, ts, te;
+    int in = triangle_edges_sheared(
+        pk->shear[0][l], pk->shear[1][l], pk->shear[2][l], q[0][0] - pk->sorg[0][l],
+        q[0][1] - pk->sorg[1][l], q[0][2] - pk->sorg[2][l], q[1][0] - pk->sorg[0][l],
+        q[1][1] - pk->sorg[1][l], q[1][2] - pk->sorg[2][l], q[2][0] - pk->sorg[0][l],
+        q[2][1] - pk->sorg[1][l], q[2][2] - pk->sorg[2][l], 0, &u, &v, &w, &ts, &te);
+    float tl = triangle_t(pk->tmin[l], pk->tmax[l], u, v, w, ts, te);
+    t[l] = in ? tl : -1.0f;
+  }
+}
+
+/* prim_test of primitive `id` for the lanes in `lanes`, by prim_intersect's choices: the robust
+ * sphere test and the watertight triangle test (when the lanes share their axes) for every lane
+ * at once, the others lane by lane. */
+oct_device_inline void packet_prim(oct_private const OctKernelGlobals* kg,
+                                   oct_private const OctRayState* rays,
+                                   oct_private const OctPacket* pk, int id, uint32_t lanes,
+                                   oct_private OctHitState* hits) {
+  float t[OCT_PACKET_LANES];
+  int all_lanes = 0;
+  if (OCT_HAS_FEATURE(&kg->info, OCT_FEATURE_SPHERES)) {
+    OctPrim p = oct_fetch(kg, prims, id);
+    if (prim_kind(p) == OCT_PRIM_SPHERE &&
+        !OCT_HAS_FEATURE(&kg->info, OCT_ACCURACY_SPHERE_QUADRATIC)) {
+      float4 sp = oct_fetch(kg, spheres, p.v0);
+      for (int l = 0; l < OCT_PACKET_LANES; ++l)
+        t[l] =
+            sphere_intersect_parts(pk->worg[0][l], pk->worg[1][l], pk->worg[2][l], pk->wdir[0][l],
+                                   pk->wdir[1][l], pk->wdir[2][l], pk->tmin[l], pk->tmax[l], sp, 0);
+      all_lanes = 1;
+    } else if (prim_kind(p) != OCT_PRIM_SPHERE && pk->same_axes &&
+               OCT_HAS_FEATURE(&kg->info, OCT_FEATURE_TRIANGLES) &&
+               !OCT_HAS_FEATURE(&kg->info, OCT_ACCURACY_TRI_MT)) {
+      packet_triangle(kg, pk, id, t);
+      all_lanes = 1;
+    }
+  } else if (pk->same_axes && OCT_HAS_FEATURE(&kg->info, OCT_FEATURE_TRIANGLES) &&
+             !OCT_HAS_FEATURE(&kg->info, OCT_ACCURACY_TRI_MT)) {
+    packet_triangle(kg, pk, id, t);
+    all_lanes = 1;
+  }
+  if (!all_lanes) {
+    for (int l = 0; l < OCT_PACKET_LANES; ++l)
+      t[l] = ((lanes >> l) & 1u) ? prim_intersect(kg, &rays[l], id) : -1.0f;
+  }
+  packet_offer(t, id, lanes, hits);
+}
+
+/* The closest hit of every live lane (hits[l] for rays[l]); rays are the lanes' own rays, pk the
+ * packet packet_setup made of them. */
+oct_device_inline void traverse_packet(oct_private const OctKernelGlobals* kg,
+                                       oct_private const OctRayState* rays,
+                                       oct_private const OctPacket* pk,
+                                       oct_private OctHitState* hits) {
+  OctNodeRef stack[OCT_ORDERED_STACK_SIZE];
+  uint32_t stack_lanes[OCT_ORDERED_STACK_SIZE];
+  float stack_enter[OCT_ORDERED_STACK_SIZE][OCT_PACKET_LANES];
+  float cut[OCT_PACKET_LANES];
+  float enter[OCT_PACKET_LANES];
+  int top = 0;
+  OctNodeRef node;
+  uint32_t lanes = 0u;
+  if (!layout_root(kg, &node)) return;
+  for (int l = 0; l < OCT_PACKET_LANES; ++l) {
+    float te, tx;
+    cut[l] = hits[l].t * (1.0f + 2.0f * OCT_GAMMA3);
+    if (((pk->live >> l) & 1u) == 0u) continue;
+    OctRayState cell = octree_cell_ray(kg, &rays[l]);
+    hits[l].nodes_visited += 1u;
+    if (box_intersect(node.box, &cell, &te, &tx)) lanes |= 1u << l;
+  }
+  if (lanes == 0u) return;
+  for (;;) {
+    if (node.kind == OCT_NODE_LEAF) {
+      for (uint32_t i = 0u;; ++i) {
+        int id = layout_leaf_prim(kg, &node, i);
+        if (id < 0) break;
+        packet_prim(kg, rays, pk, id, lanes, hits);
+      }
+      for (int l = 0; l < OCT_PACKET_LANES; ++l) cut[l] = hits[l].t * (1.0f + 2.0f * OCT_GAMMA3);
+    } else if (node.kind == OCT_NODE_INTERNAL) {
+      OctPacketPlanes planes;
+      packet_planes(node.box, pk, &planes);
+      uint32_t present = layout_child_mask(kg, &node);
+      for (int i = 7; i >= 0; --i) {
+        uint32_t octant = (uint32_t)i ^ pk->flip;
+        if (((present >> octant) & 1u) == 0u) continue;
+        uint32_t in = packet_child_lanes(&planes, pk, cut, octant, lanes, enter);
+        if (in == 0u) continue;
+        OctNodeRef c;
+        if (!layout_child(kg, &node, octant, &c)) continue;
+        if (c.kind != OCT_NODE_LEAF && c.kind != OCT_NODE_INTERNAL) continue;
+        for (int l = 0; l < OCT_PACKET_LANES; ++l) hits[l].nodes_visited += (in >> l) & 1u;
+        if (top < OCT_ORDERED_STACK_SIZE) {
+          stack[top] = c;
+          stack_lanes[top] = in;
+          for (int l = 0; l < OCT_PACKET_LANES; ++l) stack_enter[top][l] = enter[l];
+          top += 1;
+        } else {
+          for (int l = 0; l < OCT_PACKET_LANES; ++l)
+            if ((in >> l) & 1u) hits[l].flags |= OCT_PIXEL_QUEUE_OVERFLOW;
+        }
+      }
+    }
+    /* The next cell where some lane can still find a closer hit, walked for those lanes. */
+    for (;;) {
+      if (top == 0) return;
+      top -= 1;
+      lanes = 0u;
+      for (int l = 0; l < OCT_PACKET_LANES; ++l)
+        lanes |= stack_enter[top][l] <= cut[l] ? (1u << l) : 0u;
+      lanes &= stack_lanes[top];
+      if (lanes != 0u) break;
+    }
+    node = stack[top];
+  }
+}
+
+#endif

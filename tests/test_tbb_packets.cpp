@@ -1,0 +1,147 @@
+// The TBB backend's packet trace (core/kernel/octree/traverse_packet.h, entry_trace_packet): eight
+// consecutive rays walk the tree together, and each must get the very record it gets walking alone
+// (OCTRACE_TBB_PACKETS=off, entry_trace_ray), bit for bit: the same primitive, t and flags, and the
+// same nodes visited (a lane's walk is its one-ray walk, traverse_packet.h). Camera rays (coherent:
+// the packets the trace path is for), at a width that is no multiple of 8 so that packets straddle
+// rows and the image's centre (mixed direction signs: the one-by-one fallback), on triangles (the
+// per-lane triangle test), spheres and the Moller-Trumbore test (the per-lane primitive test), on
+// every octree layout, with per-ray t ranges that cut some hits off.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+
+#include "octrace/accuracy.h"
+#include "octrace/pipeline.h"
+#include "octrace/reference.h"
+#include "octrace/registry.h"
+#include "octrace/scenes.h"
+#include "test_support.h"
+
+namespace octrace {
+namespace {
+
+std::vector<OctHit> trace_tbb(const PreparedRun& run, const std::vector<OctRay>& rays,
+                              bool packets) {
+  if (packets)
+    unsetenv("OCTRACE_TBB_PACKETS");
+  else
+    setenv("OCTRACE_TBB_PACKETS", "off", 1);
+  std::unique_ptr<Backend> backend = create_backend("tbb");
+  auto ds = backend->upload(run.prepared);
+  std::vector<OctHit> hits;
+  backend->trace(*ds, rays, hits);
+  unsetenv("OCTRACE_TBB_PACKETS");
+  return hits;
+}
+
+// The scene's camera rays at 61x43, then the same rays again with every third ray's tmax cut to
+// just past the middle of its hit distance and every fifth's tmin moved up to it (found by a first
+// trace), so that lanes of one packet carry different t ranges.
+std::vector<OctRay> packet_rays(const Scene& s, const PreparedRun& run) {
+  const FrameParams frame = make_frame(*s.camera, s.lights, s.background, 61, 43);
+  std::vector<OctRay> rays = camera_rays(frame);
+  const std::vector<OctHit> first = trace_tbb(run, rays, false);
+  const std::size_t n = rays.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    OctRay r = rays[i];
+    if (first[i].prim >= 0) {
+      if (i % 3 == 0) r.dir_tmax.w = first[i].t * 0.5f;
+      if (i % 5 == 0) r.org_tmin.w = first[i].t * 0.5f;
+    }
+    rays.push_back(r);
+  }
+  return rays;
+}
+
+void expect_packets_match(const std::string& spec, Layout layout, TriangleTest triangle) {
+  SCOPED_TRACE(spec + " " + layout_name(layout) +
+               (triangle == TriangleTest::MollerTrumbore ? " mt" : " watertight"));
+  const Scene s = load_scene(spec);
+  PipelineOptions o;
+  o.layout = layout;
+  o.traversal = Traversal::Ordered;
+  o.accuracy.triangle = triangle;
+  const PreparedRun run = prepare_run(s, o);
+  const std::vector<OctRay> rays = packet_rays(s, run);
+  const std::vector<OctHit> alone = trace_tbb(run, rays, false);
+  const std::vector<OctHit> packed = trace_tbb(run, rays, true);
+  ASSERT_EQ(alone.size(), rays.size());
+  ASSERT_EQ(packed.size(), rays.size());
+  std::size_t hits = 0, mismatches = 0;
+  for (std::size_t i = 0; i < rays.size(); ++i) {
+    hits += alone[i].prim >= 0;
+    if (std::memcmp(&alone[i], &packed[i], sizeof(OctHit)) != 0 && ++mismatches <= 5)
+      ADD_FAILURE() << "ray " << i << ": alone prim " << alone[i].prim << " t " << alone[i].t
+                    << " nodes " << alone[i].nodes_visited << " flags " << alone[i].flags
+                    << ", in a packet prim " << packed[i].prim << " t " << packed[i].t << " nodes "
+                    << packed[i].nodes_visited << " flags " << packed[i].flags;
+  }
+  EXPECT_EQ(mismatches, 0u);
+  EXPECT_GT(hits, rays.size() / 8) << "the scene is barely hit; the test would prove little";
+}
+
+TEST(TbbPackets, TrianglesOnEveryLayout) {
+  for (Layout layout : {Layout::Sparse, Layout::Hash, Layout::Linear})
+    expect_packets_match("builtin:sphere:3", layout, TriangleTest::Watertight);
+}
+
+TEST(TbbPackets, MollerTrumboreTriangles) {
+  expect_packets_match("builtin:sphere:3", Layout::Sparse, TriangleTest::MollerTrumbore);
+}
+
+TEST(TbbPackets, SpheresAndTriangles) {
+  expect_packets_match("builtin:default", Layout::Sparse, TriangleTest::Watertight);
+  expect_packets_match("builtin:points:4000", Layout::Sparse, TriangleTest::Watertight);
+}
+
+// A lit frame at 61x43 with the scene's own effects (shadows, mirrors, glass where it has them):
+// render traces each tile row's primary rays as packets (entry_render_packet), and every pixel,
+// colour and counters, must be the one rendered ray by ray.
+void expect_same_pixels(const std::string& spec, std::uint32_t spp) {
+  SCOPED_TRACE(spec + " spp " + std::to_string(spp));
+  const Scene s = load_scene(spec);
+  const PreparedRun run = prepare_run(s, PipelineOptions{});
+  FrameParams frame = make_frame(*s.camera, s.lights, s.background, 61, 43);
+  apply_frame_accuracy(frame.frame, OffsetOptions{}, spp);
+  std::vector<OctPixel> pixels[2];
+  for (int packets = 0; packets < 2; ++packets) {
+    if (packets)
+      unsetenv("OCTRACE_TBB_PACKETS");
+    else
+      setenv("OCTRACE_TBB_PACKETS", "off", 1);
+    std::unique_ptr<Backend> backend = create_backend("tbb");
+    auto ds = backend->upload(run.prepared);
+    backend->render(*ds, frame, pixels[packets]);
+    unsetenv("OCTRACE_TBB_PACKETS");
+  }
+  ASSERT_EQ(pixels[0].size(), std::size_t{61} * 43);
+  ASSERT_EQ(pixels[1].size(), pixels[0].size());
+  std::size_t differing = 0, hit = 0;
+  for (std::size_t i = 0; i < pixels[0].size(); ++i) {
+    hit += pixels[0][i].hit.prim >= 0;
+    if (std::memcmp(&pixels[0][i], &pixels[1][i], sizeof(OctPixel)) != 0 && ++differing <= 5)
+      ADD_FAILURE() << "pixel " << i << ": alone prim " << pixels[0][i].hit.prim << " nodes "
+                    << pixels[0][i].hit.nodes_visited << " colour " << pixels[0][i].color.x
+                    << ", in a packet prim " << pixels[1][i].hit.prim << " nodes "
+                    << pixels[1][i].hit.nodes_visited << " colour " << pixels[1][i].color.x;
+  }
+  EXPECT_EQ(differing, 0u);
+  EXPECT_GT(hit, pixels[0].size() / 8) << "the scene is barely hit; the test would prove little";
+}
+
+TEST(TbbPackets, RenderedPixels) {
+  expect_same_pixels("builtin:default", 1);
+  expect_same_pixels("builtin:room", 1);
+  expect_same_pixels("builtin:points:4000", 2);
+}
+
+TEST(TbbPackets, Bunny) {
+  const auto p = test::model_path("bun_zipper_res4.ply");
+  if (!std::filesystem::exists(p)) GTEST_SKIP() << p << " not found";
+  expect_packets_match(p.string(), Layout::Sparse, TriangleTest::Watertight);
+}
+
+}  // namespace
+}  // namespace octrace
