@@ -15,15 +15,19 @@
  * that a hit too close to the origin to be told from t = 0 can be refused, from the corners
  * relative to the ray's origin and already permuted to its axes (a = p0 - org, (ax_, ay_, az) its
  * kx, ky, kz components; likewise b, c). Returns 0 when the ray misses the triangle's interior
- * and edges; with early_exit (a constant) it returns as soon as it knows, else it computes every
- * output all the same, so that a loop over a packet's lanes (octree/traverse_packet.h) has no
- * branch and gets the very values the one-ray test gets. sx, sy, sz: the ray's shear (geom/ray.h).
- */
+ * and edges. `mode`, a constant: OCT_TRI_EARLY_EXIT returns as soon as that is known;
+ * OCT_TRI_EDGES_ONLY returns the answer without computing t_scaled and its bound; OCT_TRI_FULL
+ * computes every output all the same, so that a loop over a packet's lanes
+ * (octree/traverse_packet.h) has no branch and gets the very values the one-ray test gets.
+ * sx, sy, sz: the ray's shear (geom/ray.h). */
+#define OCT_TRI_FULL 0
+#define OCT_TRI_EARLY_EXIT 1
+#define OCT_TRI_EDGES_ONLY 2
 oct_device_inline int triangle_edges_sheared(float sx, float sy, float sz, float ax_, float ay_,
                                              float az, float bx_, float by_, float bz, float cx_,
-                                             float cy_, float cz, int early_exit,
-                                             oct_private float* u, oct_private float* v,
-                                             oct_private float* w, oct_private float* t_scaled,
+                                             float cy_, float cz, int mode, oct_private float* u,
+                                             oct_private float* v, oct_private float* w,
+                                             oct_private float* t_scaled,
                                              oct_private float* t_scaled_err) {
   /* The shear is one explicit fused multiply-add per coordinate. Written as x - s*z, a compiler
    * that contracts (GCC -ffp-contract=fast, OpenCL FP_CONTRACT ON, nvcc --fmad=true) fuses it in
@@ -50,7 +54,7 @@ oct_device_inline int triangle_edges_sheared(float sx, float sy, float sz, float
   float lo = oct_fminf(oct_fminf(*u, *v), *w), hi = oct_fmaxf(oct_fmaxf(*u, *v), *w);
   int inside = !((lo < 0.0f) & (hi > 0.0f));
 #endif
-  if (early_exit && !inside) return 0;
+  if ((mode == OCT_TRI_EARLY_EXIT && !inside) || mode == OCT_TRI_EDGES_ONLY) return inside;
   float zs0 = sz * az, zs1 = sz * bz, zs2 = sz * cz;
   *t_scaled = *u * zs0 + *v * zs1 + *w * zs2;
   /* Error bound of t_scaled from the errors of the sheared coordinates and edge functions. The
@@ -88,10 +92,11 @@ oct_device_inline int triangle_edges(oct_private const OctRayState* ray, OctVec3
   OctVec3 a = vec3_sub(p0, ray->org);
   OctVec3 b = vec3_sub(p1, ray->org);
   OctVec3 c = vec3_sub(p2, ray->org);
-  return triangle_edges_sheared(
-      ray->sx, ray->sy, ray->sz, vec3_get(a, ray->kx), vec3_get(a, ray->ky), vec3_get(a, ray->kz),
-      vec3_get(b, ray->kx), vec3_get(b, ray->ky), vec3_get(b, ray->kz), vec3_get(c, ray->kx),
-      vec3_get(c, ray->ky), vec3_get(c, ray->kz), 1, u, v, w, t_scaled, t_scaled_err);
+  return triangle_edges_sheared(ray->sx, ray->sy, ray->sz, vec3_get(a, ray->kx),
+                                vec3_get(a, ray->ky), vec3_get(a, ray->kz), vec3_get(b, ray->kx),
+                                vec3_get(b, ray->ky), vec3_get(b, ray->kz), vec3_get(c, ray->kx),
+                                vec3_get(c, ray->ky), vec3_get(c, ray->kz), OCT_TRI_EARLY_EXIT, u,
+                                v, w, t_scaled, t_scaled_err);
 }
 
 /* The distance t = t_scaled / det in (tmin, tmax), or -1 for a miss, without a branch. A t that

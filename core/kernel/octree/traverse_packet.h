@@ -186,12 +186,14 @@ oct_device_inline void packet_offer(oct_private const float* t, int id, uint32_t
   }
 }
 
-/* triangle_intersect of triangle `id` for every lane at once (triangle_edges_sheared without its
- * early exit, then triangle_t: the one-ray test's values), into t[]. The corners are permuted once
- * to the packet's shared axes; subtracting the permuted origin gives the components triangle_edges
- * takes from p - org. */
+/* triangle_intersect of triangle `id` for every lane at once, into t[]: the edge functions first
+ * (triangle_edges_sheared's OCT_TRI_EDGES_ONLY), and only when some lane of `lanes` is inside its
+ * edges the whole test again without its early exit, then triangle_t: the one-ray test's values.
+ * Most triangles a packet tests are missed by all of its lanes, which then skip the distance, its
+ * bound and both divisions. The corners are permuted once to the packet's shared axes;
+ * subtracting the permuted origin gives the components triangle_edges takes from p - org. */
 oct_device_inline void packet_triangle(oct_private const OctKernelGlobals* kg,
-                                       oct_private const OctPacket* pk, int id,
+                                       oct_private const OctPacket* pk, int id, uint32_t lanes,
                                        oct_private float* t) {
   OctVec3 p[3];
   float q[3][3];
@@ -200,13 +202,27 @@ oct_device_inline void packet_triangle(oct_private const OctKernelGlobals* kg,
   p[2] = vec3_from_float4(oct_fetch(kg, tri_vertices, 3 * id + 2));
   for (int v = 0; v < 3; ++v)
     for (int a = 0; a < 3; ++a) q[v][a] = vec3_get(p[v], pk->k[a]);
+  float r[3][3][OCT_PACKET_LANES]; /* [corner][axis][lane]: corner minus the lane's origin */
+  uint32_t inside = 0u;
+  for (int l = 0; l < OCT_PACKET_LANES; ++l)
+    for (int v = 0; v < 3; ++v)
+      for (int a = 0; a < 3; ++a) r[v][a][l] = q[v][a] - pk->sorg[a][l];
   for (int l = 0; l < OCT_PACKET_LANES; ++l) {
     float u, v, w, ts, te;
-    int in = triangle_edges_sheared(
-        pk->shear[0][l], pk->shear[1][l], pk->shear[2][l], q[0][0] - pk->sorg[0][l],
-        q[0][1] - pk->sorg[1][l], q[0][2] - pk->sorg[2][l], q[1][0] - pk->sorg[0][l],
-        q[1][1] - pk->sorg[1][l], q[1][2] - pk->sorg[2][l], q[2][0] - pk->sorg[0][l],
-        q[2][1] - pk->sorg[1][l], q[2][2] - pk->sorg[2][l], 0, &u, &v, &w, &ts, &te);
+    int in = triangle_edges_sheared(pk->shear[0][l], pk->shear[1][l], pk->shear[2][l], r[0][0][l],
+                                    r[0][1][l], r[0][2][l], r[1][0][l], r[1][1][l], r[1][2][l],
+                                    r[2][0][l], r[2][1][l], r[2][2][l], OCT_TRI_EDGES_ONLY, &u, &v,
+                                    &w, &ts, &te);
+    inside |= in ? (1u << l) : 0u;
+    t[l] = -1.0f;
+  }
+  if ((inside & lanes) == 0u) return;
+  for (int l = 0; l < OCT_PACKET_LANES; ++l) {
+    float u, v, w, ts, te;
+    int in = triangle_edges_sheared(pk->shear[0][l], pk->shear[1][l], pk->shear[2][l], r[0][0][l],
+                                    r[0][1][l], r[0][2][l], r[1][0][l], r[1][1][l], r[1][2][l],
+                                    r[2][0][l], r[2][1][l], r[2][2][l], OCT_TRI_FULL, &u, &v, &w,
+                                    &ts, &te);
     float tl = triangle_t(pk->tmin[l], pk->tmax[l], u, v, w, ts, te);
     t[l] = in ? tl : -1.0f;
   }
@@ -234,12 +250,12 @@ oct_device_inline void packet_prim(oct_private const OctKernelGlobals* kg,
     } else if (prim_kind(p) != OCT_PRIM_SPHERE && pk->same_axes &&
                OCT_HAS_FEATURE(&kg->info, OCT_FEATURE_TRIANGLES) &&
                !OCT_HAS_FEATURE(&kg->info, OCT_ACCURACY_TRI_MT)) {
-      packet_triangle(kg, pk, id, t);
+      packet_triangle(kg, pk, id, lanes, t);
       all_lanes = 1;
     }
   } else if (pk->same_axes && OCT_HAS_FEATURE(&kg->info, OCT_FEATURE_TRIANGLES) &&
              !OCT_HAS_FEATURE(&kg->info, OCT_ACCURACY_TRI_MT)) {
-    packet_triangle(kg, pk, id, t);
+    packet_triangle(kg, pk, id, lanes, t);
     all_lanes = 1;
   }
   if (!all_lanes) {
