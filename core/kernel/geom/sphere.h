@@ -10,13 +10,18 @@
 #include "kernel/base/vec3.h"
 #include "kernel/geom/ray.h"
 
-/* sphere_intersect from the ray's components (origin o, direction d, range tmin..tmax). With
- * early_exit (a constant) a miss returns at once; without, every value is computed and the answer
- * chosen at the end, so that a loop over a packet's lanes (octree/traverse_packet.h) has no branch
- * and gets the values the one-ray test gets. */
+/* sphere_intersect from the ray's components (origin o, direction d, range tmin..tmax). `mode`, a
+ * constant: OCT_SPHERE_EARLY_EXIT returns -1 at once when the ray's line misses the sphere;
+ * OCT_SPHERE_LINE_ONLY returns 0 when it meets it and -1 when not, without the roots;
+ * OCT_SPHERE_FULL computes every value and chooses the answer at the end, so that a loop over a
+ * packet's lanes (octree/traverse_packet.h) has no branch and gets the values the one-ray test
+ * gets. */
+#define OCT_SPHERE_FULL 0
+#define OCT_SPHERE_EARLY_EXIT 1
+#define OCT_SPHERE_LINE_ONLY 2
 oct_device_inline float sphere_intersect_parts(float ox, float oy, float oz, float dx, float dy,
                                                float dz, float tmin, float tmax, float4 sphere,
-                                               int early_exit) {
+                                               int mode) {
   OctVec3 dir = vec3_make(dx, dy, dz);
   OctVec3 f = vec3_sub(vec3_make(ox, oy, oz), vec3_from_float4(sphere));
   float r = sphere.w;
@@ -25,7 +30,8 @@ oct_device_inline float sphere_intersect_parts(float ox, float oy, float oz, flo
   OctVec3 l = vec3_add(f, vec3_scale(dir, beta / a));
   float disc = a * (r * r - vec3_dot(l, l));
   int meets = disc >= 0.0f;
-  if (early_exit && !meets) return -1.0f;
+  if (mode == OCT_SPHERE_LINE_ONLY) return meets ? 0.0f : -1.0f;
+  if (mode == OCT_SPHERE_EARLY_EXIT && !meets) return -1.0f;
   float c = vec3_dot(f, f) - r * r;
   float sq = oct_sqrtf(meets ? disc : 0.0f);
   float q = beta + (beta < 0.0f ? -sq : sq);
@@ -39,7 +45,7 @@ oct_device_inline float sphere_intersect_parts(float ox, float oy, float oz, flo
 
 oct_device_inline float sphere_intersect(oct_private const OctRayState* ray, float4 sphere) {
   return sphere_intersect_parts(ray->org.x, ray->org.y, ray->org.z, ray->dir.x, ray->dir.y,
-                                ray->dir.z, ray->tmin, ray->tmax, sphere, 1);
+                                ray->dir.z, ray->tmin, ray->tmax, sphere, OCT_SPHERE_EARLY_EXIT);
 }
 
 /* The textbook quadratic of --sphere quadratic: b^2 - 4ac cancels for a

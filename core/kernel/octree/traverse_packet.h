@@ -241,11 +241,22 @@ oct_device_inline void packet_prim(oct_private const OctKernelGlobals* kg,
     OctPrim p = oct_fetch(kg, prims, id);
     if (prim_kind(p) == OCT_PRIM_SPHERE &&
         !OCT_HAS_FEATURE(&kg->info, OCT_ACCURACY_SPHERE_QUADRATIC)) {
+      /* As packet_triangle: the line test first, the roots only when some lane's line meets it. */
       float4 sp = oct_fetch(kg, spheres, p.v0);
-      for (int l = 0; l < OCT_PACKET_LANES; ++l)
-        t[l] =
-            sphere_intersect_parts(pk->worg[0][l], pk->worg[1][l], pk->worg[2][l], pk->wdir[0][l],
-                                   pk->wdir[1][l], pk->wdir[2][l], pk->tmin[l], pk->tmax[l], sp, 0);
+      uint32_t meets = 0u;
+      for (int l = 0; l < OCT_PACKET_LANES; ++l) {
+        float m = sphere_intersect_parts(pk->worg[0][l], pk->worg[1][l], pk->worg[2][l],
+                                         pk->wdir[0][l], pk->wdir[1][l], pk->wdir[2][l],
+                                         pk->tmin[l], pk->tmax[l], sp, OCT_SPHERE_LINE_ONLY);
+        meets |= m >= 0.0f ? (1u << l) : 0u;
+        t[l] = -1.0f;
+      }
+      if ((meets & lanes) != 0u) {
+        for (int l = 0; l < OCT_PACKET_LANES; ++l)
+          t[l] = sphere_intersect_parts(pk->worg[0][l], pk->worg[1][l], pk->worg[2][l],
+                                        pk->wdir[0][l], pk->wdir[1][l], pk->wdir[2][l], pk->tmin[l],
+                                        pk->tmax[l], sp, OCT_SPHERE_FULL);
+      }
       all_lanes = 1;
     } else if (prim_kind(p) != OCT_PRIM_SPHERE && pk->same_axes &&
                OCT_HAS_FEATURE(&kg->info, OCT_FEATURE_TRIANGLES) &&
