@@ -28,6 +28,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -111,8 +112,36 @@ struct Row {
 };
 
 // An octrace configuration of one scene: validated first, timed after every validation passed.
+// "tbb-rays" in --backends: the TBB backend tracing ray by ray (OCTRACE_TBB_PACKETS=off, set
+// around each of its calls), as OpenCL and CUDA do, so that a run measures what the packet
+// traversal gains, and OpenCL against the same algorithm, as ratios of one run.
+constexpr const char* kTbbRays = "tbb-rays";
+
+struct LiveBackend {
+  std::unique_ptr<Backend> backend;
+  std::string name;
+  bool rays_only = false;
+};
+
+// Sets OCTRACE_TBB_PACKETS=off for its lifetime when asked to.
+class RaysOnly {
+ public:
+  explicit RaysOnly(bool on) : on_(on) {
+    if (on_) setenv("OCTRACE_TBB_PACKETS", "off", 1);
+  }
+  ~RaysOnly() {
+    if (on_) unsetenv("OCTRACE_TBB_PACKETS");
+  }
+  RaysOnly(const RaysOnly&) = delete;
+  RaysOnly& operator=(const RaysOnly&) = delete;
+
+ private:
+  bool on_;
+};
+
 struct OctConfig {
   Backend* backend = nullptr;
+  bool rays_only = false;
   std::unique_ptr<DeviceScene> ds;
   Row row;
 };
@@ -158,7 +187,9 @@ int run(int argc, char** argv) {
   app.add_option("--scenes", scenes,
                  "scene specs (default: the shared meshes found, and builtin:points:16000)")
       ->delimiter(',');
-  app.add_option("--backends", backends, "octrace backends")->delimiter(',');
+  app.add_option("--backends", backends,
+                 "octrace backends; tbb-rays: TBB tracing ray by ray, without its packets")
+      ->delimiter(',');
   app.add_option("--layouts", layouts, "octrace layouts")->delimiter(',');
   app.add_option("--traversals", traversals, "octrace traversals")->delimiter(',');
   app.add_option("--width", width);
@@ -205,9 +236,12 @@ int run(int argc, char** argv) {
                             static_cast<std::size_t>(nthreads));
   const embree::Device device = embree::make_device(embree_config);
   const std::string version = embree::version(device.get());
-  std::vector<std::unique_ptr<Backend>> live;
-  for (const auto& b : backends)
-    if (auto be = bench::backend_or_skip(b)) live.push_back(std::move(be));
+  std::vector<LiveBackend> live;
+  for (const auto& b : backends) {
+    const bool rays_only = b == kTbbRays;
+    if (auto be = bench::backend_or_skip(rays_only ? "tbb" : b))
+      live.push_back(LiveBackend{std::move(be), b, rays_only});
+  }
 
   std::vector<Row> rows;
   for (const auto& spec : scenes) {
@@ -256,13 +290,16 @@ int run(int argc, char** argv) {
 
     // octrace: every configuration built, uploaded, rendered once and validated.
     std::vector<OctConfig> octs;
-    for (const auto& backend : live)
+    for (const auto& lb : live)
       for (const auto& [layout, traversal] : configs) {
+        Backend* backend = lb.backend.get();
+        const RaysOnly rays_only(lb.rays_only);
         OctConfig c;
-        c.backend = backend.get();
+        c.backend = backend;
+        c.rays_only = lb.rays_only;
         c.row.scene = spec;
         c.row.prims = scene.prim_count();
-        c.row.backend = backend->name();
+        c.row.backend = lb.name;
         c.row.layout = layout_name(layout);
         c.row.traversal = traversal_name(traversal);
         const std::string what =
@@ -342,6 +379,7 @@ int run(int argc, char** argv) {
         return ms_since(t0);
       }
       OctConfig& c = octs[(k - 2) / 2];
+      const RaysOnly rays_only(c.rays_only);
       if ((k - 2) % 2 == 0)
         return time_frames(*c.backend, *c.ds, frame, 1, pixels).frame_ms.front();
       const auto t0 = std::chrono::steady_clock::now();

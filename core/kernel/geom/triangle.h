@@ -78,9 +78,12 @@ oct_device_inline int triangle_edges_sheared(float sx, float sy, float sz, float
    * combination of the corners' depths (u, v, w share a sign), so it is positive whatever the
    * errors of the edge functions: the bound only matters for a triangle that reaches back to the
    * origin, as the one a secondary ray leaves does. Without this, a needle (aspect 1e7) seen from
-   * afar is refused, its edge functions' bound exceeding their values. */
+   * afar is refused, its edge functions' bound exceeding their values. Such a bound is handed
+   * back negated, which triangle_t reads as 0: err stays used on both sides of the choice, so
+   * that a compiler keeping IEEE traps (GCC's default -ftrapping-math) does not move its
+   * arithmetic under a branch, which would keep the packet's lane loop from being vectorized. */
   float min_zt = oct_fminf(oct_fminf(zs0, zs1), zs2);
-  *t_scaled_err = min_zt > delta_z ? 0.0f : err;
+  *t_scaled_err = min_zt > delta_z ? -err : err;
   return inside;
 }
 
@@ -101,12 +104,14 @@ oct_device_inline int triangle_edges(oct_private const OctRayState* ray, OctVec3
 
 /* The distance t = t_scaled / det in (tmin, tmax), or -1 for a miss, without a branch. A t that
  * does not exceed its own error bound is a miss too: a secondary ray leaving this surface from an
- * error-bounded origin (geom/surface.h) must not find it again at t ~ 0. */
+ * error-bounded origin (geom/surface.h) must not find it again at t ~ 0. A negative bound (one
+ * triangle_edges_sheared found not to apply) counts as 0. */
 oct_device_inline float triangle_t(float tmin, float tmax, float u, float v, float w,
                                    float t_scaled, float t_scaled_err) {
   float det = u + v + w;
   float t = t_scaled / det;
-  int hit = (det != 0.0f) & (t > tmin) & (t < tmax) & !(t <= t_scaled_err / oct_fabsf(det));
+  float bound = t_scaled_err >= 0.0f ? t_scaled_err : 0.0f;
+  int hit = (det != 0.0f) & (t > tmin) & (t < tmax) & !(t <= bound / oct_fabsf(det));
   return hit ? t : -1.0f;
 }
 
