@@ -29,8 +29,8 @@ option(OCTRACE_KERNEL_CONTRACT "Build the kernel with FP contraction on (the cas
 # The kernel also takes -fno-trapping-math: no octrace code reads or traps on the IEEE exception
 # flags, and without it GCC refuses to if-convert (and so to vectorize) a loop whose float
 # operations it has sunk into a branch, as several of the packet traversal's per-lane loops
-# (core/kernel/octree/traverse_packet.h; measured: TBB packet trace 1.3-1.4x slower without it on
-# the bunny, the teapot and a 16k cloud, ray-by-ray trace unchanged, docs/benchmarks.md). It
+# (core/kernel/octree/traverse_packet.h; measured: TBB packet trace 1.13x to 1.38x slower without
+# it on the bunny, the teapot and a 16k cloud, ray-by-ray trace unchanged, docs/decisions.md). It
 # changes no result: every operation still rounds as IEEE 754 says, NaN and signed zeros included.
 if(OCTRACE_KERNEL_CONTRACT)
   set(OCTRACE_KERNEL_FP_FLAGS -ffp-contract=fast -mfma -fno-fast-math -fno-trapping-math)
