@@ -22,17 +22,27 @@
 namespace octrace {
 namespace {
 
+// OCTRACE_TBB_PACKETS for the backend calls of a scope: unset (packets) or "off" (ray by ray).
+class PacketsEnv {
+ public:
+  explicit PacketsEnv(bool packets) {
+    if (packets)
+      unsetenv("OCTRACE_TBB_PACKETS");
+    else
+      setenv("OCTRACE_TBB_PACKETS", "off", 1);
+  }
+  ~PacketsEnv() { unsetenv("OCTRACE_TBB_PACKETS"); }
+  PacketsEnv(const PacketsEnv&) = delete;
+  PacketsEnv& operator=(const PacketsEnv&) = delete;
+};
+
 std::vector<OctHit> trace_tbb(const PreparedRun& run, const std::vector<OctRay>& rays,
                               bool packets) {
-  if (packets)
-    unsetenv("OCTRACE_TBB_PACKETS");
-  else
-    setenv("OCTRACE_TBB_PACKETS", "off", 1);
+  const PacketsEnv env(packets);
   std::unique_ptr<Backend> backend = create_backend("tbb");
   auto ds = backend->upload(run.prepared);
   std::vector<OctHit> hits;
   backend->trace(*ds, rays, hits);
-  unsetenv("OCTRACE_TBB_PACKETS");
   return hits;
 }
 
@@ -107,14 +117,10 @@ void expect_same_pixels(const std::string& spec, std::uint32_t spp) {
   apply_frame_accuracy(frame.frame, OffsetOptions{}, spp);
   std::vector<OctPixel> pixels[2];
   for (int packets = 0; packets < 2; ++packets) {
-    if (packets)
-      unsetenv("OCTRACE_TBB_PACKETS");
-    else
-      setenv("OCTRACE_TBB_PACKETS", "off", 1);
+    const PacketsEnv env(packets != 0);
     std::unique_ptr<Backend> backend = create_backend("tbb");
     auto ds = backend->upload(run.prepared);
     backend->render(*ds, frame, pixels[packets]);
-    unsetenv("OCTRACE_TBB_PACKETS");
   }
   ASSERT_EQ(pixels[0].size(), std::size_t{61} * 43);
   ASSERT_EQ(pixels[1].size(), pixels[0].size());
