@@ -24,7 +24,7 @@ struct Output {
   std::vector<OctPixel> pixels;
   std::vector<OctHit> hits;
   void (*render)(const OctKernelGlobals&, const OctFrame&, OctPixel*, unsigned, unsigned,
-                 bool) = nullptr;
+                 int) = nullptr;
 };
 
 // One lit frame and one probe ray set of `s` on TBB with sparse:ordered, under the ISA that

@@ -1,11 +1,12 @@
 // The TBB backend's packet trace (core/kernel/octree/traverse_packet.h, entry_trace_packet): eight
 // consecutive rays walk the tree together, and each must get the very record it gets walking alone
-// (OCTRACE_TBB_PACKETS=off, entry_trace_ray), bit for bit: the same primitive, t and flags, and the
-// same nodes visited (a lane's walk is its one-ray walk, traverse_packet.h). Camera rays (coherent:
-// the packets the trace path is for), at a width that is no multiple of 8 so that packets straddle
-// rows and the image's centre (mixed direction signs: the one-by-one fallback), on triangles (the
-// per-lane triangle test), spheres and the Moller-Trumbore test (the per-lane primitive test), on
-// every octree layout, with per-ray t ranges that cut some hits off.
+// (OCTRACE_TBB_PACKETS=off, entry_trace_ray; the packets under =on), bit for bit: the same
+// primitive, t and flags, and the same nodes visited (a lane's walk is its one-ray walk,
+// traverse_packet.h). Camera rays (coherent: the packets the trace path is for), at a width that is
+// no multiple of 8 so that packets straddle rows and the image's centre (mixed direction signs: the
+// one-by-one fallback), on triangles (the per-lane triangle test), spheres and the Moller-Trumbore
+// test (the per-lane primitive test), on every octree layout, with per-ray t ranges that cut some
+// hits off.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -22,15 +23,11 @@
 namespace octrace {
 namespace {
 
-// OCTRACE_TBB_PACKETS for the backend calls of a scope: unset (packets) or "off" (ray by ray).
+// OCTRACE_TBB_PACKETS for the backend calls of a scope: "on" (packets in every kernel copy, the
+// baseline x86-64 ones of linear and hash too, which trace ray by ray by default) or "off".
 class PacketsEnv {
  public:
-  explicit PacketsEnv(bool packets) {
-    if (packets)
-      unsetenv("OCTRACE_TBB_PACKETS");
-    else
-      setenv("OCTRACE_TBB_PACKETS", "off", 1);
-  }
+  explicit PacketsEnv(bool packets) { setenv("OCTRACE_TBB_PACKETS", packets ? "on" : "off", 1); }
   ~PacketsEnv() { unsetenv("OCTRACE_TBB_PACKETS"); }
   PacketsEnv(const PacketsEnv&) = delete;
   PacketsEnv& operator=(const PacketsEnv&) = delete;

@@ -29,13 +29,16 @@ std::size_t scene_bytes(const PreparedScene& s) {
   return bytes;
 }
 
-// Whether trace and render walk the tree eight rays at a time (core/kernel/octree/
-// traverse_packet.h): yes unless OCTRACE_TBB_PACKETS=off, which traces ray by ray, as the OpenCL
-// and CUDA backends do, for the test that both give the same bits and for measuring what packets
-// gain. Read at each call.
-bool use_packets() {
+// Whether trace and render walk the tree eight rays at a time (tbb_kernel::Packets): where it
+// pays unless OCTRACE_TBB_PACKETS is "off" (ray by ray, as the OpenCL and CUDA backends trace:
+// for measuring what packets gain) or "on" (every kernel copy, the baseline ones too: for the test
+// that packets give the same bits). Read at each call.
+int use_packets() {
   const char* v = std::getenv("OCTRACE_TBB_PACKETS");
-  return v == nullptr || std::string_view(v) != "off";
+  if (v == nullptr) return tbb_kernel::kPacketsAuto;
+  if (std::string_view(v) == "off") return tbb_kernel::kPacketsOff;
+  if (std::string_view(v) == "on") return tbb_kernel::kPacketsOn;
+  return tbb_kernel::kPacketsAuto;
 }
 
 class TbbScene : public DeviceScene {

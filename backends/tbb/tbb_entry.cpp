@@ -26,8 +26,19 @@ namespace octrace {
 namespace octrace::tbb_kernel {
 namespace {
 
+// Packets pay where the lane loops are vectorized with fused multiply-adds (Packets in
+// tbb_entry.h).
+#if defined(__AVX2__) && defined(__FMA__)
+constexpr bool kPacketsPay = true;
+#else
+constexpr bool kPacketsPay = false;
+#endif
+
+bool packets_for(int mode) { return mode == kPacketsOn || (mode == kPacketsAuto && kPacketsPay); }
+
 void render(const OctKernelGlobals& kg, const OctFrame& frame, OctPixel* out, unsigned tile_w,
-            unsigned tile_h, bool packets) {
+            unsigned tile_h, int mode) {
+  const bool packets = packets_for(mode);
   tbb::parallel_for(
       tbb::blocked_range2d<std::uint32_t>(0, frame.row_count, tile_h, 0, frame.width, tile_w),
       [&](const tbb::blocked_range2d<std::uint32_t>& r) {
@@ -45,8 +56,8 @@ void render(const OctKernelGlobals& kg, const OctFrame& frame, OctPixel* out, un
 }
 
 void trace(const OctKernelGlobals& kg, const OctRay* rays, std::uint32_t count, OctHit* out,
-           bool packets) {
-  if (!packets) {
+           int mode) {
+  if (!packets_for(mode)) {
     tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, count, 64),
                       [&](const tbb::blocked_range<std::uint32_t>& r) {
                         for (std::uint32_t i = r.begin(); i != r.end(); ++i)

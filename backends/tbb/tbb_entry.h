@@ -10,15 +10,23 @@
 
 namespace octrace::tbb_kernel {
 
+// Whether a call walks the tree in packets of eight rays (core/kernel/octree/traverse_packet.h):
+// Auto where the copy was compiled with AVX2 and FMA (the x86-64-v3 copies, whose lane loops are
+// vectorized; the baseline copies would call libm's fmaf per lane, and their packets were 1.7x
+// slower than one ray at a time), On and Off always (OCTRACE_TBB_PACKETS=on / off).
+enum Packets : int { kPacketsOff = 0, kPacketsOn = 1, kPacketsAuto = 2 };
+
 struct Variant {
-  // packets: each tile row's primary rays walk the tree eight at a time (entry_render_packet),
-  // else one by one (entry_render_pixel); the same pixels either way, bit for bit.
+  // packets (a Packets value): each tile row's primary rays walk the tree eight at a time
+  // (entry_render_packet), or one by one (entry_render_pixel); the same pixels either way, bit for
+  // bit.
   void (*render)(const OctKernelGlobals& kg, const OctFrame& frame, OctPixel* out, unsigned tile_w,
-                 unsigned tile_h, bool packets);
-  // packets: consecutive rays walk the tree eight at a time (entry_trace_packet), else one by one
-  // (entry_trace_ray); the same records either way, bit for bit.
+                 unsigned tile_h, int packets);
+  // packets (a Packets value): consecutive rays walk the tree eight at a time
+  // (entry_trace_packet), or one by one (entry_trace_ray); the same records either way, bit for
+  // bit.
   void (*trace)(const OctKernelGlobals& kg, const OctRay* rays, std::uint32_t count, OctHit* out,
-                bool packets);
+                int packets);
   void (*probe)(std::uint32_t* out);
 };
 
