@@ -56,54 +56,67 @@ typedef struct OctNodePlanes {
   float tf[3][2]; /* far distance, times far_scale */
 } OctNodePlanes;
 
+/* One axis of ordered_planes: the near and far distances of the lower and upper half's slab, from
+ * the node's centre c and half-size h on that axis, the ray's origin o and reciprocal inv there,
+ * neg = inv < 0 (which the packet walk takes from its shared signs), and far_scale. */
+oct_device_inline void ordered_axis_planes(float c, float h, float o, float inv, int neg,
+                                           float far_scale, oct_private float* tn0,
+                                           oct_private float* tf0, oct_private float* tn1,
+                                           oct_private float* tf1) {
+  float lo = ((c - h) - o) * inv;
+  float mid = (c - o) * inv;
+  float hi = ((c + h) - o) * inv;
+  *tn0 = neg ? mid : lo;
+  *tf0 = (neg ? lo : mid) * far_scale;
+  *tn1 = neg ? hi : mid;
+  *tf1 = (neg ? mid : hi) * far_scale;
+}
+
 oct_device_inline OctNodePlanes ordered_planes(float4 box, oct_private const OctRayState* ray) {
   OctNodePlanes p;
-  float c[3];
-  float o[3];
-  float inv[3];
-  c[0] = box.x;
-  c[1] = box.y;
-  c[2] = box.z;
-  o[0] = ray->org.x;
-  o[1] = ray->org.y;
-  o[2] = ray->org.z;
-  inv[0] = ray->inv_dir.x;
-  inv[1] = ray->inv_dir.y;
-  inv[2] = ray->inv_dir.z;
-  for (int a = 0; a < 3; ++a) {
-    float lo = ((c[a] - box.w) - o[a]) * inv[a];
-    float mid = (c[a] - o[a]) * inv[a];
-    float hi = ((c[a] + box.w) - o[a]) * inv[a];
-    int neg = inv[a] < 0.0f;
-    p.tn[a][0] = neg ? mid : lo;
-    p.tf[a][0] = (neg ? lo : mid) * ray->far_scale;
-    p.tn[a][1] = neg ? hi : mid;
-    p.tf[a][1] = (neg ? mid : hi) * ray->far_scale;
-  }
+  ordered_axis_planes(box.x, box.w, ray->org.x, ray->inv_dir.x, ray->inv_dir.x < 0.0f,
+                      ray->far_scale, &p.tn[0][0], &p.tf[0][0], &p.tn[0][1], &p.tf[0][1]);
+  ordered_axis_planes(box.y, box.w, ray->org.y, ray->inv_dir.y, ray->inv_dir.y < 0.0f,
+                      ray->far_scale, &p.tn[1][0], &p.tf[1][0], &p.tn[1][1], &p.tf[1][1]);
+  ordered_axis_planes(box.z, box.w, ray->org.z, ray->inv_dir.z, ray->inv_dir.z < 0.0f,
+                      ray->far_scale, &p.tn[2][0], &p.tf[2][0], &p.tn[2][1], &p.tf[2][1]);
   return p;
 }
 
-/* box_intersect of the child in `octant`, from its parent's planes: box_slab_t's updates of the
- * three slabs in the same order (a NaN distance keeps the previous bound), checked once at the
- * end, which gives the same answer because the updates only raise t0 and lower t1. */
-oct_device_inline int ordered_child_hit(oct_private const OctNodePlanes* p,
-                                        oct_private const OctRayState* ray, uint32_t octant,
-                                        oct_private float* t_enter) {
-  float t0 = ray->tmin, t1 = ray->tmax;
-  uint32_t bx = octant & 1u, by = (octant >> 1) & 1u, bz = (octant >> 2) & 1u;
-  t0 = p->tn[0][bx] > t0 ? p->tn[0][bx] : t0;
-  t1 = p->tf[0][bx] < t1 ? p->tf[0][bx] : t1;
-  t0 = p->tn[1][by] > t0 ? p->tn[1][by] : t0;
-  t1 = p->tf[1][by] < t1 ? p->tf[1][by] : t1;
-  t0 = p->tn[2][bz] > t0 ? p->tn[2][bz] : t0;
-  t1 = p->tf[2][bz] < t1 ? p->tf[2][bz] : t1;
+/* The entry distance into a child whose slabs on x, y, z have near distances n0, n1, n2 and far
+ * distances f0, f1, f2 (ordered_planes' halves), within (tmin, tmax): box_slab_t's updates in the
+ * same order (a NaN distance keeps the previous bound), checked once at the end, which gives the
+ * same answer because the updates only raise t0 and lower t1. 1 when the slabs overlap. */
+oct_device_inline int ordered_slabs_enter(float tmin, float tmax, float n0, float f0, float n1,
+                                          float f1, float n2, float f2,
+                                          oct_private float* t_enter) {
+  float t0 = tmin, t1 = tmax;
+  t0 = n0 > t0 ? n0 : t0;
+  t1 = f0 < t1 ? f0 : t1;
+  t0 = n1 > t0 ? n1 : t0;
+  t1 = f1 < t1 ? f1 : t1;
+  t0 = n2 > t0 ? n2 : t0;
+  t1 = f2 < t1 ? f2 : t1;
   *t_enter = t0;
   return t0 <= t1;
 }
 
+/* box_intersect of the child in `octant`, from its parent's planes (ordered_slabs_enter). */
+oct_device_inline int ordered_child_hit(oct_private const OctNodePlanes* p,
+                                        oct_private const OctRayState* ray, uint32_t octant,
+                                        oct_private float* t_enter) {
+  uint32_t bx = octant & 1u, by = (octant >> 1) & 1u, bz = (octant >> 2) & 1u;
+  return ordered_slabs_enter(ray->tmin, ray->tmax, p->tn[0][bx], p->tf[0][bx], p->tn[1][by],
+                             p->tf[1][by], p->tn[2][bz], p->tf[2][bz], t_enter);
+}
+
+/* The largest entry distance at which a cell may still hold a hit at or before one at t: the cut
+ * of the early exit, widened so that rounding cannot drop a cell entered exactly at t. */
+oct_device_inline float ordered_cut(float t) { return t * (1.0f + 2.0f * OCT_GAMMA3); }
+
 /* 1 when a cell entered at t_enter may still hold a hit at or before the closest one so far. */
 oct_device_inline int ordered_may_improve(float t_enter, oct_private const OctHitState* hit) {
-  return t_enter <= hit->t * (1.0f + 2.0f * OCT_GAMMA3);
+  return t_enter <= ordered_cut(hit->t);
 }
 
 oct_device_inline void traverse_ordered(oct_private const OctKernelGlobals* kg,

@@ -139,18 +139,10 @@ oct_device_inline void packet_planes(float4 box, oct_private const OctPacket* pk
   c[1] = box.y;
   c[2] = box.z;
   for (int a = 0; a < 3; ++a) {
-    float lo_plane = c[a] - box.w, hi_plane = c[a] + box.w;
     int neg = (int)((pk->flip >> a) & 1u);
-    for (int l = 0; l < OCT_PACKET_LANES; ++l) {
-      float o = pk->org[a][l], inv = pk->inv[a][l], fs = pk->far_scale[l];
-      float lo = (lo_plane - o) * inv;
-      float mid = (c[a] - o) * inv;
-      float hi = (hi_plane - o) * inv;
-      p->tn[a][0][l] = neg ? mid : lo;
-      p->tf[a][0][l] = (neg ? lo : mid) * fs;
-      p->tn[a][1][l] = neg ? hi : mid;
-      p->tf[a][1][l] = (neg ? mid : hi) * fs;
-    }
+    for (int l = 0; l < OCT_PACKET_LANES; ++l)
+      ordered_axis_planes(c[a], box.w, pk->org[a][l], pk->inv[a][l], neg, pk->far_scale[l],
+                          &p->tn[a][0][l], &p->tf[a][0][l], &p->tn[a][1][l], &p->tf[a][1][l]);
   }
 }
 
@@ -163,15 +155,10 @@ oct_device_inline uint32_t packet_child_lanes(oct_private const OctPacketPlanes*
   uint32_t bx = octant & 1u, by = (octant >> 1) & 1u, bz = (octant >> 2) & 1u;
   uint32_t hit = 0u;
   for (int l = 0; l < OCT_PACKET_LANES; ++l) {
-    float t0 = pk->tmin[l], t1 = pk->tmax[l];
-    t0 = p->tn[0][bx][l] > t0 ? p->tn[0][bx][l] : t0;
-    t1 = p->tf[0][bx][l] < t1 ? p->tf[0][bx][l] : t1;
-    t0 = p->tn[1][by][l] > t0 ? p->tn[1][by][l] : t0;
-    t1 = p->tf[1][by][l] < t1 ? p->tf[1][by][l] : t1;
-    t0 = p->tn[2][bz][l] > t0 ? p->tn[2][bz][l] : t0;
-    t1 = p->tf[2][bz][l] < t1 ? p->tf[2][bz][l] : t1;
-    enter[l] = t0;
-    hit |= ((t0 <= t1) & (t0 <= cut[l])) ? (1u << l) : 0u;
+    int in = ordered_slabs_enter(pk->tmin[l], pk->tmax[l], p->tn[0][bx][l], p->tf[0][bx][l],
+                                 p->tn[1][by][l], p->tf[1][by][l], p->tn[2][bz][l], p->tf[2][bz][l],
+                                 &enter[l]);
+    hit |= (in & (enter[l] <= cut[l])) ? (1u << l) : 0u;
   }
   return hit & lanes;
 }
@@ -237,34 +224,32 @@ oct_device_inline void packet_prim(oct_private const OctKernelGlobals* kg,
                                    oct_private OctHitState* hits) {
   float t[OCT_PACKET_LANES];
   int all_lanes = 0;
+  int is_sphere = 0;
+  int sphere = 0;
   if (OCT_HAS_FEATURE(&kg->info, OCT_FEATURE_SPHERES)) {
     OctPrim p = oct_fetch(kg, prims, id);
-    if (prim_kind(p) == OCT_PRIM_SPHERE &&
-        !OCT_HAS_FEATURE(&kg->info, OCT_ACCURACY_SPHERE_QUADRATIC)) {
-      /* As packet_triangle: the line test first, the roots only when some lane's line meets it. */
-      float4 sp = oct_fetch(kg, spheres, p.v0);
-      uint32_t meets = 0u;
-      for (int l = 0; l < OCT_PACKET_LANES; ++l) {
-        float m = sphere_intersect_parts(pk->worg[0][l], pk->worg[1][l], pk->worg[2][l],
-                                         pk->wdir[0][l], pk->wdir[1][l], pk->wdir[2][l],
-                                         pk->tmin[l], pk->tmax[l], sp, OCT_SPHERE_LINE_ONLY);
-        meets |= m >= 0.0f ? (1u << l) : 0u;
-        t[l] = -1.0f;
-      }
-      if ((meets & lanes) != 0u) {
-        for (int l = 0; l < OCT_PACKET_LANES; ++l)
-          t[l] = sphere_intersect_parts(pk->worg[0][l], pk->worg[1][l], pk->worg[2][l],
-                                        pk->wdir[0][l], pk->wdir[1][l], pk->wdir[2][l], pk->tmin[l],
-                                        pk->tmax[l], sp, OCT_SPHERE_FULL);
-      }
-      all_lanes = 1;
-    } else if (prim_kind(p) != OCT_PRIM_SPHERE && pk->same_axes &&
-               OCT_HAS_FEATURE(&kg->info, OCT_FEATURE_TRIANGLES) &&
-               !OCT_HAS_FEATURE(&kg->info, OCT_ACCURACY_TRI_MT)) {
-      packet_triangle(kg, pk, id, lanes, t);
-      all_lanes = 1;
+    is_sphere = prim_kind(p) == OCT_PRIM_SPHERE;
+    sphere = p.v0;
+  }
+  if (is_sphere && !OCT_HAS_FEATURE(&kg->info, OCT_ACCURACY_SPHERE_QUADRATIC)) {
+    /* As packet_triangle: the line test first, the roots only when some lane's line meets it. */
+    float4 sp = oct_fetch(kg, spheres, sphere);
+    uint32_t meets = 0u;
+    for (int l = 0; l < OCT_PACKET_LANES; ++l) {
+      float m = sphere_intersect_parts(pk->worg[0][l], pk->worg[1][l], pk->worg[2][l],
+                                       pk->wdir[0][l], pk->wdir[1][l], pk->wdir[2][l], pk->tmin[l],
+                                       pk->tmax[l], sp, OCT_SPHERE_LINE_ONLY);
+      meets |= m >= 0.0f ? (1u << l) : 0u;
+      t[l] = -1.0f;
     }
-  } else if (pk->same_axes && OCT_HAS_FEATURE(&kg->info, OCT_FEATURE_TRIANGLES) &&
+    if ((meets & lanes) != 0u) {
+      for (int l = 0; l < OCT_PACKET_LANES; ++l)
+        t[l] = sphere_intersect_parts(pk->worg[0][l], pk->worg[1][l], pk->worg[2][l],
+                                      pk->wdir[0][l], pk->wdir[1][l], pk->wdir[2][l], pk->tmin[l],
+                                      pk->tmax[l], sp, OCT_SPHERE_FULL);
+    }
+    all_lanes = 1;
+  } else if (!is_sphere && pk->same_axes && OCT_HAS_FEATURE(&kg->info, OCT_FEATURE_TRIANGLES) &&
              !OCT_HAS_FEATURE(&kg->info, OCT_ACCURACY_TRI_MT)) {
     packet_triangle(kg, pk, id, lanes, t);
     all_lanes = 1;
@@ -293,7 +278,7 @@ oct_device_inline void traverse_packet(oct_private const OctKernelGlobals* kg,
   if (!layout_root(kg, &node)) return;
   for (int l = 0; l < OCT_PACKET_LANES; ++l) {
     float te, tx;
-    cut[l] = hits[l].t * (1.0f + 2.0f * OCT_GAMMA3);
+    cut[l] = ordered_cut(hits[l].t);
     if (((pk->live >> l) & 1u) == 0u) continue;
     OctRayState cell = octree_cell_ray(kg, &rays[l]);
     hits[l].nodes_visited += 1u;
@@ -307,7 +292,7 @@ oct_device_inline void traverse_packet(oct_private const OctKernelGlobals* kg,
         if (id < 0) break;
         packet_prim(kg, rays, pk, id, lanes, hits);
       }
-      for (int l = 0; l < OCT_PACKET_LANES; ++l) cut[l] = hits[l].t * (1.0f + 2.0f * OCT_GAMMA3);
+      for (int l = 0; l < OCT_PACKET_LANES; ++l) cut[l] = ordered_cut(hits[l].t);
     } else if (node.kind == OCT_NODE_INTERNAL) {
       OctPacketPlanes planes;
       packet_planes(node.box, pk, &planes);
