@@ -148,7 +148,7 @@ int run(int argc, char** argv) {
   CLI::App app{"octrace octree build-time benchmark"};
   std::vector<std::string> scenes;
   std::vector<int> depths{7};
-  int max_prims = 8, repeats = 5;
+  int max_prims = 12, repeats = 5;
   std::size_t threads = 0;
   app.add_option("--scenes", scenes, "scene specs")->delimiter(',')->required();
   app.add_option("--max-depth", depths, "one or more depth limits")->delimiter(',');
