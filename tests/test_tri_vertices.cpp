@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <string>
+#include <utility>
 
 #include "octrace/error.h"
 #include "octrace/pipeline.h"
@@ -44,6 +46,33 @@ TEST(TriVertices, HoldEachTrianglesCornersAndZerosForSpheres) {
   EXPECT_EQ(triangles, s.triangles.size());
   EXPECT_EQ(spheres, s.spheres.size());
   EXPECT_NO_THROW(check_prepared_scene(p, "test"));
+}
+
+// The kernel finds a sphere from its primitive id (geom/primitive.h, prim_sphere_index): the
+// spheres are the last primitives, in order, and the upload check refuses any other order.
+TEST(TriVertices, SpheresAreTheLastPrimitivesInOrderAndUploadRefusesOtherwise) {
+  const PreparedScene p = prepared("builtin:default");
+  const std::size_t first = p.info.prim_count - p.info.sphere_count;
+  ASSERT_GT(p.info.sphere_count, 1u);
+  ASSERT_GT(first, 0u);
+  for (std::size_t k = 0; k < p.prims.size(); ++k) {
+    const bool sphere = (p.prims[k].meta >> OCT_PRIM_KIND_SHIFT) == OCT_PRIM_SPHERE;
+    EXPECT_EQ(sphere, k >= first) << k;
+    if (sphere) EXPECT_EQ(static_cast<std::size_t>(p.prims[k].v0), k - first) << k;
+  }
+  PreparedScene swapped = p;  // two spheres' records exchanged
+  std::swap(swapped.prims[first], swapped.prims[first + 1]);
+  EXPECT_THROW(check_prepared_scene(swapped, "test"), Error);
+  PreparedScene mixed = p;  // a triangle after the first sphere
+  std::swap(mixed.prims[first - 1], mixed.prims[first]);
+  mixed.tri_vertices = tri_vertices_of(mixed);
+  try {
+    check_prepared_scene(mixed, "test");
+    FAIL() << "a triangle among the spheres was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("the spheres must be the last"), std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(TriVertices, UploadCheckRefusesACornerThatDisagrees) {

@@ -201,6 +201,23 @@ void check_prepared_scene(const PreparedScene& scene, const std::string& backend
                       backend, k, k % 3, k / 3));
   }
   within("spheres", i.sphere_count, scene.spheres.size());
+  // The kernel finds a sphere from its primitive id alone (geom/primitive.h, prim_sphere_index):
+  // triangles first, then sphere j as primitive prim_count - sphere_count + j.
+  if (i.sphere_count > i.prim_count)
+    throw Error(fmt::format("{} upload: the scene info counts {} spheres among {} primitives",
+                            backend, i.sphere_count, i.prim_count));
+  const std::size_t first_sphere = i.prim_count - i.sphere_count;
+  for (std::size_t k = 0; k < std::min<std::size_t>(i.prim_count, scene.prims.size()); ++k) {
+    const OctPrim& prim = scene.prims[k];
+    const bool sphere = (prim.meta >> OCT_PRIM_KIND_SHIFT) == OCT_PRIM_SPHERE;
+    const bool want_sphere = k >= first_sphere;
+    if (sphere != want_sphere || (sphere && static_cast<std::size_t>(prim.v0) != k - first_sphere))
+      throw Error(fmt::format(
+          "{} upload: primitive {} is {}, but the spheres must be the last {} primitives, in "
+          "the order of the spheres buffer",
+          backend, k, sphere ? fmt::format("sphere {}", prim.v0) : std::string("a triangle"),
+          i.sphere_count));
+  }
   within("materials", i.material_count, scene.materials.size());
   within("linear_nodes", i.linear.node_count, scene.linear_nodes.size());
   within("leaf_matrix", std::uint64_t{i.leaf_matrix.rows} * i.leaf_matrix.columns,

@@ -42,7 +42,10 @@
 #define OCT_PIXEL_QUEUE_OVERFLOW 1u
 
 /* One primitive. A triangle names three vertices; a sphere names its entry in the spheres buffer
- * in v0 and stores -1 in v1 and v2.
+ * in v0 and stores -1 in v1 and v2. The triangles come first and the spheres last, in the order of
+ * the spheres buffer: primitive prim_count - sphere_count + i is sphere i (its v0 is i). The walk
+ * relies on that order to find a sphere without reading its record (geom/primitive.h,
+ * prim_sphere_index); prepare_scene writes it, and a scene packed by hand must keep it.
  *   bytes 0..11 v0, v1, v2  vertex indices (triangle) or sphere index (sphere)
  *   bytes 12..15 meta       bits 0..27 material index, bits 28..31 OCT_PRIM_* kind
  * 16 bytes. */

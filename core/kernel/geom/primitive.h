@@ -14,6 +14,15 @@
 oct_device_inline uint32_t prim_kind(OctPrim p) { return p.meta >> OCT_PRIM_KIND_SHIFT; }
 oct_device_inline uint32_t prim_material(OctPrim p) { return p.meta & OCT_PRIM_MATERIAL_MASK; }
 
+/* The sphere that primitive `id` is, or -1 for a triangle, without reading its record: the
+ * spheres are the last sphere_count primitives, in order (base/shared_types.h, OctSceneInfo), so
+ * the walk's sphere tests make one random load (the sphere), not two (the record, then the
+ * sphere). */
+oct_device_inline int prim_sphere_index(oct_private const OctKernelGlobals* kg, int id) {
+  uint32_t first = kg->info.prim_count - kg->info.sphere_count;
+  return (uint32_t)id >= first ? (int)((uint32_t)id - first) : -1;
+}
+
 /* Distance to primitive `id` or a negative value for a miss, by the scene's accuracy choices
  * (base/feature_bits.h). Without spheres among the features the primitive record is not read:
  * every primitive is tested as the triangle of its tri_vertices entries, and a sphere there (a
@@ -22,9 +31,9 @@ oct_device_inline uint32_t prim_material(OctPrim p) { return p.meta & OCT_PRIM_M
 oct_device_inline float prim_intersect(oct_private const OctKernelGlobals* kg,
                                        oct_private const OctRayState* ray, int id) {
   if (OCT_HAS_FEATURE(&kg->info, OCT_FEATURE_SPHERES)) {
-    OctPrim p = oct_fetch(kg, prims, id);
-    if (prim_kind(p) == OCT_PRIM_SPHERE) {
-      float4 sp = oct_fetch(kg, spheres, p.v0);
+    int sphere = prim_sphere_index(kg, id);
+    if (sphere >= 0) {
+      float4 sp = oct_fetch(kg, spheres, sphere);
       if (OCT_HAS_FEATURE(&kg->info, OCT_ACCURACY_SPHERE_QUADRATIC))
         return sphere_intersect_quadratic(ray, sp);
       return sphere_intersect(ray, sp);

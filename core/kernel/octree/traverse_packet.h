@@ -227,9 +227,8 @@ oct_device_inline void packet_prim(oct_private const OctKernelGlobals* kg,
   int is_sphere = 0;
   int sphere = 0;
   if (OCT_HAS_FEATURE(&kg->info, OCT_FEATURE_SPHERES)) {
-    OctPrim p = oct_fetch(kg, prims, id);
-    is_sphere = prim_kind(p) == OCT_PRIM_SPHERE;
-    sphere = p.v0;
+    sphere = prim_sphere_index(kg, id);
+    is_sphere = sphere >= 0;
   }
   if (is_sphere && !OCT_HAS_FEATURE(&kg->info, OCT_ACCURACY_SPHERE_QUADRATIC)) {
     /* As packet_triangle: the line test first, the roots only when some lane's line meets it. */
