@@ -54,6 +54,7 @@ PreparedScene tiny_scene(bool with_sphere) {
   i.traversal = OCT_TRAVERSAL_BFS;
   i.features =
       OCT_FEATURE_TRIANGLES | OCT_FEATURE_SPECULAR | (with_sphere ? OCT_FEATURE_SPHERES : 0u);
+  p.sparse_bounds = sparse_bounds_of(p);
   return p;
 }
 

@@ -249,7 +249,7 @@ void expect_sparse_walk_matches(const Scene& s, const CanonicalOctree& t, const 
   EXPECT_EQ(stored, t.nodes.size() - t.empty_leaves + (t.nodes[0].kind == OCT_NODE_EMPTY_LEAF));
   EXPECT_EQ(p.stats.nodes, stored);
   EXPECT_EQ(p.stats.leaf_refs, t.leaf_prims.size());
-  EXPECT_EQ(p.stats.bytes, stored * 8 + t.leaf_prims.size() * 4);
+  EXPECT_EQ(p.stats.bytes, stored * 16 + t.leaf_prims.size() * 4);  // record + content box
   EXPECT_EQ(p.stats.bytes, sparse_layout_bytes(stored, t.leaf_prims.size()));
   EXPECT_EQ(p.stats.depth, t.depth);
 }

@@ -81,6 +81,7 @@ PreparedScene tiny_scene(std::uint32_t layout, std::uint32_t features) {
   i.traversal = layout == OCT_LAYOUT_SPARSE ? OCT_TRAVERSAL_ORDERED : OCT_TRAVERSAL_BFS;
   i.features = features;
   i.max_depth = 0;
+  s.sparse_bounds = sparse_bounds_of(s);  // after the info: it reads the root cube
   return s;
 }
 

@@ -94,6 +94,12 @@ PreparedScene prepare_scene(const Scene& scene, PackedLayout&& layout, std::uint
   p.layout_stats = layout.stats;
 
   p.tri_vertices = tri_vertices_of(p);
+  // Content boxes for scenes with triangles only: on the point clouds they cost more than they
+  // culled (docs/decisions.md, content boxes), and the walk then ignores them.
+  if (info.layout == OCT_LAYOUT_SPARSE && !scene.triangles.empty()) {
+    p.sparse_bounds = sparse_bounds_of(p);
+    info.sparse.content_boxes = 1u;
+  }
 #define OCT_X_NEVER_EMPTY(type, name) never_empty(p.name);
   OCT_SCENE_BUFFERS(OCT_X_NEVER_EMPTY)
 #undef OCT_X_NEVER_EMPTY
@@ -230,7 +236,24 @@ void check_prepared_scene(const PreparedScene& scene, const std::string& backend
   }
   within("sparse_nodes", i.sparse.node_count, scene.sparse_nodes.size());
   within("sparse_prims", i.sparse.prim_refs, scene.sparse_prims.size());
-  if (i.layout == OCT_LAYOUT_SPARSE) check_sparse_links(scene, backend);
+  if (i.layout == OCT_LAYOUT_SPARSE) {
+    check_sparse_links(scene, backend);
+    // The walk enters a node only where the ray meets its content box, so a box that does not
+    // hold what the node holds would drop hits: each must be the one sparse_bounds_of gives.
+    if (i.sparse.content_boxes > 1u)
+      throw Error(fmt::format("{} upload: sparse content_boxes is {}, not 0 or 1", backend,
+                              i.sparse.content_boxes));
+    if (i.sparse.content_boxes != 0u) {
+      within("sparse_bounds", i.sparse.node_count, scene.sparse_bounds.size());
+      const std::vector<OctSparseBounds> want = sparse_bounds_of(scene);
+      for (std::uint32_t k = 0; k < i.sparse.node_count; ++k)
+        if (want[k].lo != scene.sparse_bounds[k].lo || want[k].hi != scene.sparse_bounds[k].hi)
+          throw Error(
+              fmt::format("{} upload: sparse_bounds entry {} is not the content box of node {} "
+                          "(sparse_bounds_of gives the buffer)",
+                          backend, k, k));
+    }
+  }
 }
 
 FrameParams make_frame(const Camera& cam, const std::vector<PointLight>& lights,

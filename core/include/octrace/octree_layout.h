@@ -74,7 +74,8 @@ struct PackedLayout {
 std::uint64_t linear_node_count(int depth);
 // Bytes of the linear layout for a tree before it is allocated.
 std::uint64_t linear_layout_bytes(int depth, std::uint64_t leaves, std::uint32_t leaf_rows);
-// Bytes of the sparse layout: 8 per stored node, 4 per leaf reference.
+// Bytes of the sparse layout: 16 per stored node (its record and its content box), 4 per leaf
+// reference.
 std::uint64_t sparse_layout_bytes(std::uint64_t nodes, std::uint64_t refs);
 
 // The thesis's own accounting (section 3.3.3, Table 1): a full tree of height h has 8^h leaves and

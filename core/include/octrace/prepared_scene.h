@@ -31,6 +31,12 @@ PreparedScene prepare_scene(const Scene& scene, PackedLayout&& layout, std::uint
 // outside vertices, which check_prepared_scene reports).
 std::vector<float4> tri_vertices_of(const PreparedScene& scene);
 
+// The sparse_bounds buffer of `scene` (core/kernel/octree/sparse/format.h, OctSparseBounds) from
+// its sparse nodes, leaf references, tri_vertices, spheres and root cube: every node's content
+// box (core/src/layouts/sparse_bounds.cpp). One zeroed entry for a scene without sparse nodes.
+// prepare_scene fills it, and sets OctSparseParams.content_boxes, for scenes with triangles.
+std::vector<OctSparseBounds> sparse_bounds_of(const PreparedScene& scene);
+
 // Throws Error naming the backend and the buffer when the info asks for more entries than a
 // buffer holds, or a buffer is empty; every backend's upload calls it, since a CPU device would
 // read out of bounds rather than fail.

@@ -15,7 +15,8 @@
   X(OctHashNode, level) X(OctHashParams, slots) X(OctHashParams, bucket)                        \
   X(OctLeafMatrixParams, rows) X(OctLeafMatrixParams, columns)                                  \
   X(OctSparseNode, meta) X(OctSparseNode, first) X(OctSparseParams, node_count)                 \
-  X(OctSparseParams, prim_refs)                                                                 \
+  X(OctSparseParams, prim_refs) X(OctSparseParams, content_boxes)                              \
+  X(OctSparseBounds, lo) X(OctSparseBounds, hi)                                                 \
   X(OctPrim, v0) X(OctPrim, v1) X(OctPrim, v2) X(OctPrim, meta)                                 \
   X(OctPrimNormals, n0) X(OctPrimNormals, n1) X(OctPrimNormals, n2)                             \
   X(OctMaterial, ambient) X(OctMaterial, diffuse) X(OctMaterial, specular)                      \
@@ -39,7 +40,7 @@
 
 #define OCT_PROBE_STRUCTS(X) \
   X(OctLinearNode) X(OctLinearParams) X(OctHashNode) X(OctHashParams) X(OctLeafMatrixParams) \
-  X(OctSparseNode) X(OctSparseParams)                                                        \
+  X(OctSparseNode) X(OctSparseParams) X(OctSparseBounds)                                     \
   X(OctPrim) X(OctPrimNormals) X(OctMaterial) X(OctLight) X(OctSceneInfo) X(OctFrame) X(OctRay) \
   X(OctHit) X(OctPixel)
 /* clang-format on */

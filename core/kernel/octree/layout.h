@@ -9,6 +9,8 @@
  *   layout_node      a node again from the handle a queue kept (not the sparse layout, whose
  *                    nodes store no cube: an INVALID node there)
  *   layout_leaf_prim the i-th primitive of a leaf's list, -1 past its end
+ *   layout_content_box the box inside a node's cube that holds what the node holds (the sparse
+ *                    layout's content boxes, where the scene uses them), or 0
  * The node's box travels in OctNodeRef.box. A new layout adds one arm to each function. */
 #ifndef OCT_KERNEL_OCTREE_LAYOUT_H
 #define OCT_KERNEL_OCTREE_LAYOUT_H
@@ -65,6 +67,20 @@ oct_device_inline int layout_leaf_prim(oct_private const OctKernelGlobals* kg,
   if (OCT_LAYOUT_IS(kg, OCT_LAYOUT_SPARSE)) return sparse_leaf_prim(kg, leaf, i);
   if (OCT_LAYOUT_IS(kg, OCT_LAYOUT_HASH)) return hash_leaf_prim(kg, leaf, i);
   return linear_leaf_prim(kg, leaf, i);
+}
+
+/* 1 and the content box's corners in lo, hi (node frame), or 0 when the layout stores none. */
+oct_device_inline int layout_content_box(oct_private const OctKernelGlobals* kg,
+                                         oct_private const OctNodeRef* node, oct_private float* lo,
+                                         oct_private float* hi) {
+  if (OCT_LAYOUT_IS(kg, OCT_LAYOUT_SPARSE) && kg->info.sparse.content_boxes != 0u) {
+    sparse_content_box(kg, node, lo, hi);
+    return 1;
+  }
+  (void)node;
+  (void)lo;
+  (void)hi;
+  return 0;
 }
 
 #endif

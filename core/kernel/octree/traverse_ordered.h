@@ -110,6 +110,39 @@ oct_device_inline int ordered_child_hit(oct_private const OctNodePlanes* p,
                              p->tf[1][by], p->tn[2][bz], p->tf[2][bz], t_enter);
 }
 
+/* One axis of a content box's slab for a ray with origin o and reciprocal inv there: near and far
+ * distance as box_slab_t chooses them, the far one times far_scale. */
+oct_device_inline void ordered_content_axis(float lo, float hi, float o, float inv, int neg,
+                                            float far_scale, oct_private float* tn,
+                                            oct_private float* tf) {
+  float a = (lo - o) * inv;
+  float b = (hi - o) * inv;
+  *tn = neg ? b : a;
+  *tf = (neg ? a : b) * far_scale;
+}
+
+/* For a child the ray enters at *t_enter: 1 when the ray also meets the child's content box
+ * (layout_content_box) in its range, with *t_enter raised to the entry into that box, or 1 and
+ * *t_enter unchanged where the layout stores no box. The box holds every point of the child's
+ * primitives inside its cube with a margin of one 1/255 step (the builder checks it), so a hit
+ * that the child could give at or before the cut lies in the box, and the later entry is a valid
+ * early-exit distance (a hit in the child cannot come before it). */
+oct_device_inline int ordered_content_enter(oct_private const OctKernelGlobals* kg,
+                                            oct_private const OctNodeRef* child,
+                                            oct_private const OctRayState* cell,
+                                            oct_private float* t_enter) {
+  float lo[3], hi[3], tn[3], tf[3];
+  if (!layout_content_box(kg, child, lo, hi)) return 1;
+  ordered_content_axis(lo[0], hi[0], cell->org.x, cell->inv_dir.x, cell->inv_dir.x < 0.0f,
+                       cell->far_scale, &tn[0], &tf[0]);
+  ordered_content_axis(lo[1], hi[1], cell->org.y, cell->inv_dir.y, cell->inv_dir.y < 0.0f,
+                       cell->far_scale, &tn[1], &tf[1]);
+  ordered_content_axis(lo[2], hi[2], cell->org.z, cell->inv_dir.z, cell->inv_dir.z < 0.0f,
+                       cell->far_scale, &tn[2], &tf[2]);
+  return ordered_slabs_enter(cell->tmin, cell->tmax, tn[0], tf[0], tn[1], tf[1], tn[2], tf[2],
+                             t_enter);
+}
+
 /* The largest entry distance at which a cell may still hold a hit at or before one at t: the cut
  * of the early exit, widened so that rounding cannot drop a cell entered exactly at t. */
 oct_device_inline float ordered_cut(float t) { return t * (1.0f + 2.0f * OCT_GAMMA3); }
@@ -151,6 +184,7 @@ oct_device_inline void traverse_ordered(oct_private const OctKernelGlobals* kg,
         OctNodeRef c;
         if (!layout_child(kg, &node, octant, &c)) continue;
         if (c.kind != OCT_NODE_LEAF && c.kind != OCT_NODE_INTERNAL) continue;
+        if (!ordered_content_enter(kg, &c, &cell, &te) || !ordered_may_improve(te, hit)) continue;
         hit->nodes_visited += 1u;
         if (top < OCT_ORDERED_STACK_SIZE) {
           stack[top] = c;

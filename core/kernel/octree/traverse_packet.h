@@ -163,6 +163,30 @@ oct_device_inline uint32_t packet_child_lanes(oct_private const OctPacketPlanes*
   return hit & lanes;
 }
 
+/* ordered_content_enter for every lane of `in`: the lanes that also meet the child's content box
+ * at a distance their cut admits, with enter[] raised to the box's entry; `in` itself where the
+ * layout stores no box. */
+oct_device_inline uint32_t packet_content_lanes(oct_private const OctKernelGlobals* kg,
+                                                oct_private const OctNodeRef* child,
+                                                oct_private const OctPacket* pk,
+                                                oct_private const float* cut, uint32_t in,
+                                                oct_private float* enter) {
+  float lo[3], hi[3];
+  if (!layout_content_box(kg, child, lo, hi)) return in;
+  uint32_t hit = 0u;
+  for (int l = 0; l < OCT_PACKET_LANES; ++l) {
+    float tn[3], tf[3], te;
+    for (int a = 0; a < 3; ++a)
+      ordered_content_axis(lo[a], hi[a], pk->org[a][l], pk->inv[a][l], (int)((pk->flip >> a) & 1u),
+                           pk->far_scale[l], &tn[a], &tf[a]);
+    int meets = ordered_slabs_enter(pk->tmin[l], pk->tmax[l], tn[0], tf[0], tn[1], tf[1], tn[2],
+                                    tf[2], &te);
+    hit |= (meets & (te <= cut[l])) ? (1u << l) : 0u;
+    enter[l] = te; /* read again only for the lanes that go on, as the one-ray walk's te */
+  }
+  return hit & in;
+}
+
 /* Each lane of `lanes` counts the test of primitive `id` and keeps t[l] if it is a hit. */
 oct_device_inline void packet_offer(oct_private const float* t, int id, uint32_t lanes,
                                     oct_private OctHitState* hits) {
@@ -304,6 +328,8 @@ oct_device_inline void traverse_packet(oct_private const OctKernelGlobals* kg,
         OctNodeRef c;
         if (!layout_child(kg, &node, octant, &c)) continue;
         if (c.kind != OCT_NODE_LEAF && c.kind != OCT_NODE_INTERNAL) continue;
+        in = packet_content_lanes(kg, &c, pk, cut, in, enter);
+        if (in == 0u) continue;
         for (int l = 0; l < OCT_PACKET_LANES; ++l) hits[l].nodes_visited += (in >> l) & 1u;
         if (top < OCT_ORDERED_STACK_SIZE) {
           stack[top] = c;

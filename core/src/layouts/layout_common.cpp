@@ -153,7 +153,8 @@ std::uint64_t linear_layout_bytes(int depth, std::uint64_t leaves, std::uint32_t
 }
 
 std::uint64_t sparse_layout_bytes(std::uint64_t nodes, std::uint64_t refs) {
-  return sat_add(sat_mul(nodes, sizeof(OctSparseNode)), sat_mul(refs, sizeof(std::int32_t)));
+  return sat_add(sat_mul(nodes, sizeof(OctSparseNode) + sizeof(OctSparseBounds)),
+                 sat_mul(refs, sizeof(std::int32_t)));
 }
 
 // The thesis writes the full tree of height h as 8^h leaves plus 8^(h-1) internal nodes, which

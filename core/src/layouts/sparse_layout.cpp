@@ -30,9 +30,10 @@ namespace layout_detail {
 
 namespace {
 
-constexpr std::uint64_t kSparseNodeBytes = sizeof(OctSparseNode);
+// A node's record and its content box (prepare_scene adds the boxes: sparse_bounds.cpp).
+constexpr std::uint64_t kSparseNodeBytes = sizeof(OctSparseNode) + sizeof(OctSparseBounds);
 constexpr std::uint64_t kSparseRefBytes = sizeof(std::int32_t);
-static_assert(kSparseNodeBytes == 8);
+static_assert(kSparseNodeBytes == 16);
 
 // Nodes numbered per block of this many.
 constexpr std::size_t kBlock = 4 * kFillGrain;

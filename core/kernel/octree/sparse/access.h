@@ -33,6 +33,28 @@ oct_device_inline float4 sparse_child_box(float4 box, uint32_t octant) {
   return c;
 }
 
+/* Axis coordinate of a content-box bound (format.h, OctSparseBounds) of q steps in a cube of
+ * centre c and half-size h on that axis: the cube's own faces at 0 and 255, so that a box that
+ * reaches a face has the cube's plane there bit for bit. The builder decodes with this function
+ * too, to check that the box it stored holds what it must. */
+oct_device_inline float sparse_bound_at(float c, float h, uint32_t q) {
+  return q == 255u ? c + h : (c - h) + (float)q * (h * (2.0f / 255.0f));
+}
+
+/* The content box of a node of the sparse layout: lower and upper corner, in the node's frame
+ * (its cube's, octree/cell_ray.h). */
+oct_device_inline void sparse_content_box(oct_private const OctKernelGlobals* kg,
+                                          oct_private const OctNodeRef* node, oct_private float* lo,
+                                          oct_private float* hi) {
+  OctSparseBounds b = oct_fetch(kg, sparse_bounds, node->handle);
+  lo[0] = sparse_bound_at(node->box.x, node->box.w, b.lo & 0xffu);
+  lo[1] = sparse_bound_at(node->box.y, node->box.w, (b.lo >> 8) & 0xffu);
+  lo[2] = sparse_bound_at(node->box.z, node->box.w, (b.lo >> 16) & 0xffu);
+  hi[0] = sparse_bound_at(node->box.x, node->box.w, b.hi & 0xffu);
+  hi[1] = sparse_bound_at(node->box.y, node->box.w, (b.hi >> 8) & 0xffu);
+  hi[2] = sparse_bound_at(node->box.z, node->box.w, (b.hi >> 16) & 0xffu);
+}
+
 /* 1 and the root in *out, or 0 for an empty array. */
 oct_device_inline int sparse_root(oct_private const OctKernelGlobals* kg,
                                   oct_private OctNodeRef* out) {

@@ -10,8 +10,9 @@
  *
  *   sparse_nodes  node 0 is the root; the stored children of a node are contiguous
  *   sparse_prims  every leaf's primitive ids, leaf after leaf, ascending within a leaf
+ *   sparse_bounds each node's content box (OctSparseBounds), at the node's index
  *
- * Memory: 8 bytes per existing node plus 4 bytes per leaf reference. */
+ * Memory: 16 bytes per existing node (record and content box) plus 4 bytes per leaf reference. */
 #ifndef OCT_KERNEL_OCTREE_SPARSE_FORMAT_H
 #define OCT_KERNEL_OCTREE_SPARSE_FORMAT_H
 
@@ -32,15 +33,33 @@ typedef struct OctSparseNode {
 OCT_STATIC_ASSERT(sizeof(OctSparseNode) == 8, oct_sparse_node_size);
 
 /* bytes 0..3 node_count (entries of sparse_nodes), 4..7 prim_refs (entries of sparse_prims),
- * 8..15 padding. 16 bytes. */
+ * 8..11 content_boxes (1: sparse_bounds holds every node's content box and the walk tests them;
+ * 0: the walk ignores sparse_bounds; prepare_scene sets 1 for scenes with triangles: on the point
+ * clouds the test cost more than it culled), 12..15 padding. 16 bytes. */
 typedef struct OctSparseParams {
   uint32_t node_count;
   uint32_t prim_refs;
-  uint32_t pad0;
+  uint32_t content_boxes;
   uint32_t pad1;
 } OctSparseParams;
 OCT_STATIC_ASSERT(sizeof(OctSparseParams) == 16, oct_sparse_params_size);
 
-#define OCT_SPARSE_BUFFERS(X) X(OctSparseNode, sparse_nodes) X(int32_t, sparse_prims)
+/* What a stored node holds, as a box inside its cube: the bounds of its primitives (a leaf) or of
+ * its children's boxes (an internal node), clipped to the cube, in steps of 2 half / 255 from the
+ * cube's lower corner, rounded outward with a step to spare (core/src/layouts/sparse_bounds.cpp).
+ * The traversal enters a child only where the ray meets this box, which is what a bounding volume
+ * hierarchy gets from its tight boxes: most cells a ray crosses near a surface hold none of it
+ * where the ray passes. Decoded by sparse_bound_at (access.h).
+ *   bytes 0..3 lo  bits 0..7 x, 8..15 y, 16..23 z: steps from the lower corner
+ *   bytes 4..7 hi  the same for the upper bound; 255 is the cube's upper face
+ * 8 bytes, in sparse_bounds at the node's index. */
+typedef struct OctSparseBounds {
+  uint32_t lo;
+  uint32_t hi;
+} OctSparseBounds;
+OCT_STATIC_ASSERT(sizeof(OctSparseBounds) == 8, oct_sparse_bounds_size);
+
+#define OCT_SPARSE_BUFFERS(X) \
+  X(OctSparseNode, sparse_nodes) X(int32_t, sparse_prims) X(OctSparseBounds, sparse_bounds)
 
 #endif
