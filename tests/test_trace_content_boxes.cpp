@@ -64,8 +64,7 @@ std::size_t expect_boxes_hold(const Scene& scene, const PreparedScene& p) {
         if (l > u) return;  // outside the cube: nothing the box must hold
         if ((box.lo[a] > l || box.hi[a] < u) && ++failures <= 5)
           ADD_FAILURE() << "node " << k << " axis " << a << ": box [" << box.lo[a] << ", "
-                        << box.hi[a] << "] does not hold " << what << " [" << l << ", " << u
-                        << "]";
+                        << box.hi[a] << "] does not hold " << what << " [" << l << ", " << u << "]";
       }
     };
     if (n.meta & OCT_SPARSE_LEAF_BIT) {
@@ -178,15 +177,14 @@ TEST(SparseContentBoxes, SameHitsFewerNodes) {
       hits += with[i].prim >= 0;
       nodes_with += with[i].nodes_visited;
       nodes_without += without[i].nodes_visited;
-      const bool same = with[i].prim == without[i].prim &&
-                        std::bit_cast<std::uint32_t>(with[i].t) ==
-                            std::bit_cast<std::uint32_t>(without[i].t) &&
-                        with[i].flags == without[i].flags;
+      const bool same =
+          with[i].prim == without[i].prim &&
+          std::bit_cast<std::uint32_t>(with[i].t) == std::bit_cast<std::uint32_t>(without[i].t) &&
+          with[i].flags == without[i].flags;
       if ((!same || with[i].nodes_visited > without[i].nodes_visited) && ++differing <= 5)
         ADD_FAILURE() << "ray " << i << ": with boxes prim " << with[i].prim << " t " << with[i].t
-                      << " nodes " << with[i].nodes_visited << ", without prim "
-                      << without[i].prim << " t " << without[i].t << " nodes "
-                      << without[i].nodes_visited;
+                      << " nodes " << with[i].nodes_visited << ", without prim " << without[i].prim
+                      << " t " << without[i].t << " nodes " << without[i].nodes_visited;
     }
     EXPECT_EQ(differing, 0u);
     EXPECT_GT(hits, rays.size() / 8) << "the scene is barely hit; the test would prove little";
