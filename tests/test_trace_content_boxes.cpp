@@ -120,10 +120,16 @@ TEST(SparseContentBoxes, HoldWhatEachNodeHolds) {
 // Scenes with triangles get the boxes (a mesh's leaves hold a patch of surface, and most rays that
 // enter a leaf near it miss it); point clouds do not (measured: the test cost more than it culled
 // there), and the walk ignores their sparse_bounds.
+// The layout's bytes count the boxes only where they are built.
 TEST(SparseContentBoxes, UsedForScenesWithTriangles) {
-  EXPECT_EQ(sparse_run(load_scene("builtin:sphere:3")).prepared.info.sparse.content_boxes, 1u);
-  EXPECT_EQ(sparse_run(load_scene("builtin:default")).prepared.info.sparse.content_boxes, 1u);
-  EXPECT_EQ(sparse_run(load_scene("builtin:points:4000")).prepared.info.sparse.content_boxes, 0u);
+  for (const char* spec : {"builtin:sphere:3", "builtin:default", "builtin:points:4000"}) {
+    SCOPED_TRACE(spec);
+    const PreparedScene p = sparse_run(load_scene(spec)).prepared;
+    const bool cloud = std::string(spec).find("points") != std::string::npos;
+    EXPECT_EQ(p.info.sparse.content_boxes, cloud ? 0u : 1u);
+    EXPECT_EQ(p.layout_stats.bytes, std::uint64_t{p.info.sparse.node_count} * (cloud ? 8 : 16) +
+                                        std::uint64_t{p.info.sparse.prim_refs} * 4);
+  }
 }
 
 TEST(SparseContentBoxes, UploadRefusesABoxThatDoesNotMatch) {

@@ -99,6 +99,10 @@ PreparedScene prepare_scene(const Scene& scene, PackedLayout&& layout, std::uint
   if (info.layout == OCT_LAYOUT_SPARSE && !scene.triangles.empty()) {
     p.sparse_bounds = sparse_bounds_of(p);
     info.sparse.content_boxes = 1u;
+  } else if (info.layout == OCT_LAYOUT_SPARSE) {
+    // The packing counted a box per node (sparse_layout_bytes), before the scene's kinds were
+    // known.
+    p.layout_stats.bytes -= std::uint64_t{info.sparse.node_count} * sizeof(OctSparseBounds);
   }
 #define OCT_X_NEVER_EMPTY(type, name) never_empty(p.name);
   OCT_SCENE_BUFFERS(OCT_X_NEVER_EMPTY)
