@@ -87,10 +87,6 @@ OctSparseBounds quantize(const ExactBox& b, const float4& cube) {
   return q;
 }
 
-}  // namespace
-
-namespace {
-
 // A primitive's bounds in the tree's frame, in float, rounded outward (a triangle's corners minus
 // the tree's origin are exact floats, octree_cells.cpp; a sphere's centre +- radius is not).
 struct PrimBox {
@@ -137,10 +133,7 @@ struct BoundsWalk {
       const auto id = static_cast<std::size_t>(scene.sparse_prims[r]);
       if (id >= prim_count) continue;
       const PrimBox& p = prims[id];
-      for (int a = 0; a < 3; ++a) {
-        b.lo[a] = std::min(b.lo[a], static_cast<double>(p.lo[a]));
-        b.hi[a] = std::max(b.hi[a], static_cast<double>(p.hi[a]));
-      }
+      b.add(ExactBox{{p.lo[0], p.lo[1], p.lo[2]}, {p.hi[0], p.hi[1], p.hi[2]}});
     }
     return b;
   }
