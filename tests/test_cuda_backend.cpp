@@ -42,6 +42,7 @@ PreparedScene tiny_scene(bool with_sphere) {
   p.sparse_nodes = {OctSparseNode{}};
   p.sparse_prims = {-1};
   p.prim_normals.assign(p.prims.size(), OctPrimNormals{-1, -1, -1, -1});
+  p.slot_prims = slot_prims_in_id_order(p.prims.size());
   p.tri_vertices = tri_vertices_of(p);
   p.normals = {float4{0, 0, 1, 0}};
   OctSceneInfo& i = p.info;

@@ -62,6 +62,7 @@ PreparedScene tiny_scene(std::uint32_t layout, std::uint32_t features) {
   s.sparse_nodes = {OctSparseNode{OCT_SPARSE_LEAF_BIT | 2u, 0u}};  // a root leaf with both
   s.sparse_prims = {0, 1};
   s.prim_normals = {OctPrimNormals{-1, -1, -1, -1}, OctPrimNormals{-1, -1, -1, -1}};
+  s.slot_prims = slot_prims_in_id_order(s.prims.size());
   s.tri_vertices = tri_vertices_of(s);
   s.normals = {f4(0, 0, 1, 0)};
   OctSceneInfo& i = s.info;

@@ -6,6 +6,7 @@
 #include <tbb/global_control.h>
 #include <tbb/task_arena.h>
 
+#include <algorithm>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -24,9 +25,10 @@ namespace {
 using namespace octree_test;
 
 template <class T>
-bool same_bytes(const std::vector<T>& a, const std::vector<T>& b) {
+bool same_bytes(const T& a, const T& b) {
   return a.size() == b.size() &&
-         (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
+         (a.empty() ||
+          std::memcmp(a.data(), b.data(), a.size() * sizeof(typename T::value_type)) == 0);
 }
 
 void expect_same_layout(const PackedLayout& a, const PackedLayout& b) {
@@ -116,12 +118,30 @@ TEST(SparseFused, PrepareRunUsesTheSameBytes) {
   const Scene s = load_scene("builtin:sphere:6");
   PipelineOptions o;
   o.layout = Layout::Sparse;
-  const PreparedRun run = prepare_run(s, o);
   const PackedLayout two_steps = pack_layout(build_octree(s, o.octree), Layout::Sparse, o.limits);
+  o.morton_slots = false;  // leaf references are then primitive ids
+  const PreparedRun run = prepare_run(s, o);
   EXPECT_TRUE(same_bytes(run.prepared.sparse_nodes, two_steps.sparse_nodes));
   EXPECT_TRUE(same_bytes(run.prepared.sparse_prims, two_steps.sparse_prims));
   EXPECT_EQ(run.prepared.layout_stats.bytes, two_steps.stats.bytes);
   EXPECT_NEAR(run.octree_ms + run.layout_ms, run.build_ms, 1e-6);
+  // In Morton slots (the default) the tree is the same and each leaf holds the same primitives,
+  // named by their slots.
+  o.morton_slots = true;
+  const PreparedRun slotted = prepare_run(s, o);
+  const PreparedScene& m = slotted.prepared;
+  ASSERT_TRUE(same_bytes(m.sparse_nodes, two_steps.sparse_nodes));
+  ASSERT_EQ(m.sparse_prims.size(), two_steps.sparse_prims.size());
+  std::vector<std::int32_t> prims(m.sparse_prims.size());
+  for (std::size_t r = 0; r < prims.size(); ++r)
+    prims[r] = m.slot_prims[static_cast<std::size_t>(m.sparse_prims[r])];
+  for (const OctSparseNode& n : m.sparse_nodes)
+    if (n.meta & OCT_SPARSE_LEAF_BIT)
+      std::sort(prims.begin() + n.first, prims.begin() + n.first + (n.meta & ~OCT_SPARSE_LEAF_BIT));
+  EXPECT_TRUE(std::equal(prims.begin(), prims.end(), two_steps.sparse_prims.begin()));
+  EXPECT_FALSE(
+      std::equal(m.sparse_prims.begin(), m.sparse_prims.end(), two_steps.sparse_prims.begin()))
+      << "the Morton slots are the id order on this scene; the check proves nothing";
 }
 
 TEST(SparseFused, TooLargeIsRefusedWithTheSameMessage) {

@@ -70,7 +70,9 @@ std::size_t expect_boxes_hold(const Scene& scene, const PreparedScene& p) {
     if (n.meta & OCT_SPARSE_LEAF_BIT) {
       ++leaves;
       for (std::uint32_t i = 0; i < (n.meta & ~OCT_SPARSE_LEAF_BIT); ++i) {
-        const auto id = static_cast<std::size_t>(p.sparse_prims[n.first + i]);
+        // A reference is a slot; the scene knows the primitive in it.
+        const auto id = static_cast<std::size_t>(
+            p.slot_prims[static_cast<std::size_t>(p.sparse_prims[n.first + i])]);
         double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
         if (id < triangles) {
           for (std::uint32_t v : scene.triangles[id].v)

@@ -29,9 +29,10 @@ TEST(TriVertices, HoldEachTrianglesCornersAndZerosForSpheres) {
   ASSERT_FALSE(s.spheres.empty());
   const PreparedScene p = prepared("builtin:default");
   ASSERT_EQ(p.tri_vertices.size(), 3 * p.prims.size());
+  ASSERT_EQ(p.slot_prims.size(), p.prims.size());
   std::size_t triangles = 0, spheres = 0;
-  for (std::size_t k = 0; k < p.prims.size(); ++k) {
-    const OctPrim& prim = p.prims[k];
+  for (std::size_t k = 0; k < p.prims.size(); ++k) {  // slot k holds primitive slot_prims[k]
+    const OctPrim& prim = p.prims[static_cast<std::size_t>(p.slot_prims[k])];
     if ((prim.meta >> OCT_PRIM_KIND_SHIFT) == OCT_PRIM_TRIANGLE) {
       ++triangles;
       EXPECT_TRUE(same(p.tri_vertices[3 * k], p.vertices[prim.v0])) << k;

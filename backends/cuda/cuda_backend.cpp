@@ -96,8 +96,8 @@ class CudaScene : public DeviceScene {
   const void* owner = nullptr;
 };
 
-template <class T>
-void upload_vector(DeviceBuffer& buf, const std::vector<T>& v, const char* what) {
+template <class T, class Alloc>
+void upload_vector(DeviceBuffer& buf, const std::vector<T, Alloc>& v, const char* what) {
   const std::size_t bytes = v.size() * sizeof(T);
   buf.reserve(std::max<std::size_t>(bytes, sizeof(T)), what);
   buf.upload(v.data(), bytes, what);

@@ -262,8 +262,8 @@ class OpenclBackend final : public Backend {
     return m;
   }
 
-  template <class T>
-  Mem create_input(const char* what, const std::vector<T>& v) {
+  template <class T, class Alloc>
+  Mem create_input(const char* what, const std::vector<T, Alloc>& v) {
     return create_buffer(what, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, v.size() * sizeof(T),
                          v.data());
   }

@@ -6,6 +6,8 @@
 #include <mutex>
 #include <new>
 
+#include "octrace/host_buffer.h"
+
 #if defined(__linux__)
 #include <sys/mman.h>
 #include <unistd.h>
@@ -200,6 +202,24 @@ void prepare_for_writing(void* data, std::size_t bytes) {
   (void)data;
   (void)bytes;
 #endif
+}
+
+namespace {
+// Never destroyed, like the caches: host buffers freed during static destruction still find it.
+HugePageResource& host_buffer_memory() {
+  static HugePageResource* const memory = new HugePageResource;
+  return *memory;
+}
+constexpr std::size_t kHostBufferAlign = 64;
+}  // namespace
+
+void* host_buffer_allocate(std::size_t bytes) {
+  return host_buffer_memory().allocate(std::max<std::size_t>(bytes, 1), kHostBufferAlign);
+}
+
+void host_buffer_deallocate(void* p, std::size_t bytes) noexcept {
+  if (p != nullptr)
+    host_buffer_memory().deallocate(p, std::max<std::size_t>(bytes, 1), kHostBufferAlign);
 }
 
 }  // namespace octrace

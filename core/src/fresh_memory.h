@@ -37,17 +37,6 @@ class HugePageResource final : public std::pmr::memory_resource {
 // the caller does not allocate itself (a std::vector's storage after reserve).
 void prepare_for_writing(void* data, std::size_t bytes);
 
-// An empty vector with room for n elements, for a buffer the caller fills right after (push_back,
-// emplace_back): its pages are faulted in now, in one call (prepare_for_writing), and nothing is
-// zeroed first.
-template <class T>
-std::vector<T> for_filling(std::size_t n) {
-  std::vector<T> v;
-  v.reserve(n);
-  prepare_for_writing(v.data(), n * sizeof(T));
-  return v;
-}
-
 // An array for large lists whose elements are written before they are read: sizing it does not
 // zero them (zeroing the octree build's lists showed in its profile), and it takes its memory
 // straight from a resource (a HugePageResource), which it gives back when it grows or goes. Its

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "fresh_memory.h"
+#include "octrace/host_buffer.h"
 
 namespace octrace {
 
@@ -37,11 +38,14 @@ void for_blocks(std::size_t n, const F& f, std::size_t grain = kFillGrain) {
                     });
 }
 
-// A vector of n value-initialised elements on prefaulted and touched pages, for for_blocks to
-// overwrite.
+// A buffer of n value-initialised elements on prefaulted and touched pages, for for_blocks to
+// overwrite; on the cached blocks of octrace/host_buffer.h, so a build that follows another reuses
+// its pages.
 template <class T>
-std::vector<T> sized_for_filling(std::size_t n) {
-  std::vector<T> v = for_filling<T>(n);
+HostBuffer<T> sized_for_filling(std::size_t n) {
+  HostBuffer<T> v;
+  v.reserve(n);
+  prepare_for_writing(v.data(), n * sizeof(T));
   touch_pages(v.data(), n * sizeof(T));
   v.resize(n);
   return v;

@@ -4,8 +4,10 @@
 
 #include <chrono>
 #include <utility>
+#include <vector>
 
 #include "octrace/error.h"
+#include "triangle_slots.h"
 
 namespace octrace {
 
@@ -15,6 +17,14 @@ PreparedRun prepare_run(const Scene& scene, const PipelineOptions& opts) {
   // assumes finite coordinates and indices in range (docs/decisions.md, garbage input).
   scene.validate();
   const auto t0 = std::chrono::steady_clock::now();
+  // The builders read the triangles in slot order, so the tree's leaf references are slots.
+  std::vector<std::uint32_t> slots;
+  Scene slotted;
+  if (opts.morton_slots && scene.triangles.size() > 1) {
+    slots = morton_triangle_slots(scene);
+    slotted = with_triangles_in_slots(scene, slots);
+  }
+  const Scene& geometry = slots.empty() ? scene : slotted;
   CanonicalOctree tree;  // freed after the clock stops, as the buffers it came from
   PackedLayout packed;
   int build_threads = 1;
@@ -23,7 +33,7 @@ PreparedRun prepare_run(const Scene& scene, const PipelineOptions& opts) {
     // No structure to traverse; a depth-0 tree still supplies the root cube.
     OctreeParams flat = opts.octree;
     flat.max_depth = 0;
-    tree = build_octree(scene, flat);
+    tree = build_octree(geometry, flat);
     t1 = std::chrono::steady_clock::now();
     packed = pack_layout(tree, opts.layout, opts.limits);
     build_threads = tree.build_threads;
@@ -37,10 +47,10 @@ PreparedRun prepare_run(const Scene& scene, const PipelineOptions& opts) {
     if (opts.layout == Layout::Sparse) {
       // The tree and its packing in one pass (the same bytes as pack_layout's): octree_ms then
       // includes the packing.
-      packed = build_sparse_layout(scene, opts.octree, opts.limits, {}, &build_threads);
+      packed = build_sparse_layout(geometry, opts.octree, opts.limits, {}, &build_threads);
       t1 = std::chrono::steady_clock::now();
     } else {
-      tree = build_octree(scene, opts.octree);
+      tree = build_octree(geometry, opts.octree);
       if (opts.traversal == Traversal::Bfs && !bfs_queue_fits(tree.depth))
         throw OptionError(
             "--max-depth",
@@ -54,7 +64,7 @@ PreparedRun prepare_run(const Scene& scene, const PipelineOptions& opts) {
   PreparedRun run;
   run.prepared =
       prepare_scene(scene, std::move(packed),
-                    opts.features.value_or(scene.features()) | accuracy_bits(opts.accuracy));
+                    opts.features.value_or(scene.features()) | accuracy_bits(opts.accuracy), slots);
   run.prepared.info.traversal = static_cast<std::uint32_t>(opts.traversal);
   const auto t2 = std::chrono::steady_clock::now();
   run.octree_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();

@@ -7,7 +7,9 @@
 #include <cmath>
 #include <cstring>
 #include <numbers>
+#include <span>
 #include <utility>
+#include <vector>
 
 #include "octrace/accuracy.h"
 #include "octrace/error.h"
@@ -21,24 +23,43 @@ float4 f4(const glm::vec3& v, float w = 0.0f) { return float4{v.x, v.y, v.z, w};
 
 // Every backend binds every buffer, so none may be empty.
 template <class T>
-void never_empty(std::vector<T>& v) {
+void never_empty(HostBuffer<T>& v) {
   if (v.empty()) v.push_back(T{});
 }
 
 }  // namespace
 
-PreparedScene prepare_scene(const Scene& scene, const PackedLayout& layout,
-                            std::uint32_t features) {
+PreparedScene prepare_scene(const Scene& scene, const PackedLayout& layout, std::uint32_t features,
+                            std::span<const std::uint32_t> triangle_slots) {
   PackedLayout copy = layout;
-  return prepare_scene(scene, std::move(copy), features);
+  return prepare_scene(scene, std::move(copy), features, triangle_slots);
 }
 
 // Every large buffer is allocated by sized_for_filling and filled right after, in parallel: on the
 // development VM a first touch page by page cost more than filling them (half of the bunny's
 // prepare_scene), and this is part of the build time that bench_peer compares with Embree's.
-PreparedScene prepare_scene(const Scene& scene, PackedLayout&& layout, std::uint32_t features) {
+PreparedScene prepare_scene(const Scene& scene, PackedLayout&& layout, std::uint32_t features,
+                            std::span<const std::uint32_t> triangle_slots) {
   PreparedScene p;
   const std::size_t triangles = scene.triangles.size();
+  if (!triangle_slots.empty()) {
+    std::vector<bool> seen(triangles, false);
+    bool permutation = triangle_slots.size() == triangles;
+    for (std::size_t s = 0; permutation && s < triangles; ++s) {
+      permutation = triangle_slots[s] < triangles && !seen[triangle_slots[s]];
+      if (permutation) seen[triangle_slots[s]] = true;
+    }
+    if (!permutation)
+      throw Error(
+          fmt::format("{}: the triangle slot order ({} entries) is not a permutation of "
+                      "its {} triangles",
+                      scene.source, triangle_slots.size(), triangles));
+  }
+  p.slot_prims = sized_for_filling<std::int32_t>(scene.prim_count());
+  for_blocks(scene.prim_count(), [&](std::size_t s) {
+    p.slot_prims[s] =
+        static_cast<std::int32_t>(s < triangles && !triangle_slots.empty() ? triangle_slots[s] : s);
+  });
   p.vertices = sized_for_filling<float4>(scene.vertices.size());
   for_blocks(scene.vertices.size(), [&](std::size_t i) { p.vertices[i] = f4(scene.vertices[i]); });
   p.spheres = sized_for_filling<float4>(scene.spheres.size());
@@ -112,9 +133,12 @@ PreparedScene prepare_scene(const Scene& scene, PackedLayout&& layout, std::uint
 
 namespace {
 
-// Entry 3 k + c of tri_vertices: corner c of primitive k, or zeros (see tri_vertices_of).
-float4 tri_vertex(const PreparedScene& scene, std::size_t k, int c) {
-  const OctPrim& p = scene.prims[k];
+// Entry 3 s + c of tri_vertices: corner c of the primitive in slot s, or zeros (see
+// tri_vertices_of).
+float4 tri_vertex(const PreparedScene& scene, std::size_t s, int c) {
+  const std::int32_t k = s < scene.slot_prims.size() ? scene.slot_prims[s] : -1;
+  if (k < 0 || static_cast<std::size_t>(k) >= scene.prims.size()) return float4{0, 0, 0, 0};
+  const OctPrim& p = scene.prims[static_cast<std::size_t>(k)];
   const std::int32_t v = c == 0 ? p.v0 : (c == 1 ? p.v1 : p.v2);
   const bool triangle = (p.meta >> OCT_PRIM_KIND_SHIFT) == OCT_PRIM_TRIANGLE;
   return triangle && v >= 0 && static_cast<std::size_t>(v) < scene.vertices.size()
@@ -124,11 +148,17 @@ float4 tri_vertex(const PreparedScene& scene, std::size_t k, int c) {
 
 }  // namespace
 
-std::vector<float4> tri_vertices_of(const PreparedScene& scene) {
-  std::vector<float4> out = sized_for_filling<float4>(3 * scene.prims.size());
-  for_blocks(scene.prims.size(), [&](std::size_t k) {
-    for (int c = 0; c < 3; ++c) out[3 * k + c] = tri_vertex(scene, k, c);
+HostBuffer<float4> tri_vertices_of(const PreparedScene& scene) {
+  HostBuffer<float4> out = sized_for_filling<float4>(3 * scene.prims.size());
+  for_blocks(scene.prims.size(), [&](std::size_t s) {
+    for (int c = 0; c < 3; ++c) out[3 * s + c] = tri_vertex(scene, s, c);
   });
+  return out;
+}
+
+HostBuffer<std::int32_t> slot_prims_in_id_order(std::size_t prim_count) {
+  HostBuffer<std::int32_t> out(prim_count);
+  for (std::size_t s = 0; s < prim_count; ++s) out[s] = static_cast<std::int32_t>(s);
   return out;
 }
 
@@ -198,17 +228,39 @@ void check_prepared_scene(const PreparedScene& scene, const std::string& backend
                                 scene.normals.size()));
   }
   within("vertices", i.vertex_count, scene.vertices.size());
+  // Every primitive in one slot, and the spheres in the slots of their ids (geom/primitive.h):
+  // the kernel reads a slot's primitive without a bounds check.
+  within("slot_prims", i.prim_count, scene.slot_prims.size());
+  {
+    std::vector<bool> seen(i.prim_count, false);
+    const std::size_t first_sphere_slot = i.prim_count - std::min(i.sphere_count, i.prim_count);
+    for (std::size_t s = 0; s < std::min<std::size_t>(i.prim_count, scene.slot_prims.size()); ++s) {
+      const std::int32_t k = scene.slot_prims[s];
+      if (k < 0 || static_cast<std::uint32_t>(k) >= i.prim_count ||
+          seen[static_cast<std::size_t>(k)])
+        throw Error(fmt::format("{} upload: slot {} holds primitive {}, which is {}", backend, s, k,
+                                k < 0 || static_cast<std::uint32_t>(k) >= i.prim_count
+                                    ? fmt::format("not below prim_count {}", i.prim_count)
+                                    : std::string("in an earlier slot too")));
+      seen[static_cast<std::size_t>(k)] = true;
+      if (s >= first_sphere_slot && static_cast<std::size_t>(k) != s)
+        throw Error(
+            fmt::format("{} upload: slot {} holds primitive {}, but each sphere must be "
+                        "in the slot of its own id",
+                        backend, s, k));
+    }
+  }
   within("tri_vertices (3 per primitive)", 3 * std::uint64_t{i.prim_count},
          scene.tri_vertices.size());
   // Entry by entry, without building the expected buffer (a fresh 48 bytes a primitive).
   for (std::size_t k = 0;
-       k < std::min<std::size_t>(3 * scene.prims.size(), scene.tri_vertices.size()); ++k) {
+       k < std::min<std::size_t>(3 * std::size_t{i.prim_count}, scene.tri_vertices.size()); ++k) {
     const float4 want = tri_vertex(scene, k / 3, static_cast<int>(k % 3));
     if (std::memcmp(&want, &scene.tri_vertices[k], sizeof(float4)) != 0)
       throw Error(
           fmt::format("{} upload: tri_vertices entry {} is not corner {} of primitive "
-                      "{} (tri_vertices_of gives the buffer)",
-                      backend, k, k % 3, k / 3));
+                      "{} (slot {}; tri_vertices_of gives the buffer)",
+                      backend, k, k % 3, scene.slot_prims[k / 3], k / 3));
   }
   within("spheres", i.sphere_count, scene.spheres.size());
   // The kernel finds a sphere from its primitive id alone (geom/primitive.h, prim_sphere_index):
@@ -249,7 +301,7 @@ void check_prepared_scene(const PreparedScene& scene, const std::string& backend
                               i.sparse.content_boxes));
     if (i.sparse.content_boxes != 0u) {
       within("sparse_bounds", i.sparse.node_count, scene.sparse_bounds.size());
-      const std::vector<OctSparseBounds> want = sparse_bounds_of(scene);
+      const HostBuffer<OctSparseBounds> want = sparse_bounds_of(scene);
       for (std::uint32_t k = 0; k < i.sparse.node_count; ++k)
         if (want[k].lo != scene.sparse_bounds[k].lo || want[k].hi != scene.sparse_bounds[k].hi)
           throw Error(

@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "octrace/host_buffer.h"
 #include "octrace/kernel_types.h"
 #include "octrace/octree.h"
 
@@ -57,7 +58,7 @@ struct LayoutStats {
 // their parameters; a conversion fills only its own layout's, the rest stay empty.
 struct PackedLayout {
   Layout layout = Layout::Exhaustive;
-#define OCT_X_LAYOUT_VECTOR(type, name) std::vector<type> name;
+#define OCT_X_LAYOUT_VECTOR(type, name) HostBuffer<type> name;
   OCT_LAYOUT_BUFFERS(OCT_X_LAYOUT_VECTOR)
 #undef OCT_X_LAYOUT_VECTOR
   OctLinearParams linear_params{};

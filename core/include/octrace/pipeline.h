@@ -22,6 +22,10 @@ struct PipelineOptions {
   LayoutLimits limits;
   std::optional<std::uint32_t> features;  // overrides scene.features() (tests)
   AccuracyOptions accuracy;               // its OCT_ACCURACY_* bits join the feature mask
+  // The triangles in their slots (core/kernel/base/buffer_list.h) in the Morton order of their
+  // centroids, which the walk reads faster; false: in id order. Hits report primitive ids either
+  // way, and are the same.
+  bool morton_slots = true;
 };
 
 struct PreparedRun {

@@ -3,9 +3,11 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
+#include "octrace/host_buffer.h"
 #include "octrace/kernel_types.h"
 #include "octrace/octree_layout.h"
 #include "octrace/scene.h"
@@ -13,7 +15,7 @@
 namespace octrace {
 
 struct PreparedScene {
-#define OCT_X_HOST_VECTOR(type, name) std::vector<type> name;
+#define OCT_X_HOST_VECTOR(type, name) HostBuffer<type> name;
   OCT_SCENE_BUFFERS(OCT_X_HOST_VECTOR)
 #undef OCT_X_HOST_VECTOR
   OctSceneInfo info{};
@@ -22,20 +24,28 @@ struct PreparedScene {
 
 // `features` is normally scene.features(); tests may pass OCT_FEATURE_ALL to force the generic
 // path. Buffers that would be empty get one zeroed element so every backend can bind them.
-PreparedScene prepare_scene(const Scene& scene, const PackedLayout& layout, std::uint32_t features);
+// `triangle_slots` is the order of the triangles in their slots (core/kernel/base/buffer_list.h):
+// entry s is the triangle in slot s, and the layout's leaf references must be slots of it (a tree
+// built from a copy of the scene with its triangles in that order, as prepare_run builds); empty:
+// slot s holds triangle s. Throws Error if it is not a permutation of the triangles.
+PreparedScene prepare_scene(const Scene& scene, const PackedLayout& layout, std::uint32_t features,
+                            std::span<const std::uint32_t> triangle_slots = {});
 // The same, taking the layout's buffers over instead of copying them (prepare_run).
-PreparedScene prepare_scene(const Scene& scene, PackedLayout&& layout, std::uint32_t features);
+PreparedScene prepare_scene(const Scene& scene, PackedLayout&& layout, std::uint32_t features,
+                            std::span<const std::uint32_t> triangle_slots = {});
 
-// The tri_vertices buffer of `scene` (core/kernel/base/buffer_list.h) from its prims and vertices:
-// three entries per primitive, a triangle's corners or zeros for a sphere (or for a corner index
-// outside vertices, which check_prepared_scene reports).
-std::vector<float4> tri_vertices_of(const PreparedScene& scene);
+// The tri_vertices buffer of `scene` (core/kernel/base/buffer_list.h) from its prims, vertices
+// and slot_prims: three entries per slot, its triangle's corners or zeros for a sphere (or for a
+// corner index or a primitive outside their buffers, which check_prepared_scene reports).
+HostBuffer<float4> tri_vertices_of(const PreparedScene& scene);
+// A slot_prims buffer with primitive k in slot k, for scenes put together by hand (tests).
+HostBuffer<std::int32_t> slot_prims_in_id_order(std::size_t prim_count);
 
 // The sparse_bounds buffer of `scene` (core/kernel/octree/sparse/format.h, OctSparseBounds) from
 // its sparse nodes, leaf references, tri_vertices, spheres and root cube: every node's content
 // box (core/src/layouts/sparse_bounds.cpp). One zeroed entry for a scene without sparse nodes.
 // prepare_scene fills it, and sets OctSparseParams.content_boxes, for scenes with triangles.
-std::vector<OctSparseBounds> sparse_bounds_of(const PreparedScene& scene);
+HostBuffer<OctSparseBounds> sparse_bounds_of(const PreparedScene& scene);
 
 // Throws Error naming the backend and the buffer when the info asks for more entries than a
 // buffer holds, or a buffer is empty; every backend's upload calls it, since a CPU device would

@@ -3,10 +3,14 @@
  * buffers (listed in its format.h), then the per-frame lights. A buffer that the scene's layout
  * does not use is bound with one zeroed element.
  *
- * tri_vertices holds each primitive's three corners again, in primitive order (entries 3 id ..
- * 3 id + 2: vertices[v0], vertices[v1], vertices[v2] of a triangle, zeros for a sphere), so that a
- * triangle test reads 48 contiguous bytes by its id instead of the primitive record and then three
- * scattered vertices (prepare_scene fills it; check_prepared_scene checks it against the two). */
+ * tri_vertices holds each primitive's three corners again, one primitive per slot (entries 3 s ..
+ * 3 s + 2: vertices[v0], vertices[v1], vertices[v2] of slot s's triangle, zeros for a sphere), so
+ * that a triangle test reads 48 contiguous bytes by its slot instead of the primitive record and
+ * then three scattered vertices. slot_prims[s] is the primitive in slot s. The layouts' leaf
+ * references are slots, and a hit is recorded by its primitive id (geom/primitive.h). prepare_run
+ * puts the triangles in their slots in the Morton order of their centroids, so that the triangles
+ * of a leaf lie close together in tri_vertices; the spheres are the last slots, each in the slot
+ * of its own id. prepare_scene fills both; check_prepared_scene checks them against the prims. */
 #ifndef OCT_KERNEL_BASE_BUFFER_LIST_H
 #define OCT_KERNEL_BASE_BUFFER_LIST_H
 
@@ -17,6 +21,7 @@
   X(float4, spheres)              \
   X(OctPrim, prims)               \
   X(float4, tri_vertices)         \
+  X(int32_t, slot_prims)          \
   X(OctPrimNormals, prim_normals) \
   X(float4, normals)              \
   X(OctMaterial, materials)

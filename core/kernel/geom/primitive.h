@@ -14,19 +14,25 @@
 oct_device_inline uint32_t prim_kind(OctPrim p) { return p.meta >> OCT_PRIM_KIND_SHIFT; }
 oct_device_inline uint32_t prim_material(OctPrim p) { return p.meta & OCT_PRIM_MATERIAL_MASK; }
 
-/* The sphere that primitive `id` is, or -1 for a triangle, without reading its record: the
- * spheres are the last sphere_count primitives, in order (base/shared_types.h, OctSceneInfo), so
+/* The sphere in slot `slot` (base/buffer_list.h), or -1 for a triangle, without reading a
+ * record: the spheres are the last sphere_count primitives and slots, in order (OctSceneInfo), so
  * the walk's sphere tests make one random load (the sphere), not two (the record, then the
  * sphere). */
-oct_device_inline int prim_sphere_index(oct_private const OctKernelGlobals* kg, int id) {
+oct_device_inline int prim_sphere_index(oct_private const OctKernelGlobals* kg, int slot) {
   uint32_t first = kg->info.prim_count - kg->info.sphere_count;
-  return (uint32_t)id >= first ? (int)((uint32_t)id - first) : -1;
+  return (uint32_t)slot >= first ? (int)((uint32_t)slot - first) : -1;
 }
 
-/* Distance to primitive `id` or a negative value for a miss, by the scene's accuracy choices
- * (base/feature_bits.h). Without spheres among the features the primitive record is not read:
- * every primitive is tested as the triangle of its tri_vertices entries, and a sphere there (a
- * scene whose spheres --features turned off) has three zero corners, a degenerate triangle that
+/* The primitive id of slot `slot`, read only for a primitive that was hit: ties are broken and
+ * hits reported by primitive id, whatever order the slots are in. */
+oct_device_inline int prim_of_slot(oct_private const OctKernelGlobals* kg, int slot) {
+  return oct_fetch(kg, slot_prims, slot);
+}
+
+/* Distance to the primitive in slot `id` or a negative value for a miss, by the scene's accuracy
+ * choices (base/feature_bits.h). Without spheres among the features the primitive record is not
+ * read: every primitive is tested as the triangle of its tri_vertices entries, and a sphere there
+ * (a scene whose spheres --features turned off) has three zero corners, a degenerate triangle that
  * is never hit (geom/triangle.h), as the sphere arm below would refuse it. */
 oct_device_inline float prim_intersect(oct_private const OctKernelGlobals* kg,
                                        oct_private const OctRayState* ray, int id) {
@@ -52,7 +58,7 @@ oct_device_inline void prim_test(oct_private const OctKernelGlobals* kg,
                                  oct_private const OctRayState* ray, int id,
                                  oct_private OctHitState* hit) {
   float t = prim_intersect(kg, ray, id);
-  if (t >= 0.0f) hit_offer(hit, id, t);
+  if (t >= 0.0f) hit_offer(hit, prim_of_slot(kg, id), t);
 }
 
 /* Geometric normal at a hit, facing against the ray. */

@@ -8,7 +8,7 @@
  *                    o): the sparse node's child mask, all eight for layouts that store none
  *   layout_node      a node again from the handle a queue kept (not the sparse layout, whose
  *                    nodes store no cube: an INVALID node there)
- *   layout_leaf_prim the i-th primitive of a leaf's list, -1 past its end
+ *   layout_leaf_prim the i-th primitive slot (base/buffer_list.h) of a leaf's list, -1 past its end
  *   layout_content_box the box inside a node's cube that holds what the node holds (the sparse
  *                    layout's content boxes, where the scene uses them), or 0
  * The node's box travels in OctNodeRef.box. A new layout adds one arm to each function. */

@@ -187,13 +187,19 @@ oct_device_inline uint32_t packet_content_lanes(oct_private const OctKernelGloba
   return hit & in;
 }
 
-/* Each lane of `lanes` counts the test of primitive `id` and keeps t[l] if it is a hit. */
-oct_device_inline void packet_offer(oct_private const float* t, int id, uint32_t lanes,
+/* Each lane of `lanes` counts the test of the primitive in slot `id` and keeps t[l] if it is a
+ * hit, by the primitive's id (prim_of_slot, read once and only when some lane hit). */
+oct_device_inline void packet_offer(oct_private const OctKernelGlobals* kg,
+                                    oct_private const float* t, int id, uint32_t lanes,
                                     oct_private OctHitState* hits) {
+  int prim = -1;
   for (int l = 0; l < OCT_PACKET_LANES; ++l) {
     if (((lanes >> l) & 1u) == 0u) continue;
     hits[l].prims_tested += 1u;
-    if (t[l] >= 0.0f) hit_offer(&hits[l], id, t[l]);
+    if (t[l] >= 0.0f) {
+      if (prim < 0) prim = prim_of_slot(kg, id);
+      hit_offer(&hits[l], prim, t[l]);
+    }
   }
 }
 
@@ -281,7 +287,7 @@ oct_device_inline void packet_prim(oct_private const OctKernelGlobals* kg,
     for (int l = 0; l < OCT_PACKET_LANES; ++l)
       t[l] = ((lanes >> l) & 1u) ? prim_intersect(kg, &rays[l], id) : -1.0f;
   }
-  packet_offer(t, id, lanes, hits);
+  packet_offer(kg, t, id, lanes, hits);
 }
 
 /* The closest hit of every live lane (hits[l] for rays[l]); rays are the lanes' own rays, pk the

@@ -173,12 +173,12 @@ struct BoundsWalk {
 
 }  // namespace
 
-std::vector<OctSparseBounds> sparse_bounds_of(const PreparedScene& scene) {
+HostBuffer<OctSparseBounds> sparse_bounds_of(const PreparedScene& scene) {
   const OctSceneInfo& info = scene.info;
   const std::size_t nodes =
       std::min<std::size_t>(info.sparse.node_count, scene.sparse_nodes.size());
   if (nodes == 0) return {OctSparseBounds{0u, 0u}};
-  std::vector<OctSparseBounds> out = sized_for_filling<OctSparseBounds>(nodes);
+  HostBuffer<OctSparseBounds> out = sized_for_filling<OctSparseBounds>(nodes);
   // A node the walk does not reach (a link out of range, which check_sparse_links reports) keeps
   // the whole cube.
   std::fill(out.begin(), out.end(), OctSparseBounds{0u, 0xffffffu});

@@ -148,7 +148,7 @@ void pack_sparse(const CanonicalOctree& tree, const LayoutLimits& limits, Packed
   add_ranges(0, nodes, ranges);
   const std::uint64_t count =
       number_ranges(ranges, [&](std::size_t, std::size_t i) { return stored(tree, i); });
-  std::vector<std::uint32_t> index = sized_for_filling<std::uint32_t>(nodes);
+  HostBuffer<std::uint32_t> index = sized_for_filling<std::uint32_t>(nodes);
   for_ranges(ranges, [&](std::size_t k) {
     std::uint64_t c = ranges[k].first;
     for (std::size_t i = ranges[k].begin; i < ranges[k].end; ++i)
@@ -240,7 +240,7 @@ void pack_sparse_levels(const Levels& levels, const LayoutLimits& limits, Packed
   first_range[lv.size()] = ranges.size();
   const std::uint64_t count = number_ranges(ranges, is_stored);
   // Per level, the sparse index of each stored node (0 for the others).
-  std::vector<std::vector<std::uint32_t>> index(lv.size());
+  std::vector<HostBuffer<std::uint32_t>> index(lv.size());
   for (std::size_t d = 0; d < lv.size(); ++d)
     index[d] = sized_for_filling<std::uint32_t>(lv[d].size());
   std::vector<std::array<std::uint64_t, 3>> kinds(ranges.size());  // leaves, empty, internal
