@@ -32,6 +32,7 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "bench_main.h"
@@ -175,7 +176,7 @@ std::string ratio(double a, double b) { return b > 0 ? fmt::format("{:.3f}", a /
 int run(int argc, char** argv) {
   CLI::App app{"octrace against Intel Embree 3: same scenes, same primary rays, same threads"};
   std::vector<std::string> scenes, backends{"tbb"}, layouts{"linear", "hash", "sparse"},
-      traversals{"bfs", "ordered"};
+      traversals{"bfs", "ordered"}, slot_orders{"auto"};
   unsigned width = 512, height = 512;
   int frames = 10, build_repeats = 3, max_depth = 7, max_prims = 12, points_max_prims = 12;
   int threads = 0;
@@ -192,6 +193,12 @@ int run(int argc, char** argv) {
       ->delimiter(',');
   app.add_option("--layouts", layouts, "octrace layouts")->delimiter(',');
   app.add_option("--traversals", traversals, "octrace traversals")->delimiter(',');
+  app.add_option("--slots", slot_orders,
+                 "triangle slot orders (core/kernel/base/buffer_list.h, SlotOrder): auto "
+                 "(prepare_run's default), morton, id (layout rows named <layout>/morton-slots, "
+                 "<layout>/id-slots)")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"auto", "morton", "id"}));
   app.add_option("--width", width);
   app.add_option("--height", height);
   app.add_option("--frames", frames, "timed frames per tracer, after one warm-up");
@@ -225,9 +232,11 @@ int run(int argc, char** argv) {
   if (frames < 1) throw OptionError("--frames", "must be at least 1");
   if (build_repeats < 1) throw OptionError("--build-repeats", "must be at least 1");
   if (threads < 0) throw OptionError("--threads", "must be 0 (all) or a thread count");
-  std::vector<std::pair<Layout, Traversal>> configs;  // names checked before any work
+  std::vector<std::tuple<Layout, Traversal, std::string>> configs;  // names checked first
   for (const auto& l : layouts)
-    for (const auto& t : traversals) configs.emplace_back(parse_layout(l), parse_traversal(t));
+    for (const auto& t : traversals)
+      for (const auto& so : slot_orders)
+        configs.emplace_back(parse_layout(l), parse_traversal(t), so);
 
   const bool interleaved = timing == "interleaved";
   const int nthreads = threads > 0 ? threads : tbb::info::default_concurrency();
@@ -291,7 +300,7 @@ int run(int argc, char** argv) {
     // octrace: every configuration built, uploaded, rendered once and validated.
     std::vector<OctConfig> octs;
     for (const auto& lb : live)
-      for (const auto& [layout, traversal] : configs) {
+      for (const auto& [layout, traversal, slots] : configs) {
         Backend* backend = lb.backend.get();
         const RaysOnly rays_only(lb.rays_only);
         OctConfig c;
@@ -300,13 +309,15 @@ int run(int argc, char** argv) {
         c.row.scene = spec;
         c.row.prims = scene.prim_count();
         c.row.backend = lb.name;
-        c.row.layout = layout_name(layout);
+        c.row.layout = layout_name(layout) + (slots == "auto" ? "" : "/" + slots + "-slots");
         c.row.traversal = traversal_name(traversal);
         const std::string what =
             fmt::format("{} octrace {} {} {}", spec, c.row.backend, c.row.layout, c.row.traversal);
         PipelineOptions o;
         o.layout = layout;
         o.traversal = traversal;
+        o.slots = slots == "auto" ? SlotOrder::Auto
+                                  : (slots == "morton" ? SlotOrder::Morton : SlotOrder::Id);
         o.octree.max_depth = max_depth;
         o.octree.max_prims_per_leaf = points ? points_max_prims : max_prims;
         o.limits.max_bytes = static_cast<std::uint64_t>(max_layout_mb * 1024 * 1024);

@@ -119,15 +119,15 @@ TEST(SparseFused, PrepareRunUsesTheSameBytes) {
   PipelineOptions o;
   o.layout = Layout::Sparse;
   const PackedLayout two_steps = pack_layout(build_octree(s, o.octree), Layout::Sparse, o.limits);
-  o.morton_slots = false;  // leaf references are then primitive ids
+  o.slots = SlotOrder::Id;  // leaf references are then primitive ids
   const PreparedRun run = prepare_run(s, o);
   EXPECT_TRUE(same_bytes(run.prepared.sparse_nodes, two_steps.sparse_nodes));
   EXPECT_TRUE(same_bytes(run.prepared.sparse_prims, two_steps.sparse_prims));
   EXPECT_EQ(run.prepared.layout_stats.bytes, two_steps.stats.bytes);
   EXPECT_NEAR(run.octree_ms + run.layout_ms, run.build_ms, 1e-6);
-  // In Morton slots (the default) the tree is the same and each leaf holds the same primitives,
-  // named by their slots.
-  o.morton_slots = true;
+  // In Morton slots the tree is the same and each leaf holds the same primitives, named by their
+  // slots.
+  o.slots = SlotOrder::Morton;
   const PreparedRun slotted = prepare_run(s, o);
   const PreparedScene& m = slotted.prepared;
   ASSERT_TRUE(same_bytes(m.sparse_nodes, two_steps.sparse_nodes));

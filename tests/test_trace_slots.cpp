@@ -1,8 +1,9 @@
 // Triangles in Morton slots (core/src/triangle_slots.h, core/kernel/base/buffer_list.h): the
 // layouts' leaf references and tri_vertices are in slot order, slot_prims names each slot's
-// primitive, and hits are recorded by primitive id. prepare_run's default (Morton order) must give
-// every ray exactly the hit, t, flags and node count of the id order (morton_slots = false) on
-// every layout and in both of TBB's walks (packets and ray by ray), ties included: two coplanar
+// primitive, and hits are recorded by primitive id. The Morton order (SlotOrder::Morton, which
+// the default, Auto, picks for scenes of kMortonSlotsMinTriangles triangles or more) must give
+// every ray exactly the hit, t, flags and node count of the id order (SlotOrder::Id) on every
+// layout and in both of TBB's walks (packets and ray by ray), ties included: two coplanar
 // triangles whose slots are in the opposite order of their ids must still resolve to the lower
 // id. The upload refuses a slot table that is not a permutation with the spheres in place.
 #include <gtest/gtest.h>
@@ -26,13 +27,18 @@
 namespace octrace {
 namespace {
 
-PreparedScene prepared(const Scene& s, bool morton, Layout layout = Layout::Sparse,
+PreparedScene prepared(const Scene& s, SlotOrder slots, Layout layout = Layout::Sparse,
                        Traversal traversal = Traversal::Ordered) {
   PipelineOptions o;
   o.layout = layout;
   o.traversal = traversal;
-  o.morton_slots = morton;
+  o.slots = slots;
   return prepare_run(s, o).prepared;
+}
+
+PreparedScene prepared(const Scene& s, bool morton, Layout layout = Layout::Sparse,
+                       Traversal traversal = Traversal::Ordered) {
+  return prepared(s, morton ? SlotOrder::Morton : SlotOrder::Id, layout, traversal);
 }
 
 bool identity(const PreparedScene& p) {
@@ -113,11 +119,13 @@ TEST(TriangleSlots, APermutationWithTheSpheresInTheirOwnSlots) {
 }
 
 // A grid of small triangles with shuffled ids: consecutive slots lie next to each other, which
-// the id order does not.
+// the id order does not. The grid has kMortonSlotsMinTriangles triangles, so Auto sorts it; a
+// scene of one triangle fewer keeps the id order.
 TEST(TriangleSlots, NeighboursShareNearbySlots) {
   Scene s;
   s.materials.push_back(Material{});
-  const int n = 64;
+  const int n = 128;
+  static_assert(128 * 128 == kMortonSlotsMinTriangles);
   std::vector<glm::vec3> centres;
   for (int j = 0; j < n; ++j)
     for (int i = 0; i < n; ++i) centres.emplace_back(i, j, 0.0f);
@@ -130,7 +138,7 @@ TEST(TriangleSlots, NeighboursShareNearbySlots) {
     s.vertices.push_back(c + glm::vec3(0.0f, 0.5f, 0.0f));
     s.triangles.push_back(Triangle{{v, v + 1, v + 2}, 0});
   }
-  const PreparedScene p = prepared(s, true);
+  const PreparedScene p = prepared(s, SlotOrder::Auto);
   double slot_path = 0.0, id_path = 0.0;
   for (std::size_t k = 1; k < centres.size(); ++k) {
     slot_path += glm::distance(centres[static_cast<std::size_t>(p.slot_prims[k])],
@@ -139,6 +147,8 @@ TEST(TriangleSlots, NeighboursShareNearbySlots) {
   }
   EXPECT_LT(slot_path * 10.0, id_path) << "slot order " << slot_path << ", id order " << id_path;
   EXPECT_LT(slot_path, 2.0 * static_cast<double>(centres.size()));
+  s.triangles.pop_back();
+  EXPECT_TRUE(identity(prepared(s, SlotOrder::Auto)));
 }
 
 // TBB's trace in both of its walks (OCTRACE_TBB_PACKETS, test_tbb_packets.cpp), on the layouts

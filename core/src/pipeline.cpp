@@ -20,7 +20,10 @@ PreparedRun prepare_run(const Scene& scene, const PipelineOptions& opts) {
   // The builders read the triangles in slot order, so the tree's leaf references are slots.
   std::vector<std::uint32_t> slots;
   Scene slotted;
-  if (opts.morton_slots && scene.triangles.size() > 1) {
+  const bool morton =
+      opts.slots == SlotOrder::Morton ||
+      (opts.slots == SlotOrder::Auto && scene.triangles.size() >= kMortonSlotsMinTriangles);
+  if (morton && scene.triangles.size() > 1) {
     slots = morton_triangle_slots(scene);
     slotted = with_triangles_in_slots(scene, slots);
   }

@@ -2,6 +2,7 @@
 // layout -> prepared device buffers, with the build timed.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 
@@ -13,6 +14,14 @@
 
 namespace octrace {
 
+// Morton: the Morton order of the triangles' centroids, which the walk reads faster once the
+// corners outgrow the caches (docs/decisions.md: the bunny's and the horse's traces 6-8% faster,
+// the teapot's unchanged and its build 15% slower). Auto: Morton for scenes of at least
+// kMortonSlotsMinTriangles triangles, else Id. Id: triangle k in slot k.
+enum class SlotOrder { Auto, Morton, Id };
+// 16384 triangles: 768 KiB of tri_vertices, the size of a core's L2 cache on common x86 CPUs.
+inline constexpr std::size_t kMortonSlotsMinTriangles = 16384;
+
 struct PipelineOptions {
   // The fastest and smallest pairing (docs/benchmarks.md); the thesis's are hash or linear with
   // bfs.
@@ -22,10 +31,9 @@ struct PipelineOptions {
   LayoutLimits limits;
   std::optional<std::uint32_t> features;  // overrides scene.features() (tests)
   AccuracyOptions accuracy;               // its OCT_ACCURACY_* bits join the feature mask
-  // The triangles in their slots (core/kernel/base/buffer_list.h) in the Morton order of their
-  // centroids, which the walk reads faster; false: in id order. Hits report primitive ids either
-  // way, and are the same.
-  bool morton_slots = true;
+  // The order of the triangles in their slots (core/kernel/base/buffer_list.h). Hits report
+  // primitive ids in every order, and are the same.
+  SlotOrder slots = SlotOrder::Auto;
 };
 
 struct PreparedRun {
