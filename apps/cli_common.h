@@ -17,7 +17,7 @@ struct SceneOptions {
   std::string scene = "builtin:default";
   std::string layout = "sparse";
   std::string traversal = "ordered";
-  int max_depth = 7;
+  int max_depth = 6;
   int max_prims_per_leaf = 12;
   double max_layout_mb = 2048.0;
   std::optional<double> max_memory_mb;  // unset: octrace::default_memory_budget()

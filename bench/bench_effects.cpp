@@ -53,7 +53,7 @@ int run(int argc, char** argv) {
   std::vector<std::string> scenes{"builtin:default"}, backends{"tbb"};
   std::string layout = "hash", csv_path, md_path;
   unsigned width = 256, height = 256;
-  int frames = 10, max_depth = 7, max_prims = 12;
+  int frames = 10, max_depth = 6, max_prims = 12;
   app.add_option("--scenes", scenes, "scene specs")->delimiter(',');
   app.add_option("--backends", backends)->delimiter(',');
   app.add_option("--layout", layout);

@@ -178,7 +178,7 @@ int run(int argc, char** argv) {
   std::vector<std::string> scenes, backends{"tbb"}, layouts{"linear", "hash", "sparse"},
       traversals{"bfs", "ordered"}, slot_orders{"auto"};
   unsigned width = 512, height = 512;
-  int frames = 10, build_repeats = 3, max_depth = 7, max_prims = 12, points_max_prims = 12;
+  int frames = 10, build_repeats = 3, max_depth = 6, max_prims = 12, points_max_prims = 12;
   int threads = 0;
   std::size_t validate_rays = 2048;
   double max_layout_mb = 4096;

@@ -128,7 +128,7 @@ PYBIND11_MODULE(octrace, m) {
                }),
            py::arg("scene"), py::kw_only(), py::arg("backend") = "tbb",
            py::arg("layout") = "sparse", py::arg("traversal") = "ordered", py::arg("device") = "",
-           py::arg("max_depth") = 7, py::arg("max_prims_per_leaf") = 12,
+           py::arg("max_depth") = 6, py::arg("max_prims_per_leaf") = 12,
            py::arg("max_layout_mb") = 2048.0, py::arg("features") = "auto",
            py::arg("triangle") = "watertight", py::arg("sphere") = "robust",
            py::arg("box") = "robust")

@@ -62,7 +62,7 @@ struct Settings {
   unsigned block_y = 8;                 ///< --block y: CUDA block / TBB tile height
   std::string layout = "sparse";        ///< --layout: exhaustive | linear | hash | sparse
   std::string traversal = "ordered";    ///< --traversal: bfs | ordered
-  int max_depth = 7;                    ///< --max-depth: octree depth limit (root 0)
+  int max_depth = 6;                    ///< --max-depth: octree depth limit (root 0)
   int max_prims_per_leaf = 12;          ///< --max-prims-per-leaf (the thesis's mesh value)
   double max_layout_mb = 2048.0;        ///< --max-layout-mb: refuse larger layouts
   std::string features = "auto";        ///< --features: auto | all | triangles,spheres,shadows,...
