@@ -24,9 +24,10 @@ oct_device_inline int prim_sphere_index(oct_private const OctKernelGlobals* kg, 
 }
 
 /* The primitive id of slot `slot`, read only for a primitive that was hit: ties are broken and
- * hits reported by primitive id, whatever order the slots are in. */
+ * hits reported by primitive id, whatever order the slots are in. A sphere's slot is its id
+ * (check_prepared_scene), so a cloud's hits read nothing. */
 oct_device_inline int prim_of_slot(oct_private const OctKernelGlobals* kg, int slot) {
-  return oct_fetch(kg, slot_prims, slot);
+  return prim_sphere_index(kg, slot) >= 0 ? slot : oct_fetch(kg, slot_prims, slot);
 }
 
 /* Distance to the primitive in slot `id` or a negative value for a miss, by the scene's accuracy
