@@ -8,6 +8,7 @@
 // id. The upload refuses a slot table that is not a permutation with the spheres in place.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstdlib>
@@ -15,6 +16,7 @@
 #include <numeric>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "backend_or_skip.h"
@@ -230,15 +232,21 @@ TEST(TriangleSlots, UploadRefusesABadSlotTable) {
   PreparedScene stale = good;  // tri_vertices no longer follows the slots
   std::swap(stale.slot_prims[0], stale.slot_prims[1]);
   refused(stale, "(slot 0; tri_vertices_of gives the buffer)");
-  // prepare_scene refuses an order that is not a permutation.
+  // prepare_scene and the builders refuse an order that is not a permutation.
   const PackedLayout layout =
       pack_layout(build_octree(s, OctreeParams{}), Layout::Sparse, LayoutLimits{});
   std::vector<std::uint32_t> order(s.triangles.size());
   std::iota(order.begin(), order.end(), 0u);
   order[1] = 0u;
+  OctreeBuildOptions build;
+  build.triangle_slots = order;
   EXPECT_THROW(prepare_scene(s, layout, s.features(), order), Error);
+  EXPECT_THROW(build_octree(s, OctreeParams{}, build), Error);
+  EXPECT_THROW(build_sparse_layout(s, OctreeParams{}, LayoutLimits{}, build), Error);
   order.pop_back();
+  build.triangle_slots = order;
   EXPECT_THROW(prepare_scene(s, layout, s.features(), order), Error);
+  EXPECT_THROW(build_octree(s, OctreeParams{}, build), Error);
 }
 
 }  // namespace

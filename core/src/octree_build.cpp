@@ -33,6 +33,7 @@
 #include "octree_cells.h"
 #include "octree_classify.h"
 #include "octree_levels.h"
+#include "triangle_slots.h"
 
 // The kernel's own Morton rule (and its depth limit), so that host and device keys cannot drift
 // apart.
@@ -80,11 +81,13 @@ void for_each_index(bool parallel, std::size_t n, const F& f) {
   }
 }
 
-// Fills `refs` (one per primitive, in id order) and returns the bounds of every primitive
-// together. Minimum and maximum are exact, so the order in which a parallel reduction combines
-// them does not matter. Vertex indices are checked here, once.
+// Fills `refs` (one per primitive slot: triangle slots[i], or i without slots, then the spheres)
+// and returns the bounds of every primitive together. Minimum and maximum are exact, so the order
+// in which a parallel reduction combines them does not matter. Vertex indices are checked here,
+// once.
 template <class Refs>
-DBox make_refs(const Scene& scene, bool parallel, Refs& refs) {
+DBox make_refs(const Scene& scene, std::span<const std::uint32_t> slots, bool parallel,
+               Refs& refs) {
   const auto join = [](DBox a, const DBox& b) {
     a.lo = glm::min(a.lo, b.lo);
     a.hi = glm::max(a.hi, b.hi);
@@ -93,7 +96,7 @@ DBox make_refs(const Scene& scene, bool parallel, Refs& refs) {
   const DBox none{glm::dvec3(INFINITY), glm::dvec3(-INFINITY)};
   const auto triangles = [&](std::size_t begin, std::size_t end, DBox b) {
     for (std::size_t i = begin; i < end; ++i) {
-      const Triangle& t = scene.triangles[i];
+      const Triangle& t = scene.triangles[slots.empty() ? i : slots[i]];
       PrimRef& r = refs[i];
       r.id = static_cast<std::uint32_t>(i);
       for (int k = 0; k < 3; ++k) {
@@ -443,7 +446,8 @@ void build_octree_levels(const Scene& scene, const OctreeParams& params,
       std::clamp<std::size_t>(64 * scene.prim_count(), 4096, std::size_t{1} << 20), &pages);
   ScratchArray<PrimRef> refs(&pages, scene.prim_count());
   refs.reset(scene.prim_count());
-  DBox all = make_refs(scene, frame.parallel, refs);
+  check_triangle_slots(scene, options.triangle_slots);
+  DBox all = make_refs(scene, options.triangle_slots, frame.parallel, refs);
   frame.origin = cells::tree_origin(all);
   if (frame.origin != glm::vec3(0.0f))
     all = to_origin(frame.origin, scene.triangles.size(), frame.parallel, refs, all);

@@ -19,15 +19,12 @@ PreparedRun prepare_run(const Scene& scene, const PipelineOptions& opts) {
   const auto t0 = std::chrono::steady_clock::now();
   // The builders read the triangles in slot order, so the tree's leaf references are slots.
   std::vector<std::uint32_t> slots;
-  Scene slotted;
   const bool morton =
       opts.slots == SlotOrder::Morton ||
       (opts.slots == SlotOrder::Auto && scene.triangles.size() >= kMortonSlotsMinTriangles);
-  if (morton && scene.triangles.size() > 1) {
-    slots = morton_triangle_slots(scene);
-    slotted = with_triangles_in_slots(scene, slots);
-  }
-  const Scene& geometry = slots.empty() ? scene : slotted;
+  if (morton && scene.triangles.size() > 1) slots = morton_triangle_slots(scene);
+  OctreeBuildOptions build;
+  build.triangle_slots = slots;
   CanonicalOctree tree;  // freed after the clock stops, as the buffers it came from
   PackedLayout packed;
   int build_threads = 1;
@@ -36,7 +33,7 @@ PreparedRun prepare_run(const Scene& scene, const PipelineOptions& opts) {
     // No structure to traverse; a depth-0 tree still supplies the root cube.
     OctreeParams flat = opts.octree;
     flat.max_depth = 0;
-    tree = build_octree(geometry, flat);
+    tree = build_octree(scene, flat, build);
     t1 = std::chrono::steady_clock::now();
     packed = pack_layout(tree, opts.layout, opts.limits);
     build_threads = tree.build_threads;
@@ -50,10 +47,10 @@ PreparedRun prepare_run(const Scene& scene, const PipelineOptions& opts) {
     if (opts.layout == Layout::Sparse) {
       // The tree and its packing in one pass (the same bytes as pack_layout's): octree_ms then
       // includes the packing.
-      packed = build_sparse_layout(geometry, opts.octree, opts.limits, {}, &build_threads);
+      packed = build_sparse_layout(scene, opts.octree, opts.limits, build, &build_threads);
       t1 = std::chrono::steady_clock::now();
     } else {
-      tree = build_octree(geometry, opts.octree);
+      tree = build_octree(scene, opts.octree, build);
       if (opts.traversal == Traversal::Bfs && !bfs_queue_fits(tree.depth))
         throw OptionError(
             "--max-depth",

@@ -14,6 +14,7 @@
 #include "octrace/accuracy.h"
 #include "octrace/error.h"
 #include "parallel_fill.h"
+#include "triangle_slots.h"
 
 namespace octrace {
 
@@ -42,19 +43,7 @@ PreparedScene prepare_scene(const Scene& scene, PackedLayout&& layout, std::uint
                             std::span<const std::uint32_t> triangle_slots) {
   PreparedScene p;
   const std::size_t triangles = scene.triangles.size();
-  if (!triangle_slots.empty()) {
-    std::vector<bool> seen(triangles, false);
-    bool permutation = triangle_slots.size() == triangles;
-    for (std::size_t s = 0; permutation && s < triangles; ++s) {
-      permutation = triangle_slots[s] < triangles && !seen[triangle_slots[s]];
-      if (permutation) seen[triangle_slots[s]] = true;
-    }
-    if (!permutation)
-      throw Error(
-          fmt::format("{}: the triangle slot order ({} entries) is not a permutation of "
-                      "its {} triangles",
-                      scene.source, triangle_slots.size(), triangles));
-  }
+  check_triangle_slots(scene, triangle_slots);
   p.slot_prims = sized_for_filling<std::int32_t>(scene.prim_count());
   for_blocks(scene.prim_count(), [&](std::size_t s) {
     p.slot_prims[s] =

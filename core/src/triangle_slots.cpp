@@ -1,5 +1,6 @@
 #include "triangle_slots.h"
 
+#include <fmt/format.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_reduce.h>
 
@@ -7,6 +8,7 @@
 #include <array>
 #include <cmath>
 
+#include "octrace/error.h"
 #include "parallel_fill.h"
 
 namespace octrace {
@@ -92,14 +94,20 @@ std::vector<std::uint32_t> morton_triangle_slots(const Scene& scene) {
   return slots;
 }
 
-Scene with_triangles_in_slots(const Scene& scene, std::span<const std::uint32_t> slots) {
-  Scene out;
-  out.source = scene.source;
-  out.vertices = scene.vertices;
-  out.spheres = scene.spheres;
-  out.triangles.resize(scene.triangles.size());
-  for_blocks(slots.size(), [&](std::size_t s) { out.triangles[s] = scene.triangles[slots[s]]; });
-  return out;
+void check_triangle_slots(const Scene& scene, std::span<const std::uint32_t> slots) {
+  if (slots.empty()) return;
+  const std::size_t n = scene.triangles.size();
+  bool permutation = slots.size() == n;
+  std::vector<bool> seen(permutation ? n : 0, false);
+  for (std::size_t s = 0; permutation && s < n; ++s) {
+    permutation = slots[s] < n && !seen[slots[s]];
+    if (permutation) seen[slots[s]] = true;
+  }
+  if (!permutation)
+    throw Error(
+        fmt::format("{}: the triangle slot order ({} entries) is not a permutation of "
+                    "its {} triangles",
+                    scene.source, slots.size(), n));
 }
 
 }  // namespace octrace

@@ -17,8 +17,7 @@ namespace octrace {
 // triangles, or with a NaN centroid, gets the id order.
 std::vector<std::uint32_t> morton_triangle_slots(const Scene& scene);
 
-// The geometry the octree builders read (vertices, triangles, spheres) with triangle s of the
-// copy being triangle slots[s] of `scene`: a tree built from it has slots for leaf references.
-Scene with_triangles_in_slots(const Scene& scene, std::span<const std::uint32_t> slots);
+// Throws Error naming the scene unless `slots` is empty or a permutation of its triangles.
+void check_triangle_slots(const Scene& scene, std::span<const std::uint32_t> slots);
 
 }  // namespace octrace

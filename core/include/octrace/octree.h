@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <glm/glm.hpp>
+#include <span>
 #include <vector>
 
 #include "octrace/kernel_types.h"
@@ -58,6 +59,11 @@ enum class OctreeBuildMode {
 
 struct OctreeBuildOptions {
   OctreeBuildMode mode = OctreeBuildMode::Auto;
+  // The triangles' slots (core/kernel/base/buffer_list.h): entry s is the triangle in slot s, and
+  // the tree's leaf lists name slots (the tree is the one built from the scene with its triangles
+  // in that order). Empty: slot s holds triangle s. Throws Error if it is not a permutation of the
+  // scene's triangles. The spheres are always the last slots, in order.
+  std::span<const std::uint32_t> triangle_slots;
 };
 
 // Throws OptionError("--max-depth" / "--max-prims-per-leaf") for values outside what the layouts

@@ -26,7 +26,7 @@ struct PreparedScene {
 // path. Buffers that would be empty get one zeroed element so every backend can bind them.
 // `triangle_slots` is the order of the triangles in their slots (core/kernel/base/buffer_list.h):
 // entry s is the triangle in slot s, and the layout's leaf references must be slots of it (a tree
-// built from a copy of the scene with its triangles in that order, as prepare_run builds); empty:
+// built with OctreeBuildOptions::triangle_slots, as prepare_run builds); empty:
 // slot s holds triangle s. Throws Error if it is not a permutation of the triangles.
 PreparedScene prepare_scene(const Scene& scene, const PackedLayout& layout, std::uint32_t features,
                             std::span<const std::uint32_t> triangle_slots = {});
