@@ -7,10 +7,12 @@
  * 3 s + 2: vertices[v0], vertices[v1], vertices[v2] of slot s's triangle, zeros for a sphere), so
  * that a triangle test reads 48 contiguous bytes by its slot instead of the primitive record and
  * then three scattered vertices. slot_prims[s] is the primitive in slot s. The layouts' leaf
- * references are slots, and a hit is recorded by its primitive id (geom/primitive.h). prepare_run
- * puts the triangles in their slots in the Morton order of their centroids, so that the triangles
- * of a leaf lie close together in tri_vertices; the spheres are the last slots, each in the slot
- * of its own id. prepare_scene fills both; check_prepared_scene checks them against the prims. */
+ * references are slots, and a hit is recorded by its primitive id (geom/primitive.h). For scenes
+ * of kMortonSlotsMinTriangles triangles or more prepare_run puts the triangles in their slots in
+ * the Morton order of their centroids (SlotOrder, octrace/pipeline.h), so that the triangles of a
+ * leaf lie close together in tri_vertices; else slot k holds triangle k. The spheres are the last
+ * slots, each in the slot of its own id. prepare_scene fills both; check_prepared_scene checks them
+ * against the prims. */
 #ifndef OCT_KERNEL_BASE_BUFFER_LIST_H
 #define OCT_KERNEL_BASE_BUFFER_LIST_H
 
