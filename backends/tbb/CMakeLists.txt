@@ -32,6 +32,11 @@ foreach(_variant IN LISTS OCTRACE_KERNEL_VARIANTS)
     target_compile_definitions(${_lib} PRIVATE "OCT_FEATURES_FIXED=(${_mask})")
   endif()
   target_compile_options(${_lib} PRIVATE ${OCTRACE_KERNEL_FP_FLAGS} -Wall -Wextra)
+  # Never link-time optimized, whatever CMAKE_INTERPROCEDURAL_OPTIMIZATION says: under GCC 12's LTO
+  # the packet walk's lane loops lost their inlined tests and the TBB traces were 1.3x slower
+  # (docs/decisions.md), and an LTO partition must not mix the x86-64-v3 copies' code with the
+  # baseline's.
+  set_property(TARGET ${_lib} PROPERTY INTERPROCEDURAL_OPTIMIZATION OFF)
   target_sources(octrace_backend_tbb PRIVATE $<TARGET_OBJECTS:${_lib}>)
   if(OCTRACE_TBB_WIDE_ISA AND _name MATCHES "^sparse_ordered_")
     set(_wide ${_lib}_v3)
@@ -44,6 +49,7 @@ foreach(_variant IN LISTS OCTRACE_KERNEL_VARIANTS)
       target_compile_definitions(${_wide} PRIVATE "OCT_FEATURES_FIXED=(${_mask})")
     endif()
     target_compile_options(${_wide} PRIVATE ${OCTRACE_KERNEL_FP_FLAGS} -march=x86-64-v3 -Wall -Wextra)
+    set_property(TARGET ${_wide} PROPERTY INTERPROCEDURAL_OPTIMIZATION OFF)
     target_sources(octrace_backend_tbb PRIVATE $<TARGET_OBJECTS:${_wide}>)
     string(APPEND _oct_wide_inc "OCT_TBB_WIDE(${_name})\n")
   endif()

@@ -22,6 +22,7 @@
 #include <cstdint>
 
 #define oct_device_inline static __device__ __forceinline__
+#define oct_device_inline_always static __device__ __forceinline__
 #define oct_global
 #define oct_private
 #define OCT_STATIC_ASSERT(cond, name) static_assert(cond, #name)

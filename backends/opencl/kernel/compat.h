@@ -18,6 +18,8 @@
 /* Non-kernel functions: `static` keeps C99 inline semantics from demanding an external
  * definition that no translation unit provides. */
 #define oct_device_inline static inline
+/* The host's always-inline functions (kernel_compat_host.h); PoCL inlines every function anyway. */
+#define oct_device_inline_always static inline
 
 #define oct_global __global
 #define oct_private __private

@@ -14,6 +14,10 @@
 #include "octrace/float4.h"
 
 #define oct_device_inline static inline
+// For the few functions a packet's per-lane loops call (octree/traverse_packet.h): GCC vectorizes
+// such a loop only if the call is inlined, and its heuristics left the full triangle and sphere
+// tests out of line in the x86-64-v3 copies (one scalar call per lane; docs/decisions.md).
+#define oct_device_inline_always static inline __attribute__((always_inline))
 #define oct_global
 #define oct_private
 #define OCT_STATIC_ASSERT(cond, name) static_assert(cond, #name)

@@ -19,9 +19,9 @@
 #define OCT_SPHERE_FULL 0
 #define OCT_SPHERE_EARLY_EXIT 1
 #define OCT_SPHERE_LINE_ONLY 2
-oct_device_inline float sphere_intersect_parts(float ox, float oy, float oz, float dx, float dy,
-                                               float dz, float tmin, float tmax, float4 sphere,
-                                               int mode) {
+oct_device_inline_always float sphere_intersect_parts(float ox, float oy, float oz, float dx,
+                                                      float dy, float dz, float tmin, float tmax,
+                                                      float4 sphere, int mode) {
   OctVec3 dir = vec3_make(dx, dy, dz);
   OctVec3 f = vec3_sub(vec3_make(ox, oy, oz), vec3_from_float4(sphere));
   float r = sphere.w;

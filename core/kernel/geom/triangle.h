@@ -23,12 +23,10 @@
 #define OCT_TRI_FULL 0
 #define OCT_TRI_EARLY_EXIT 1
 #define OCT_TRI_EDGES_ONLY 2
-oct_device_inline int triangle_edges_sheared(float sx, float sy, float sz, float ax_, float ay_,
-                                             float az, float bx_, float by_, float bz, float cx_,
-                                             float cy_, float cz, int mode, oct_private float* u,
-                                             oct_private float* v, oct_private float* w,
-                                             oct_private float* t_scaled,
-                                             oct_private float* t_scaled_err) {
+oct_device_inline_always int triangle_edges_sheared(
+    float sx, float sy, float sz, float ax_, float ay_, float az, float bx_, float by_, float bz,
+    float cx_, float cy_, float cz, int mode, oct_private float* u, oct_private float* v,
+    oct_private float* w, oct_private float* t_scaled, oct_private float* t_scaled_err) {
   /* The shear is one explicit fused multiply-add per coordinate. Written as x - s*z, a compiler
    * that contracts (GCC -ffp-contract=fast, OpenCL FP_CONTRACT ON, nvcc --fmad=true) fuses it in
    * some inlined copies and not in others, so a vertex's sheared coordinates could differ between

@@ -187,20 +187,20 @@ oct_device_inline uint32_t packet_content_lanes(oct_private const OctKernelGloba
   return hit & in;
 }
 
-/* Each lane of `lanes` counts the test of the primitive in slot `id` and keeps t[l] if it is a
- * hit, by the primitive's id (prim_of_slot, read once and only when some lane hit). */
+/* Each lane of `lanes` keeps t[l] if it is a hit, by the primitive's id (prim_of_slot, read once
+ * and only when some lane hit). Most primitives a packet tests are missed by all of its lanes,
+ * which a vectorized compare finds before any per-lane branch. The lanes' test counts are added
+ * per leaf (traverse_packet). */
 oct_device_inline void packet_offer(oct_private const OctKernelGlobals* kg,
                                     oct_private const float* t, int id, uint32_t lanes,
                                     oct_private OctHitState* hits) {
-  int prim = -1;
-  for (int l = 0; l < OCT_PACKET_LANES; ++l) {
-    if (((lanes >> l) & 1u) == 0u) continue;
-    hits[l].prims_tested += 1u;
-    if (t[l] >= 0.0f) {
-      if (prim < 0) prim = prim_of_slot(kg, id);
-      hit_offer(&hits[l], prim, t[l]);
-    }
-  }
+  uint32_t hit = 0u;
+  for (int l = 0; l < OCT_PACKET_LANES; ++l) hit |= t[l] >= 0.0f ? (1u << l) : 0u;
+  hit &= lanes;
+  if (hit == 0u) return;
+  int prim = prim_of_slot(kg, id);
+  for (int l = 0; l < OCT_PACKET_LANES; ++l)
+    if ((hit >> l) & 1u) hit_offer(&hits[l], prim, t[l]);
 }
 
 /* triangle_intersect of triangle `id` for every lane at once, into t[]: the edge functions first
@@ -305,23 +305,35 @@ oct_device_inline void traverse_packet(oct_private const OctKernelGlobals* kg,
   OctNodeRef node;
   uint32_t lanes = 0u;
   if (!layout_root(kg, &node)) return;
+  /* The root's cube for every lane at once: box_intersect's slabs on the packet's copy of each
+   * lane's cell ray (packet_setup), all three without its early exits, which decide the same. */
   for (int l = 0; l < OCT_PACKET_LANES; ++l) {
-    float te, tx;
+    float t0 = pk->tmin[l], t1 = pk->tmax[l];
+    int in = box_slab(node.box.x - node.box.w, node.box.x + node.box.w, pk->org[0][l],
+                      pk->inv[0][l], pk->far_scale[l], &t0, &t1);
+    in &= box_slab(node.box.y - node.box.w, node.box.y + node.box.w, pk->org[1][l], pk->inv[1][l],
+                   pk->far_scale[l], &t0, &t1);
+    in &= box_slab(node.box.z - node.box.w, node.box.z + node.box.w, pk->org[2][l], pk->inv[2][l],
+                   pk->far_scale[l], &t0, &t1);
     cut[l] = ordered_cut(hits[l].t);
-    if (((pk->live >> l) & 1u) == 0u) continue;
-    OctRayState cell = octree_cell_ray(kg, &rays[l]);
-    hits[l].nodes_visited += 1u;
-    if (box_intersect(node.box, &cell, &te, &tx)) lanes |= 1u << l;
+    lanes |= in ? (1u << l) : 0u;
   }
+  lanes &= pk->live;
+  for (int l = 0; l < OCT_PACKET_LANES; ++l) hits[l].nodes_visited += (pk->live >> l) & 1u;
   if (lanes == 0u) return;
   for (;;) {
     if (node.kind == OCT_NODE_LEAF) {
-      for (uint32_t i = 0u;; ++i) {
-        int id = layout_leaf_prim(kg, &node, i);
+      uint32_t tested = 0u;
+      for (;; ++tested) {
+        int id = layout_leaf_prim(kg, &node, tested);
         if (id < 0) break;
         packet_prim(kg, rays, pk, id, lanes, hits);
       }
-      for (int l = 0; l < OCT_PACKET_LANES; ++l) cut[l] = ordered_cut(hits[l].t);
+      /* Every walking lane tested every primitive of the leaf. */
+      for (int l = 0; l < OCT_PACKET_LANES; ++l) {
+        hits[l].prims_tested += ((lanes >> l) & 1u) ? tested : 0u;
+        cut[l] = ordered_cut(hits[l].t);
+      }
     } else if (node.kind == OCT_NODE_INTERNAL) {
       OctPacketPlanes planes;
       packet_planes(node.box, pk, &planes);
