@@ -13,6 +13,10 @@
 
 #include "octrace/float4.h"
 
+#if defined(__AVX2__)
+#include <immintrin.h>
+#endif
+
 #define oct_device_inline static inline
 // For the few functions a packet's per-lane loops call (octree/traverse_packet.h): GCC vectorizes
 // such a loop only if the call is inlined, and its heuristics left the full triangle and sphere
@@ -24,14 +28,30 @@
 #define OCT_INFINITY INFINITY
 #define oct_offsetof(T, f) offsetof(T, f)
 
-inline float oct_sqrtf(float v) { return std::sqrt(v); }
-inline float oct_fabsf(float v) { return std::fabs(v); }
-inline float oct_fmaf(float a, float b, float c) { return std::fma(a, b, c); }
-inline float oct_powf(float a, float b) { return std::pow(a, b); }
-inline int oct_isfinite(float v) { return std::isfinite(v) ? 1 : 0; }
-inline int oct_isnan(float v) { return std::isnan(v) ? 1 : 0; }
-inline std::uint32_t oct_float_as_uint(float v) { return std::bit_cast<std::uint32_t>(v); }
-inline float oct_uint_as_float(std::uint32_t v) { return std::bit_cast<float>(v); }
-inline std::uint32_t oct_popcount(std::uint32_t v) {
+static inline float oct_sqrtf(float v) { return std::sqrt(v); }
+static inline float oct_fabsf(float v) { return std::fabs(v); }
+static inline float oct_fmaf(float a, float b, float c) { return std::fma(a, b, c); }
+static inline float oct_powf(float a, float b) { return std::pow(a, b); }
+static inline int oct_isfinite(float v) { return std::isfinite(v) ? 1 : 0; }
+static inline int oct_isnan(float v) { return std::isnan(v) ? 1 : 0; }
+static inline std::uint32_t oct_float_as_uint(float v) { return std::bit_cast<std::uint32_t>(v); }
+static inline float oct_uint_as_float(std::uint32_t v) { return std::bit_cast<float>(v); }
+static inline std::uint32_t oct_popcount(std::uint32_t v) {
   return static_cast<std::uint32_t>(std::popcount(v));
+}
+
+// Bit l set where flag[l] is negative (each flag 0 or -1, written by a loop over a packet's eight
+// lanes, octree/traverse_packet.h): one movemask on AVX2, where GCC builds such a mask as a chain
+// of shifts and ors. Every helper here has internal linkage, as the kernel's functions do: the
+// baseline and x86-64-v3 kernel copies compile this file each for their own ISA, and a shared
+// out-of-line copy would run one copy's instructions in the other.
+static inline std::uint32_t oct_lane_bits8(const std::int32_t* flag) {
+#if defined(__AVX2__)
+  __m256i v = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(flag));
+  return static_cast<std::uint32_t>(_mm256_movemask_ps(_mm256_castsi256_ps(v)));
+#else
+  std::uint32_t bits = 0u;
+  for (int l = 0; l < 8; ++l) bits |= flag[l] < 0 ? (1u << l) : 0u;
+  return bits;
+#endif
 }

@@ -33,6 +33,7 @@
 
 /* Rays per packet: one AVX2 register of floats, and a row segment of a camera's rays. */
 #define OCT_PACKET_LANES 8
+OCT_STATIC_ASSERT(OCT_PACKET_LANES == 8, oct_packet_lanes_match_oct_lane_bits8);
 
 /* The packet's rays in the tree's frame (octree/cell_ray.h), one array per component so that the
  * per-lane loops below are plain loops over arrays. */
@@ -153,14 +154,14 @@ oct_device_inline uint32_t packet_child_lanes(oct_private const OctPacketPlanes*
                                               oct_private const float* cut, uint32_t octant,
                                               uint32_t lanes, oct_private float* enter) {
   uint32_t bx = octant & 1u, by = (octant >> 1) & 1u, bz = (octant >> 2) & 1u;
-  uint32_t hit = 0u;
+  int32_t hit[OCT_PACKET_LANES];
   for (int l = 0; l < OCT_PACKET_LANES; ++l) {
     int in = ordered_slabs_enter(pk->tmin[l], pk->tmax[l], p->tn[0][bx][l], p->tf[0][bx][l],
                                  p->tn[1][by][l], p->tf[1][by][l], p->tn[2][bz][l], p->tf[2][bz][l],
                                  &enter[l]);
-    hit |= (in & (enter[l] <= cut[l])) ? (1u << l) : 0u;
+    hit[l] = (in & (enter[l] <= cut[l])) ? -1 : 0;
   }
-  return hit & lanes;
+  return oct_lane_bits8(hit) & lanes;
 }
 
 /* ordered_content_enter for every lane of `in`: the lanes that also meet the child's content box
@@ -173,7 +174,7 @@ oct_device_inline uint32_t packet_content_lanes(oct_private const OctKernelGloba
                                                 oct_private float* enter) {
   float lo[3], hi[3];
   if (!layout_content_box(kg, child, lo, hi)) return in;
-  uint32_t hit = 0u;
+  int32_t hit[OCT_PACKET_LANES];
   for (int l = 0; l < OCT_PACKET_LANES; ++l) {
     float tn[3], tf[3], te;
     for (int a = 0; a < 3; ++a)
@@ -181,10 +182,10 @@ oct_device_inline uint32_t packet_content_lanes(oct_private const OctKernelGloba
                            pk->far_scale[l], &tn[a], &tf[a]);
     int meets = ordered_slabs_enter(pk->tmin[l], pk->tmax[l], tn[0], tf[0], tn[1], tf[1], tn[2],
                                     tf[2], &te);
-    hit |= (meets & (te <= cut[l])) ? (1u << l) : 0u;
+    hit[l] = (meets & (te <= cut[l])) ? -1 : 0;
     enter[l] = te; /* read again only for the lanes that go on, as the one-ray walk's te */
   }
-  return hit & in;
+  return oct_lane_bits8(hit) & in;
 }
 
 /* Each lane of `lanes` keeps t[l] if it is a hit, by the primitive's id (prim_of_slot, read once
@@ -194,9 +195,9 @@ oct_device_inline uint32_t packet_content_lanes(oct_private const OctKernelGloba
 oct_device_inline void packet_offer(oct_private const OctKernelGlobals* kg,
                                     oct_private const float* t, int id, uint32_t lanes,
                                     oct_private OctHitState* hits) {
-  uint32_t hit = 0u;
-  for (int l = 0; l < OCT_PACKET_LANES; ++l) hit |= t[l] >= 0.0f ? (1u << l) : 0u;
-  hit &= lanes;
+  int32_t lane_hit[OCT_PACKET_LANES];
+  for (int l = 0; l < OCT_PACKET_LANES; ++l) lane_hit[l] = t[l] >= 0.0f ? -1 : 0;
+  uint32_t hit = oct_lane_bits8(lane_hit) & lanes;
   if (hit == 0u) return;
   int prim = prim_of_slot(kg, id);
   for (int l = 0; l < OCT_PACKET_LANES; ++l)
@@ -220,7 +221,7 @@ oct_device_inline void packet_triangle(oct_private const OctKernelGlobals* kg,
   for (int v = 0; v < 3; ++v)
     for (int a = 0; a < 3; ++a) q[v][a] = vec3_get(p[v], pk->k[a]);
   float r[3][3][OCT_PACKET_LANES]; /* [corner][axis][lane]: corner minus the lane's origin */
-  uint32_t inside = 0u;
+  int32_t inside[OCT_PACKET_LANES];
   for (int l = 0; l < OCT_PACKET_LANES; ++l)
     for (int v = 0; v < 3; ++v)
       for (int a = 0; a < 3; ++a) r[v][a][l] = q[v][a] - pk->sorg[a][l];
@@ -230,10 +231,10 @@ oct_device_inline void packet_triangle(oct_private const OctKernelGlobals* kg,
                                     r[0][1][l], r[0][2][l], r[1][0][l], r[1][1][l], r[1][2][l],
                                     r[2][0][l], r[2][1][l], r[2][2][l], OCT_TRI_EDGES_ONLY, &u, &v,
                                     &w, &ts, &te);
-    inside |= in ? (1u << l) : 0u;
+    inside[l] = in ? -1 : 0;
     t[l] = -1.0f;
   }
-  if ((inside & lanes) == 0u) return;
+  if ((oct_lane_bits8(inside) & lanes) == 0u) return;
   for (int l = 0; l < OCT_PACKET_LANES; ++l) {
     float u, v, w, ts, te;
     int in = triangle_edges_sheared(pk->shear[0][l], pk->shear[1][l], pk->shear[2][l], r[0][0][l],
@@ -263,15 +264,15 @@ oct_device_inline void packet_prim(oct_private const OctKernelGlobals* kg,
   if (is_sphere && !OCT_HAS_FEATURE(&kg->info, OCT_ACCURACY_SPHERE_QUADRATIC)) {
     /* As packet_triangle: the line test first, the roots only when some lane's line meets it. */
     float4 sp = oct_fetch(kg, spheres, sphere);
-    uint32_t meets = 0u;
+    int32_t meets[OCT_PACKET_LANES];
     for (int l = 0; l < OCT_PACKET_LANES; ++l) {
       float m = sphere_intersect_parts(pk->worg[0][l], pk->worg[1][l], pk->worg[2][l],
                                        pk->wdir[0][l], pk->wdir[1][l], pk->wdir[2][l], pk->tmin[l],
                                        pk->tmax[l], sp, OCT_SPHERE_LINE_ONLY);
-      meets |= m >= 0.0f ? (1u << l) : 0u;
+      meets[l] = m >= 0.0f ? -1 : 0;
       t[l] = -1.0f;
     }
-    if ((meets & lanes) != 0u) {
+    if ((oct_lane_bits8(meets) & lanes) != 0u) {
       for (int l = 0; l < OCT_PACKET_LANES; ++l)
         t[l] = sphere_intersect_parts(pk->worg[0][l], pk->worg[1][l], pk->worg[2][l],
                                       pk->wdir[0][l], pk->wdir[1][l], pk->wdir[2][l], pk->tmin[l],
@@ -307,6 +308,7 @@ oct_device_inline void traverse_packet(oct_private const OctKernelGlobals* kg,
   if (!layout_root(kg, &node)) return;
   /* The root's cube for every lane at once: box_intersect's slabs on the packet's copy of each
    * lane's cell ray (packet_setup), all three without its early exits, which decide the same. */
+  int32_t root_in[OCT_PACKET_LANES];
   for (int l = 0; l < OCT_PACKET_LANES; ++l) {
     float t0 = pk->tmin[l], t1 = pk->tmax[l];
     int in = box_slab(node.box.x - node.box.w, node.box.x + node.box.w, pk->org[0][l],
@@ -316,9 +318,9 @@ oct_device_inline void traverse_packet(oct_private const OctKernelGlobals* kg,
     in &= box_slab(node.box.z - node.box.w, node.box.z + node.box.w, pk->org[2][l], pk->inv[2][l],
                    pk->far_scale[l], &t0, &t1);
     cut[l] = ordered_cut(hits[l].t);
-    lanes |= in ? (1u << l) : 0u;
+    root_in[l] = in ? -1 : 0;
   }
-  lanes &= pk->live;
+  lanes = oct_lane_bits8(root_in) & pk->live;
   for (int l = 0; l < OCT_PACKET_LANES; ++l) hits[l].nodes_visited += (pk->live >> l) & 1u;
   if (lanes == 0u) return;
   for (;;) {
@@ -364,10 +366,9 @@ oct_device_inline void traverse_packet(oct_private const OctKernelGlobals* kg,
     for (;;) {
       if (top == 0) return;
       top -= 1;
-      lanes = 0u;
-      for (int l = 0; l < OCT_PACKET_LANES; ++l)
-        lanes |= stack_enter[top][l] <= cut[l] ? (1u << l) : 0u;
-      lanes &= stack_lanes[top];
+      int32_t may[OCT_PACKET_LANES];
+      for (int l = 0; l < OCT_PACKET_LANES; ++l) may[l] = stack_enter[top][l] <= cut[l] ? -1 : 0;
+      lanes = oct_lane_bits8(may) & stack_lanes[top];
       if (lanes != 0u) break;
     }
     node = stack[top];
