@@ -33,7 +33,7 @@ foreach(_variant IN LISTS OCTRACE_KERNEL_VARIANTS)
   endif()
   target_compile_options(${_lib} PRIVATE ${OCTRACE_KERNEL_FP_FLAGS} -Wall -Wextra)
   # Never link-time optimized, whatever CMAKE_INTERPROCEDURAL_OPTIMIZATION says: under GCC 12's LTO
-  # the packet walk's lane loops lost their inlined tests and the TBB traces were 1.3x slower
+  # the TBB traces were 1.3x slower, even with the lane loops' tests always inlined
   # (docs/decisions.md), and an LTO partition must not mix the x86-64-v3 copies' code with the
   # baseline's.
   set_property(TARGET ${_lib} PROPERTY INTERPROCEDURAL_OPTIMIZATION OFF)
