@@ -28,6 +28,12 @@
 namespace octrace {
 namespace {
 
+OctreeBuildOptions in_mode(OctreeBuildMode mode) {
+  OctreeBuildOptions o;
+  o.mode = mode;
+  return o;
+}
+
 double cpu_ms() {
   timespec ts{};
   clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
@@ -39,7 +45,7 @@ double cpu_ms() {
 std::pair<double, double> build_ms(const Scene& s, const OctreeParams& p, OctreeBuildMode mode) {
   const double c0 = cpu_ms();
   const auto t0 = std::chrono::steady_clock::now();
-  const CanonicalOctree t = build_octree(s, p, OctreeBuildOptions{mode});
+  const CanonicalOctree t = build_octree(s, p, in_mode(mode));
   const double ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   const double cpu = cpu_ms() - c0;
@@ -187,10 +193,8 @@ int run(int argc, char** argv) {
     const Scene scene = load_scene(spec);
     for (int depth : depths) {
       const OctreeParams p{depth, max_prims};
-      const CanonicalOctree serial =
-          build_octree(scene, p, OctreeBuildOptions{OctreeBuildMode::Serial});
-      const CanonicalOctree parallel =
-          build_octree(scene, p, OctreeBuildOptions{OctreeBuildMode::Parallel});
+      const CanonicalOctree serial = build_octree(scene, p, in_mode(OctreeBuildMode::Serial));
+      const CanonicalOctree parallel = build_octree(scene, p, in_mode(OctreeBuildMode::Parallel));
       if (!same_tree(serial, parallel))
         throw Error(fmt::format("{}: the parallel tree differs from the serial one", spec));
       std::vector<double> ts, tp, cs;

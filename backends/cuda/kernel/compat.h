@@ -40,12 +40,5 @@ oct_device_inline int oct_isnan(float v) { return isnan(v) ? 1 : 0; }
 oct_device_inline uint32_t oct_float_as_uint(float v) { return __float_as_uint(v); }
 oct_device_inline float oct_uint_as_float(uint32_t v) { return __uint_as_float(v); }
 oct_device_inline uint32_t oct_popcount(uint32_t v) { return (uint32_t)__popc(v); }
-/* Bit l set where flag[l] is negative, of a packet's eight lane flags (the host's
- * kernel_compat_host.h). */
-oct_device_inline uint32_t oct_lane_bits8(const int32_t* flag) {
-  uint32_t bits = 0u;
-  for (int l = 0; l < 8; ++l) bits |= flag[l] < 0 ? (1u << l) : 0u;
-  return bits;
-}
 
 #endif

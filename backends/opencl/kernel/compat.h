@@ -49,12 +49,5 @@ typedef int int32_t;
 #define oct_float_as_uint(v) as_uint(v)
 #define oct_uint_as_float(v) as_float(v)
 #define oct_popcount(v) popcount(v)
-/* Bit l set where flag[l] is negative, of a packet's eight lane flags (the host's
- * kernel_compat_host.h). */
-oct_device_inline uint32_t oct_lane_bits8(oct_private const int32_t* flag) {
-  uint32_t bits = 0u;
-  for (int l = 0; l < 8; ++l) bits |= flag[l] < 0 ? (1u << l) : 0u;
-  return bits;
-}
 
 #endif

@@ -28,6 +28,9 @@
 #define OCT_INFINITY INFINITY
 #define oct_offsetof(T, f) offsetof(T, f)
 
+// Every helper here has internal linkage, as the kernel's functions do: the baseline and
+// x86-64-v3 kernel copies compile this file each for their own ISA, and a shared out-of-line copy
+// would run one copy's instructions in the other.
 static inline float oct_sqrtf(float v) { return std::sqrt(v); }
 static inline float oct_fabsf(float v) { return std::fabs(v); }
 static inline float oct_fmaf(float a, float b, float c) { return std::fma(a, b, c); }
@@ -40,18 +43,12 @@ static inline std::uint32_t oct_popcount(std::uint32_t v) {
   return static_cast<std::uint32_t>(std::popcount(v));
 }
 
-// Bit l set where flag[l] is negative (each flag 0 or -1, written by a loop over a packet's eight
-// lanes, octree/traverse_packet.h): one movemask on AVX2, where GCC builds such a mask as a chain
-// of shifts and ors. Every helper here has internal linkage, as the kernel's functions do: the
-// baseline and x86-64-v3 kernel copies compile this file each for their own ISA, and a shared
-// out-of-line copy would run one copy's instructions in the other.
-static inline std::uint32_t oct_lane_bits8(const std::int32_t* flag) {
 #if defined(__AVX2__)
+// octree/traverse_packet.h's oct_lane_bits8 as one movemask, where GCC builds the portable loop's
+// mask as a chain of shifts and ors.
+#define OCT_HAVE_LANE_BITS8 1
+static inline std::uint32_t oct_lane_bits8(const std::int32_t* flag) {
   __m256i v = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(flag));
   return static_cast<std::uint32_t>(_mm256_movemask_ps(_mm256_castsi256_ps(v)));
-#else
-  std::uint32_t bits = 0u;
-  for (int l = 0; l < 8; ++l) bits |= flag[l] < 0 ? (1u << l) : 0u;
-  return bits;
-#endif
 }
+#endif

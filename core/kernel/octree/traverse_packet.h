@@ -35,6 +35,17 @@
 #define OCT_PACKET_LANES 8
 OCT_STATIC_ASSERT(OCT_PACKET_LANES == 8, oct_packet_lanes_match_oct_lane_bits8);
 
+/* Bit l set where flag[l] is negative, of eight lane flags (each 0 or -1) that a loop over the
+ * lanes wrote: every lane mask below is made this way. A backend's compat header may define a
+ * faster one and OCT_HAVE_LANE_BITS8 (the host's is one movemask on AVX2). */
+#ifndef OCT_HAVE_LANE_BITS8
+oct_device_inline uint32_t oct_lane_bits8(oct_private const int32_t* flag) {
+  uint32_t bits = 0u;
+  for (int l = 0; l < OCT_PACKET_LANES; ++l) bits |= flag[l] < 0 ? (1u << l) : 0u;
+  return bits;
+}
+#endif
+
 /* The packet's rays in the tree's frame (octree/cell_ray.h), one array per component so that the
  * per-lane loops below are plain loops over arrays. */
 typedef struct OctPacket {
