@@ -57,7 +57,7 @@ foreach(_h IN LISTS _oct_public_headers)
 endforeach()
 string(APPEND _oct_hygiene "
 #if defined(oct_global) || defined(oct_private) || defined(oct_device_inline) || \\
-    defined(oct_device_inline_always) || \\
+    defined(oct_device_inline_always) || defined(oct_device_noinline) || \\
     defined(oct_fetch) || defined(oct_offsetof) || defined(OCT_STATIC_ASSERT)
 #error \"a public header leaks the kernel dialect's macros\"
 #endif

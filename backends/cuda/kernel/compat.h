@@ -23,6 +23,8 @@
 
 #define oct_device_inline static __device__ __forceinline__
 #define oct_device_inline_always static __device__ __forceinline__
+/* The host's out-of-line packet walk (kernel_compat_host.h); no CUDA entry calls it. */
+#define oct_device_noinline static __device__ __forceinline__
 #define oct_global
 #define oct_private
 #define OCT_STATIC_ASSERT(cond, name) static_assert(cond, #name)

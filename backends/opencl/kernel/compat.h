@@ -20,6 +20,8 @@
 #define oct_device_inline static inline
 /* The host's always-inline functions (kernel_compat_host.h); PoCL inlines every function anyway. */
 #define oct_device_inline_always static inline
+/* The host's out-of-line packet walk (kernel_compat_host.h); nothing calls it on OpenCL. */
+#define oct_device_noinline static inline
 
 #define oct_global __global
 #define oct_private __private

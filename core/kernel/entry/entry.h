@@ -71,22 +71,25 @@ oct_device_inline void entry_render_pixel(oct_private const OctKernelGlobals* kg
 oct_device_inline void entry_render_packet(oct_private const OctKernelGlobals* kg, OctFrame frame,
                                            uint32_t x0, uint32_t row, uint32_t count,
                                            oct_global OctPixel* out) {
-  OctRayState rs[OCT_PACKET_LANES];
+  OctPacketRays in;
   OctHitState hs[OCT_PACKET_LANES];
-  uint32_t live = 0u;
   if (x0 >= frame.width || row >= frame.row_count || frame.first_row + row >= frame.height) return;
   if (count > frame.width - x0) count = frame.width - x0;
   if (count > OCT_PACKET_LANES) count = OCT_PACKET_LANES;
-  OctVec3 org = vec3_from_float4(frame.eye);
+  in.count = count;
   for (uint32_t l = 0u; l < OCT_PACKET_LANES; ++l) {
+    OctVec3 dir = camera_sample_dir(frame, x0 + (l < count ? l : 0u), frame.first_row + row, 0u);
     hs[l] = hit_init();
-    if (l >= count) continue;
-    OctVec3 dir = camera_sample_dir(frame, x0 + l, frame.first_row + row, 0u);
-    if (!ray_is_valid(org, dir, 0.0f, OCT_INFINITY)) continue;
-    rs[l] = trace_ray_setup(kg, org, dir, 0.0f, OCT_INFINITY);
-    live |= 1u << l;
+    in.org[0][l] = frame.eye.x;
+    in.org[1][l] = frame.eye.y;
+    in.org[2][l] = frame.eye.z;
+    in.dir[0][l] = dir.x;
+    in.dir[1][l] = dir.y;
+    in.dir[2][l] = dir.z;
+    in.tmin[l] = 0.0f;
+    in.tmax[l] = OCT_INFINITY;
   }
-  trace_closest_packet(kg, rs, live, count, hs);
+  trace_closest_packet(kg, &in, hs);
   for (uint32_t l = 0u; l < count; ++l)
     entry_render_pixel_traced(kg, frame, x0 + l, row, out, hs[l], 1);
 }
@@ -110,21 +113,23 @@ oct_device_inline void entry_trace_ray(oct_private const OctKernelGlobals* kg,
 oct_device_inline void entry_trace_packet(oct_private const OctKernelGlobals* kg,
                                           oct_global const OctRay* rays, uint32_t first,
                                           uint32_t count, oct_global OctHit* out) {
-  OctRayState rs[OCT_PACKET_LANES];
+  OctPacketRays in;
   OctHitState hs[OCT_PACKET_LANES];
-  uint32_t live = 0u;
   if (count > OCT_PACKET_LANES) count = OCT_PACKET_LANES;
+  in.count = count;
   for (uint32_t l = 0u; l < OCT_PACKET_LANES; ++l) {
+    OctRay r = rays[first + (l < count ? l : 0u)];
     hs[l] = hit_init();
-    if (l >= count) continue;
-    OctRay r = rays[first + l];
-    OctVec3 org = vec3_make(r.org_tmin.x, r.org_tmin.y, r.org_tmin.z);
-    OctVec3 dir = vec3_make(r.dir_tmax.x, r.dir_tmax.y, r.dir_tmax.z);
-    if (!ray_is_valid(org, dir, r.org_tmin.w, r.dir_tmax.w)) continue;
-    rs[l] = trace_ray_setup(kg, org, dir, r.org_tmin.w, r.dir_tmax.w);
-    live |= 1u << l;
+    in.org[0][l] = r.org_tmin.x;
+    in.org[1][l] = r.org_tmin.y;
+    in.org[2][l] = r.org_tmin.z;
+    in.dir[0][l] = r.dir_tmax.x;
+    in.dir[1][l] = r.dir_tmax.y;
+    in.dir[2][l] = r.dir_tmax.z;
+    in.tmin[l] = r.org_tmin.w;
+    in.tmax[l] = r.dir_tmax.w;
   }
-  trace_closest_packet(kg, rs, live, count, hs);
+  trace_closest_packet(kg, &in, hs);
   for (uint32_t l = 0u; l < count; ++l) out[first + l] = entry_hit_record(&hs[l]);
 }
 

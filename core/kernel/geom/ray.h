@@ -50,12 +50,14 @@ oct_device_inline OctRayState ray_setup(OctVec3 org, OctVec3 dir, float tmin, fl
 
 /* A ray with a NaN or infinite component, a zero direction or an empty t range can hit nothing;
  * rejecting it up front keeps it from walking the whole tree. */
+/* One expression without early exits, so that a loop over a packet's lanes (traverse_packet.h)
+ * stays a plain loop; a NaN tmax fails tmin <= tmax. */
 oct_device_inline int ray_is_valid(OctVec3 org, OctVec3 dir, float tmin, float tmax) {
   float s = org.x + org.y + org.z + dir.x + dir.y + dir.z;
-  if (!oct_isfinite(s) || !oct_isfinite(tmin)) return 0;
-  if (oct_isnan(tmax) || !(tmin <= tmax)) return 0;
-  if (dir.x == 0.0f && dir.y == 0.0f && dir.z == 0.0f) return 0;
-  return 1;
+  int finite = (oct_isfinite(s) != 0) & (oct_isfinite(tmin) != 0);
+  int range = tmin <= tmax;
+  int nonzero = (dir.x != 0.0f) | (dir.y != 0.0f) | (dir.z != 0.0f);
+  return finite & range & nonzero;
 }
 
 #endif

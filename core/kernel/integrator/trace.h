@@ -13,14 +13,6 @@
 #include "kernel/octree/traverse.h"
 #include "kernel/octree/traverse_packet.h"
 
-/* ray_setup plus the scene's slab choice: --box plain drops the far-distance widening. */
-oct_device_inline OctRayState trace_ray_setup(oct_private const OctKernelGlobals* kg, OctVec3 org,
-                                              OctVec3 dir, float tmin, float tmax) {
-  OctRayState ray = ray_setup(org, dir, tmin, tmax);
-  if (OCT_HAS_FEATURE(&kg->info, OCT_ACCURACY_BOX_PLAIN)) ray.far_scale = 1.0f;
-  return ray;
-}
-
 oct_device_inline OctHitState trace_closest(oct_private const OctKernelGlobals* kg, OctVec3 org,
                                             OctVec3 dir, float tmin, float tmax,
                                             oct_private uint32_t* ray_counter) {
@@ -32,26 +24,31 @@ oct_device_inline OctHitState trace_closest(oct_private const OctKernelGlobals* 
   return hit;
 }
 
-/* The closest hits of lanes 0 .. count - 1 (count at most OCT_PACKET_LANES) of a packet: lane l
- * holds a ray when bit l of live is set, set up in rays[l] (trace_ray_setup of a ray that
- * ray_is_valid accepts), and its hit goes to hits[l], which the caller initialised (hit_init).
- * With the ordered traversal, rays whose directions share their signs walk the tree as one packet
- * (octree/traverse_packet.h); otherwise, with every other traversal, and for a single ray, each
- * walks alone. Either way each lane's hit, counters included, is trace_closest's for its ray, bit
- * for bit (traverse_packet.h). For a backend whose work items are CPU threads with SIMD
- * registers (the TBB backend); OpenCL and CUDA trace one ray per work item and let the device
- * spread work items over its lanes. */
+/* The closest hits of the rays of a packet (in->count of them, at most OCT_PACKET_LANES) into
+ * hits[0 .. count - 1], which the caller initialised (hit_init); a ray that ray_is_valid refuses
+ * keeps its initial hit. With the ordered traversal, rays whose directions share their signs walk
+ * the tree as one packet (octree/traverse_packet.h); otherwise, with every other traversal, and
+ * for a single ray, each walks alone. Either way each lane's hit, counters included, is
+ * trace_closest's for its ray, bit for bit (traverse_packet.h), except the ray counter, which the
+ * caller keeps. For a backend whose work items are CPU threads with SIMD registers (the TBB
+ * backend); OpenCL and CUDA trace one ray per work item and let the device spread work items over
+ * its lanes. */
 oct_device_inline void trace_closest_packet(oct_private const OctKernelGlobals* kg,
-                                            oct_private const OctRayState* rays, uint32_t live,
-                                            uint32_t count, oct_private OctHitState* hits) {
+                                            oct_private const OctPacketRays* in,
+                                            oct_private OctHitState* hits) {
   OctPacket pk;
-  if (count > 1u && !layout_is_flat(kg) && OCT_TRAVERSAL_IS(kg, OCT_TRAVERSAL_ORDERED) &&
-      packet_setup(kg, rays, live, &pk)) {
-    traverse_packet(kg, rays, &pk, hits);
+  packet_setup(kg, in, &pk);
+  if (pk.live == 0u) return;
+  if (in->count > 1u && pk.together && !layout_is_flat(kg) &&
+      OCT_TRAVERSAL_IS(kg, OCT_TRAVERSAL_ORDERED)) {
+    traverse_packet(kg, &pk, hits);
     return;
   }
-  for (uint32_t l = 0u; l < count; ++l)
-    if ((live >> l) & 1u) traverse(kg, &rays[l], &hits[l], 0);
+  for (int l = 0; l < OCT_PACKET_LANES; ++l)
+    if ((pk.live >> l) & 1u) {
+      OctRayState r = packet_lane_ray(&pk, l);
+      traverse(kg, &r, &hits[l], 0);
+    }
 }
 
 /* 1 when some primitive is hit in (tmin, tmax). */

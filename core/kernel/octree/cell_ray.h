@@ -15,8 +15,18 @@
 #define OCT_KERNEL_OCTREE_CELL_RAY_H
 
 #include "kernel/base/kernel_globals.h"
+#include "kernel/base/variant.h"
 #include "kernel/base/vec3.h"
 #include "kernel/geom/ray.h"
+
+/* ray_setup plus the scene's slab choice: --box plain drops the far-distance widening. Every
+ * traced ray is set up by it (integrator/trace.h, octree/traverse_packet.h). */
+oct_device_inline OctRayState trace_ray_setup(oct_private const OctKernelGlobals* kg, OctVec3 org,
+                                              OctVec3 dir, float tmin, float tmax) {
+  OctRayState ray = ray_setup(org, dir, tmin, tmax);
+  if (OCT_HAS_FEATURE(&kg->info, OCT_ACCURACY_BOX_PLAIN)) ray.far_scale = 1.0f;
+  return ray;
+}
 
 oct_device_inline OctRayState octree_cell_ray(oct_private const OctKernelGlobals* kg,
                                               oct_private const OctRayState* ray) {

@@ -46,25 +46,38 @@ oct_device_inline uint32_t oct_lane_bits8(oct_private const int32_t* flag) {
 }
 #endif
 
-/* The packet's rays in the tree's frame (octree/cell_ray.h), one array per component so that the
- * per-lane loops below are plain loops over arrays. */
-typedef struct OctPacket {
+/* A packet's input: up to OCT_PACKET_LANES rays as the caller has them (world frame, one array per
+ * component), lanes count .. OCT_PACKET_LANES - 1 unused. The entries fill it (entry/entry.h). */
+typedef struct OctPacketRays {
   float org[3][OCT_PACKET_LANES];
+  float dir[3][OCT_PACKET_LANES];
+  float tmin[OCT_PACKET_LANES];
+  float tmax[OCT_PACKET_LANES];
+  uint32_t count;
+} OctPacketRays;
+
+/* The packet's rays, set up (trace_ray_setup) once for every lane, one array per component so that
+ * the per-lane loops below are plain loops over arrays: in the tree's frame (octree/cell_ray.h)
+ * for the cells, in the world frame for the primitives. */
+typedef struct OctPacket {
+  float org[3][OCT_PACKET_LANES]; /* the cell ray's origin (octree_cell_ray) */
   float inv[3][OCT_PACKET_LANES];
   float tmin[OCT_PACKET_LANES];
   float tmax[OCT_PACKET_LANES];
   float far_scale[OCT_PACKET_LANES];
-  /* For the triangle test (geom/triangle.h), when every live lane has the same axes (kx, ky, kz):
-   * the world-frame origin permuted to them, and each lane's shear. */
-  float sorg[3][OCT_PACKET_LANES];
+  /* For the triangle test (geom/triangle.h): each lane's axes (kx, ky, kz) and shear, and when
+   * every live lane has the same axes (same_axes), k and the world-frame origin permuted to them. */
+  int lane_k[3][OCT_PACKET_LANES];
   float shear[3][OCT_PACKET_LANES];
-  /* For the sphere test: the world-frame origin and the direction. */
+  float sorg[3][OCT_PACKET_LANES];
+  /* For the sphere test and packet_lane_ray: the world-frame origin and the direction. */
   float worg[3][OCT_PACKET_LANES];
   float wdir[3][OCT_PACKET_LANES];
   int k[3];
   uint32_t same_axes;
-  uint32_t flip; /* ordered_flip, the same for every live lane */
-  uint32_t live; /* bit l set: lane l holds a ray */
+  uint32_t together; /* 1: every live lane's direction has the same signs, so they walk as one */
+  uint32_t flip;     /* ordered_flip, the same for every live lane when together */
+  uint32_t live;     /* bit l set: lane l holds a ray that ray_is_valid accepts */
 } OctPacket;
 
 /* ordered_planes for every lane. */
@@ -73,73 +86,97 @@ typedef struct OctPacketPlanes {
   float tf[3][2][OCT_PACKET_LANES];
 } OctPacketPlanes;
 
-/* 1 when the packet can walk together: every live lane's direction has the same signs. */
-oct_device_inline int packet_setup(oct_private const OctKernelGlobals* kg,
-                                   oct_private const OctRayState* rays, uint32_t live,
-                                   oct_private OctPacket* pk) {
-  int first = 1;
+/* The packet of `in`: each lane's ray_is_valid and trace_ray_setup (the same functions, so the
+ * same values as a one-ray trace's), written straight into the packet's arrays by one loop over
+ * the lanes. A lane that holds no valid ray gets a ray that no box test passes (tmin > tmax) and
+ * no live bit. */
+oct_device_inline void packet_setup(oct_private const OctKernelGlobals* kg,
+                                    oct_private const OctPacketRays* in,
+                                    oct_private OctPacket* pk) {
+  int32_t valid[OCT_PACKET_LANES];
+  int32_t neg[3][OCT_PACKET_LANES];
+  float4 o = kg->info.root_origin;
+  for (int l = 0; l < OCT_PACKET_LANES; ++l) {
+    OctVec3 org = vec3_make(in->org[0][l], in->org[1][l], in->org[2][l]);
+    OctVec3 dir = vec3_make(in->dir[0][l], in->dir[1][l], in->dir[2][l]);
+    int ok = (l < (int)in->count) & ray_is_valid(org, dir, in->tmin[l], in->tmax[l]);
+    if (!ok) {
+      org = vec3_make(0.0f, 0.0f, 0.0f);
+      dir = vec3_make(1.0f, 1.0f, 1.0f);
+    }
+    OctRayState r = trace_ray_setup(kg, org, dir, ok ? in->tmin[l] : 1.0f, ok ? in->tmax[l] : 0.0f);
+    valid[l] = ok ? -1 : 0;
+    pk->org[0][l] = r.org.x - o.x;
+    pk->org[1][l] = r.org.y - o.y;
+    pk->org[2][l] = r.org.z - o.z;
+    pk->inv[0][l] = r.inv_dir.x;
+    pk->inv[1][l] = r.inv_dir.y;
+    pk->inv[2][l] = r.inv_dir.z;
+    pk->tmin[l] = r.tmin;
+    pk->tmax[l] = r.tmax;
+    pk->far_scale[l] = r.far_scale;
+    pk->lane_k[0][l] = r.kx;
+    pk->lane_k[1][l] = r.ky;
+    pk->lane_k[2][l] = r.kz;
+    pk->shear[0][l] = r.sx;
+    pk->shear[1][l] = r.sy;
+    pk->shear[2][l] = r.sz;
+    pk->worg[0][l] = r.org.x;
+    pk->worg[1][l] = r.org.y;
+    pk->worg[2][l] = r.org.z;
+    pk->wdir[0][l] = r.dir.x;
+    pk->wdir[1][l] = r.dir.y;
+    pk->wdir[2][l] = r.dir.z;
+    neg[0][l] = r.inv_dir.x < 0.0f ? -1 : 0;
+    neg[1][l] = r.inv_dir.y < 0.0f ? -1 : 0;
+    neg[2][l] = r.inv_dir.z < 0.0f ? -1 : 0;
+  }
+  uint32_t live = oct_lane_bits8(valid);
   pk->live = live;
   pk->flip = 0u;
+  pk->together = 1u;
   pk->same_axes = 1u;
   pk->k[0] = 0;
   pk->k[1] = 1;
   pk->k[2] = 2;
-  for (int l = 0; l < OCT_PACKET_LANES; ++l) {
-    OctRayState cell;
-    if (((live >> l) & 1u) == 0u) {
-      /* An empty lane gets a ray that no box test passes (tmin > tmax); its bit is never set. */
-      pk->org[0][l] = 0.0f;
-      pk->org[1][l] = 0.0f;
-      pk->org[2][l] = 0.0f;
-      pk->inv[0][l] = 1.0f;
-      pk->inv[1][l] = 1.0f;
-      pk->inv[2][l] = 1.0f;
-      pk->tmin[l] = 1.0f;
-      pk->tmax[l] = 0.0f;
-      pk->far_scale[l] = 1.0f;
-      for (int a = 0; a < 3; ++a) {
-        pk->sorg[a][l] = 0.0f;
-        pk->shear[a][l] = 0.0f;
-        pk->worg[a][l] = 0.0f;
-        pk->wdir[a][l] = 1.0f;
-      }
-      continue;
-    }
-    uint32_t flip = ordered_flip(&rays[l]);
-    if (first) {
-      pk->flip = flip;
-      pk->k[0] = rays[l].kx;
-      pk->k[1] = rays[l].ky;
-      pk->k[2] = rays[l].kz;
-    }
-    if (flip != pk->flip) return 0;
-    if (rays[l].kx != pk->k[0] || rays[l].ky != pk->k[1] || rays[l].kz != pk->k[2])
-      pk->same_axes = 0u;
-    first = 0;
-    pk->sorg[0][l] = vec3_get(rays[l].org, rays[l].kx);
-    pk->sorg[1][l] = vec3_get(rays[l].org, rays[l].ky);
-    pk->sorg[2][l] = vec3_get(rays[l].org, rays[l].kz);
-    pk->shear[0][l] = rays[l].sx;
-    pk->shear[1][l] = rays[l].sy;
-    pk->shear[2][l] = rays[l].sz;
-    pk->worg[0][l] = rays[l].org.x;
-    pk->worg[1][l] = rays[l].org.y;
-    pk->worg[2][l] = rays[l].org.z;
-    pk->wdir[0][l] = rays[l].dir.x;
-    pk->wdir[1][l] = rays[l].dir.y;
-    pk->wdir[2][l] = rays[l].dir.z;
-    cell = octree_cell_ray(kg, &rays[l]);
-    pk->org[0][l] = cell.org.x;
-    pk->org[1][l] = cell.org.y;
-    pk->org[2][l] = cell.org.z;
-    pk->inv[0][l] = cell.inv_dir.x;
-    pk->inv[1][l] = cell.inv_dir.y;
-    pk->inv[2][l] = cell.inv_dir.z;
-    pk->tmin[l] = cell.tmin;
-    pk->tmax[l] = cell.tmax;
-    pk->far_scale[l] = cell.far_scale;
+  if (live == 0u) return;
+  /* ordered_flip of every live lane is the first's, axis by axis. */
+  for (int a = 0; a < 3; ++a) {
+    uint32_t n = oct_lane_bits8(neg[a]) & live;
+    if (n != 0u && n != live) pk->together = 0u;
+    if (n != 0u) pk->flip |= 1u << a;
   }
-  return 1;
+  int first = 0;
+  while (((live >> first) & 1u) == 0u) ++first;
+  int32_t other[OCT_PACKET_LANES];
+  for (int a = 0; a < 3; ++a) pk->k[a] = pk->lane_k[a][first];
+  for (int l = 0; l < OCT_PACKET_LANES; ++l)
+    other[l] = (pk->lane_k[0][l] != pk->k[0]) | (pk->lane_k[1][l] != pk->k[1]) |
+                       (pk->lane_k[2][l] != pk->k[2])
+                   ? -1
+                   : 0;
+  if ((oct_lane_bits8(other) & live) != 0u) pk->same_axes = 0u;
+  for (int a = 0; a < 3; ++a)
+    for (int l = 0; l < OCT_PACKET_LANES; ++l) pk->sorg[a][l] = pk->worg[pk->k[a]][l];
+}
+
+/* Lane l's ray as trace_ray_setup made it, bit for bit, for the tests and walks that run one lane
+ * at a time. */
+oct_device_inline OctRayState packet_lane_ray(oct_private const OctPacket* pk, int l) {
+  OctRayState r;
+  r.org = vec3_make(pk->worg[0][l], pk->worg[1][l], pk->worg[2][l]);
+  r.dir = vec3_make(pk->wdir[0][l], pk->wdir[1][l], pk->wdir[2][l]);
+  r.inv_dir = vec3_make(pk->inv[0][l], pk->inv[1][l], pk->inv[2][l]);
+  r.tmin = pk->tmin[l];
+  r.tmax = pk->tmax[l];
+  r.kx = pk->lane_k[0][l];
+  r.ky = pk->lane_k[1][l];
+  r.kz = pk->lane_k[2][l];
+  r.sx = pk->shear[0][l];
+  r.sy = pk->shear[1][l];
+  r.sz = pk->shear[2][l];
+  r.far_scale = pk->far_scale[l];
+  return r;
 }
 
 /* ordered_planes of a node for every lane; the near/far choice per axis is the packet's shared
@@ -261,7 +298,6 @@ oct_device_inline void packet_triangle(oct_private const OctKernelGlobals* kg,
  * sphere test and the watertight triangle test (when the lanes share their axes) for every lane
  * at once, the others lane by lane. */
 oct_device_inline void packet_prim(oct_private const OctKernelGlobals* kg,
-                                   oct_private const OctRayState* rays,
                                    oct_private const OctPacket* pk, int id, uint32_t lanes,
                                    oct_private OctHitState* hits) {
   float t[OCT_PACKET_LANES];
@@ -296,16 +332,20 @@ oct_device_inline void packet_prim(oct_private const OctKernelGlobals* kg,
     all_lanes = 1;
   }
   if (!all_lanes) {
-    for (int l = 0; l < OCT_PACKET_LANES; ++l)
-      t[l] = ((lanes >> l) & 1u) ? prim_intersect(kg, &rays[l], id) : -1.0f;
+    for (int l = 0; l < OCT_PACKET_LANES; ++l) {
+      t[l] = -1.0f;
+      if ((lanes >> l) & 1u) {
+        OctRayState r = packet_lane_ray(pk, l);
+        t[l] = prim_intersect(kg, &r, id);
+      }
+    }
   }
   packet_offer(kg, t, id, lanes, hits);
 }
 
-/* The closest hit of every live lane (hits[l] for rays[l]); rays are the lanes' own rays, pk the
- * packet packet_setup made of them. */
-oct_device_inline void traverse_packet(oct_private const OctKernelGlobals* kg,
-                                       oct_private const OctRayState* rays,
+/* The closest hit of every live lane of a packet whose lanes walk together (pk->together) into
+ * hits[l]. */
+oct_device_noinline void traverse_packet(oct_private const OctKernelGlobals* kg,
                                        oct_private const OctPacket* pk,
                                        oct_private OctHitState* hits) {
   OctNodeRef stack[OCT_ORDERED_STACK_SIZE];
@@ -340,7 +380,7 @@ oct_device_inline void traverse_packet(oct_private const OctKernelGlobals* kg,
       for (;; ++tested) {
         int id = layout_leaf_prim(kg, &node, tested);
         if (id < 0) break;
-        packet_prim(kg, rays, pk, id, lanes, hits);
+        packet_prim(kg, pk, id, lanes, hits);
       }
       /* Every walking lane tested every primitive of the leaf. */
       for (int l = 0; l < OCT_PACKET_LANES; ++l) {
