@@ -66,7 +66,8 @@ typedef struct OctPacket {
   float tmax[OCT_PACKET_LANES];
   float far_scale[OCT_PACKET_LANES];
   /* For the triangle test (geom/triangle.h): each lane's axes (kx, ky, kz) and shear, and when
-   * every live lane has the same axes (same_axes), k and the world-frame origin permuted to them. */
+   * every live lane has the same axes (same_axes), k and the world-frame origin permuted to them.
+   */
   int lane_k[3][OCT_PACKET_LANES];
   float shear[3][OCT_PACKET_LANES];
   float sorg[3][OCT_PACKET_LANES];
@@ -346,8 +347,8 @@ oct_device_inline void packet_prim(oct_private const OctKernelGlobals* kg,
 /* The closest hit of every live lane of a packet whose lanes walk together (pk->together) into
  * hits[l]. */
 oct_device_noinline void traverse_packet(oct_private const OctKernelGlobals* kg,
-                                       oct_private const OctPacket* pk,
-                                       oct_private OctHitState* hits) {
+                                         oct_private const OctPacket* pk,
+                                         oct_private OctHitState* hits) {
   OctNodeRef stack[OCT_ORDERED_STACK_SIZE];
   uint32_t stack_lanes[OCT_ORDERED_STACK_SIZE];
   float stack_enter[OCT_ORDERED_STACK_SIZE][OCT_PACKET_LANES];
