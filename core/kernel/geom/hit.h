@@ -26,10 +26,9 @@ oct_device_inline OctHitState hit_init(void) {
 
 /* Keeps the candidate if it is closer, or equally close with a lower id. */
 oct_device_inline void hit_offer(oct_private OctHitState* hit, int prim, float t) {
-  if (t < hit->t || (t == hit->t && (hit->prim < 0 || prim < hit->prim))) {
-    hit->t = t;
-    hit->prim = prim;
-  }
+  int keep = (t < hit->t) | ((t == hit->t) & ((hit->prim < 0) | (prim < hit->prim)));
+  hit->t = keep ? t : hit->t;
+  hit->prim = keep ? prim : hit->prim;
 }
 
 #endif
