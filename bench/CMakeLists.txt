@@ -36,7 +36,7 @@ if(embree_FOUND)
   target_compile_definitions(bench_peer PRIVATE OCTRACE_SHARED_MODELS="${PROJECT_SOURCE_DIR}/../shared/models")
   if(OCTRACE_BUILD_TESTS)
     # A few seconds on built-in scenes; fails when octrace and Embree disagree (validation).
-    add_test(NAME bench_peer_quick COMMAND bench_peer --quick)
+    add_test(NAME bench_peer_quick COMMAND bench_peer --quick --embree-robust)
     set_tests_properties(bench_peer_quick PROPERTIES LABELS bench TIMEOUT 120)
   endif()
 elseif(CMAKE_DISABLE_FIND_PACKAGE_embree)

@@ -3,7 +3,9 @@
 //
 // Per scene, Embree gets the same geometry with the same primitive ids (embree_peer.h), built with
 // RTC_SCENE_FLAG_NONE and RTC_BUILD_QUALITY_MEDIUM, and traces each frame two ways: single rays
-// (rtcIntersect1) and packets of 8 (rtcIntersect8). octrace renders each --layouts x --traversals
+// (rtcIntersect1) and packets of 8 (rtcIntersect8); with --embree-robust a second Embree scene
+// built with RTC_SCENE_FLAG_ROBUST traces them too (rows "Embree robust ..."; the ratios stay
+// against the default scene's rows). octrace renders each --layouts x --traversals
 // pair on each --backends backend. Both see the scene as primary visibility (primary_only: no
 // lights, no mirrors or glass), so an octrace frame traces one ray per pixel and no shadow,
 // reflection or refraction rays; it still forms its rays, fetches each hit's surface and shades it
@@ -140,6 +142,14 @@ class RaysOnly {
   bool on_;
 };
 
+// One Embree tracer of a scene: its scene (default or robust flags) and call.
+struct EmbreeTracer {
+  RTCScene scene = nullptr;
+  embree::Mode mode = embree::Mode::Single;
+  embree::Hits hits;
+  Row row;
+};
+
 struct OctConfig {
   Backend* backend = nullptr;
   bool rays_only = false;
@@ -182,7 +192,7 @@ int run(int argc, char** argv) {
   int threads = 0;
   std::size_t validate_rays = 2048;
   double max_layout_mb = 4096;
-  bool quick = false;
+  bool quick = false, embree_robust = false;
   std::string timing = "interleaved";
   std::string csv_path, md_path, embree_config;
   app.add_option("--scenes", scenes,
@@ -214,6 +224,9 @@ int run(int argc, char** argv) {
   app.add_option("--max-layout-mb", max_layout_mb);
   app.add_option("--validate-rays", validate_rays, "rays judged against the reference");
   app.add_option("--embree-config", embree_config, "rtcNewDevice configuration string");
+  app.add_flag("--embree-robust", embree_robust,
+               "also trace with Embree scenes built with RTC_SCENE_FLAG_ROBUST (rows \"Embree "
+               "robust rtcIntersect1/8\"; every ratio stays against Embree's defaults)");
   app.add_flag("--quick", quick,
                "CI smoke run: 64x64, 1 frame, 1 build, small built-in scenes (options given "
                "explicitly still win)");
@@ -262,40 +275,48 @@ int run(int argc, char** argv) {
     const ReferenceTracer ref(scene);
     const bench::ReferenceSample sample = bench::reference_sample(ref, rays, validate_rays);
 
-    // Embree: builds, then one frame of each mode, judged against the reference.
-    std::vector<double> commits;
-    embree::SceneHandle es;
-    for (int i = 0; i < build_repeats; ++i) {
-      double ms = 0;
-      es = embree::make_scene(device.get(), scene, &ms);
-      commits.push_back(ms);
+    // Embree: builds, then one frame of each mode, judged against the reference. Tracers 0 and 1
+    // are the default scene's rtcIntersect1 and rtcIntersect8 (octrace is compared with these),
+    // 2 and 3 the robust scene's, with --embree-robust.
+    const int embree_scenes = embree_robust ? 2 : 1;
+    std::vector<embree::SceneHandle> es(embree_scenes);
+    std::vector<EmbreeTracer> etr;
+    for (int robust = 0; robust < embree_scenes; ++robust) {
+      std::vector<double> commits;
+      for (int i = 0; i < build_repeats; ++i) {
+        double ms = 0;
+        es[robust] = embree::make_scene(device.get(), scene, robust != 0, &ms);
+        commits.push_back(ms);
+      }
+      const TimeSummary embree_build = summarize_times(commits);
+      for (int m = 0; m < 2; ++m) {
+        EmbreeTracer t;
+        t.scene = es[robust].get();
+        t.mode = m == 0 ? embree::Mode::Single : embree::Mode::Packet8;
+        embree::trace_frame(t.scene, t.mode, rays, width, height, scene.triangles.size(), t.hits);
+        Row& r = t.row;
+        r.scene = spec;
+        r.prims = scene.prim_count();
+        r.backend = "embree";
+        r.layout = robust ? "bvh-robust" : "bvh";
+        r.traversal = std::string(robust ? "robust " : "") + embree::mode_name(t.mode);
+        r.is_embree = true;
+        r.build = embree_build;
+        r.ref = bench::judge_sample(ref, rays, sample, [&](std::size_t i) {
+          return OctHit{t.hits.prim[i], t.hits.t[i], 0, 0};
+        });
+        // A peer is allowed the same 0.1% as the comparison below; octrace is allowed none.
+        if (static_cast<double>(r.ref.mismatches) >
+            kMaxDisagreeFraction * static_cast<double>(r.ref.judged))
+          throw Error(
+              fmt::format("validation failed: {} Embree {}: {} of {} sampled rays differ "
+                          "from the reference (at most {:.1f}% allowed); first: {}",
+                          spec, r.traversal, r.ref.mismatches, r.ref.judged,
+                          100.0 * kMaxDisagreeFraction, r.ref.first_mismatch));
+        etr.push_back(std::move(t));
+      }
     }
-    const TimeSummary embree_build = summarize_times(commits);
-    embree::Hits peer[2];
-    Row erow[2];
-    for (int m = 0; m < 2; ++m) {
-      const embree::Mode mode = m == 0 ? embree::Mode::Single : embree::Mode::Packet8;
-      embree::trace_frame(es.get(), mode, rays, width, height, scene.triangles.size(), peer[m]);
-      Row& r = erow[m];
-      r.scene = spec;
-      r.prims = scene.prim_count();
-      r.backend = "embree";
-      r.layout = "bvh";
-      r.traversal = embree::mode_name(mode);
-      r.is_embree = true;
-      r.build = embree_build;
-      r.ref = bench::judge_sample(ref, rays, sample, [&](std::size_t i) {
-        return OctHit{peer[m].prim[i], peer[m].t[i], 0, 0};
-      });
-      // A peer is allowed the same 0.1% as the comparison below; octrace is allowed none.
-      if (static_cast<double>(r.ref.mismatches) >
-          kMaxDisagreeFraction * static_cast<double>(r.ref.judged))
-        throw Error(
-            fmt::format("validation failed: {} Embree {}: {} of {} sampled rays differ "
-                        "from the reference (at most {:.1f}% allowed); first: {}",
-                        spec, r.traversal, r.ref.mismatches, r.ref.judged,
-                        100.0 * kMaxDisagreeFraction, r.ref.first_mismatch));
-    }
+    const embree::Hits* peer[2] = {&etr[0].hits, &etr[1].hits};
 
     // octrace: every configuration built, uploaded, rendered once and validated.
     std::vector<OctConfig> octs;
@@ -355,7 +376,7 @@ int run(int argc, char** argv) {
                 "frame's (prim {} t {})",
                 what, i, traced[i].prim, traced[i].t, pixels[i].hit.prim, pixels[i].hit.t));
         for (int m = 0; m < 2; ++m) {
-          const Agreement a = compare_hits(ref, rays, pixels, peer[m]);
+          const Agreement a = compare_hits(ref, rays, pixels, *peer[m]);
           (m == 0 ? c.row.vs1 : c.row.vs8) = a;
           if (static_cast<double>(a.off) > kMaxDisagreeFraction * static_cast<double>(a.rays))
             throw Error(fmt::format(
@@ -373,25 +394,26 @@ int run(int argc, char** argv) {
         octs.push_back(std::move(c));
       }
 
-    // Timing, after every validation of the scene passed. Tracer k < 2 is Embree's mode k, the
-    // rest are octrace's configurations, each twice: 2 + 2j its frame, 3 + 2j its trace call.
-    // Interleaved: one warm-up frame of each, then --frames rounds of one frame of each, so that a
-    // change of load on a shared machine reaches every tracer alike. Blocks: each tracer's warm-up
-    // and frames back to back.
-    const std::size_t tracers = 2 + 2 * octs.size();
+    // Timing, after every validation of the scene passed. Tracer k < E (E = etr.size()) is
+    // Embree's etr[k], the rest are octrace's configurations, each twice: E + 2j its frame,
+    // E + 1 + 2j its trace call. Interleaved: one warm-up frame of each, then --frames rounds of
+    // one frame of each, so that a change of load on a shared machine reaches every tracer alike.
+    // Blocks: each tracer's warm-up and frames back to back.
+    const std::size_t ne = etr.size();
+    const std::size_t tracers = ne + 2 * octs.size();
     std::vector<std::vector<double>> ms(tracers);
     std::vector<OctPixel> pixels;
     std::vector<OctHit> hits;
     auto one_frame = [&](std::size_t k) {
-      if (k < 2) {
+      if (k < ne) {
+        EmbreeTracer& t = etr[k];
         const auto t0 = std::chrono::steady_clock::now();
-        embree::trace_frame(es.get(), k == 0 ? embree::Mode::Single : embree::Mode::Packet8, rays,
-                            width, height, scene.triangles.size(), peer[k]);
+        embree::trace_frame(t.scene, t.mode, rays, width, height, scene.triangles.size(), t.hits);
         return ms_since(t0);
       }
-      OctConfig& c = octs[(k - 2) / 2];
+      OctConfig& c = octs[(k - ne) / 2];
       const RaysOnly rays_only(c.rays_only);
-      if ((k - 2) % 2 == 0)
+      if ((k - ne) % 2 == 0)
         return time_frames(*c.backend, *c.ds, frame, 1, pixels).frame_ms.front();
       const auto t0 = std::chrono::steady_clock::now();
       c.backend->trace(*c.ds, rays, hits);
@@ -408,8 +430,8 @@ int run(int argc, char** argv) {
       }
     }
     for (std::size_t k = 0; k < tracers; ++k) {
-      Row r = k < 2 ? erow[k] : octs[(k - 2) / 2].row;
-      if (k >= 2) r.mode = (k - 2) % 2 == 0 ? "frame" : "trace";
+      Row r = k < ne ? etr[k].row : octs[(k - ne) / 2].row;
+      if (k >= ne) r.mode = (k - ne) % 2 == 0 ? "frame" : "trace";
       r.frame = summarize_times(ms[k]);
       std::fprintf(stderr, "%s %s: median %.2f ms (min %.2f, max %.2f); build %.1f ms\n",
                    spec.c_str(), r.tracer().c_str(), r.frame.median, r.frame.min, r.frame.max,
@@ -438,10 +460,13 @@ int run(int argc, char** argv) {
       "precomputed rays (hit id, t and counters per ray), as Embree frames do. time = octrace / "
       "Embree median ms "
       "(above 1: Embree is faster); speed = octrace / Embree Mrays/s = 1 / time. Build: octrace's "
-      "octree build plus layout packing, Embree's rtcCommitScene.",
+      "octree build plus layout packing, Embree's rtcCommitScene.{}",
       version, embree_config, width, height, nthreads, frames,
       interleaved ? "interleaved: one frame of each tracer per round" : "each tracer in a block",
-      build_repeats);
+      build_repeats,
+      embree_robust ? " \"Embree robust\" rows: a second Embree scene with RTC_SCENE_FLAG_ROBUST; "
+                      "their ratios too are against the default scene's rows."
+                    : "");
   std::string csv =
       "scene,primitives,tracer,backend,layout,traversal,width,height,threads,frames,median_ms,"
       "min_ms,max_ms,mrays_per_s,time_vs_embree1,speed_vs_embree1,time_vs_embree8,speed_vs_"

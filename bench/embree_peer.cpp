@@ -63,10 +63,11 @@ std::string version(RTCDevice device) {
                      rtcGetDeviceProperty(device, RTC_DEVICE_PROPERTY_VERSION_PATCH));
 }
 
-SceneHandle make_scene(RTCDevice device, const Scene& scene, double* commit_ms) {
+SceneHandle make_scene(RTCDevice device, const Scene& scene, bool robust, double* commit_ms) {
   SceneHandle es(rtcNewScene(device));
   check(device, "rtcNewScene");
-  rtcSetSceneFlags(es.get(), RTC_SCENE_FLAG_NONE);
+  rtcSetSceneFlags(es.get(), robust ? RTC_SCENE_FLAG_ROBUST : RTC_SCENE_FLAG_NONE);
+  check(device, "rtcSetSceneFlags");
   rtcSetSceneBuildQuality(es.get(), RTC_BUILD_QUALITY_MEDIUM);
   if (!scene.triangles.empty()) {
     RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);

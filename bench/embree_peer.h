@@ -4,7 +4,8 @@
 // Geometry: triangles as RTC_GEOMETRY_TYPE_TRIANGLE (geometry id 0), spheres as
 // RTC_GEOMETRY_TYPE_SPHERE_POINT (true spheres; geometry id 1), so that octrace's primitive id
 // (triangles first, then spheres: scene.h) is primID for geometry 0 and triangle count + primID
-// for geometry 1. Scenes use RTC_SCENE_FLAG_NONE and RTC_BUILD_QUALITY_MEDIUM, Embree's defaults.
+// for geometry 1. Scenes use RTC_SCENE_FLAG_NONE and RTC_BUILD_QUALITY_MEDIUM, Embree's defaults,
+// or RTC_SCENE_FLAG_ROBUST on request.
 #pragma once
 
 #include <embree3/rtcore.h>
@@ -33,8 +34,10 @@ Device make_device(const std::string& config);
 std::string version(RTCDevice device);  // "3.13.5"
 
 // The scene's geometry, committed; *commit_ms is the time of rtcCommitScene alone (the BVH build).
-// Throws Error naming the step where Embree reports an error.
-SceneHandle make_scene(RTCDevice device, const Scene& scene, double* commit_ms);
+// `robust`: RTC_SCENE_FLAG_ROBUST instead of RTC_SCENE_FLAG_NONE (Embree's robust traversal and
+// intersection, which avoid the optimizations that cost accuracy: the closer peer of octrace's
+// watertight test and widened slabs). Throws Error naming the step where Embree reports an error.
+SceneHandle make_scene(RTCDevice device, const Scene& scene, bool robust, double* commit_ms);
 
 // Closest hits of a frame in octrace's terms: primitive id (-1 for a miss) and t (INFINITY for a
 // miss), one per ray.
