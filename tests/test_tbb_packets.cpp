@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <limits>
 
 #include "octrace/accuracy.h"
 #include "octrace/pipeline.h"
@@ -62,23 +63,49 @@ std::vector<OctRay> packet_rays(const Scene& s, const PreparedRun& run) {
   return rays;
 }
 
-void expect_packets_match(const std::string& spec, Layout layout, TriangleTest triangle) {
+// Lanes that packet_setup must set aside or handle as the one-ray setup does, spread over the
+// packets: rays that ray_is_valid refuses (a NaN origin, a zero direction, tmin above tmax, a
+// NaN tmax), direction components of -0 and +0 (signs a packet's lanes may then not share), and
+// directions along an axis.
+void add_hard_lanes(std::vector<OctRay>& rays) {
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (std::size_t i = 0; i < rays.size(); ++i) {
+    OctRay& r = rays[i];
+    if (i % 4 == 1) r.dir_tmax.x = -0.0f;
+    if (i % 6 == 2) r.dir_tmax.y = 0.0f;
+    if (i % 9 == 4) {
+      r.dir_tmax.x = 0.0f;
+      r.dir_tmax.y = -0.0f;
+      r.dir_tmax.z = r.dir_tmax.z < 0.0f ? -1.0f : 1.0f;
+    }
+    if (i % 7 == 3) r.org_tmin.x = nan;
+    if (i % 11 == 5) r.dir_tmax.x = r.dir_tmax.y = r.dir_tmax.z = 0.0f;
+    if (i % 13 == 7) r.org_tmin.w = 2.0f, r.dir_tmax.w = 1.0f;
+    if (i % 17 == 8) r.dir_tmax.w = nan;
+  }
+}
+
+void expect_packets_match(const std::string& spec, Layout layout, TriangleTest triangle,
+                          bool hard_lanes = false) {
   SCOPED_TRACE(spec + " " + layout_name(layout) +
-               (triangle == TriangleTest::MollerTrumbore ? " mt" : " watertight"));
+               (triangle == TriangleTest::MollerTrumbore ? " mt" : " watertight") +
+               (hard_lanes ? " hard lanes" : ""));
   const Scene s = load_scene(spec);
   PipelineOptions o;
   o.layout = layout;
   o.traversal = Traversal::Ordered;
   o.accuracy.triangle = triangle;
   const PreparedRun run = prepare_run(s, o);
-  const std::vector<OctRay> rays = packet_rays(s, run);
+  std::vector<OctRay> rays = packet_rays(s, run);
+  if (hard_lanes) add_hard_lanes(rays);
   const std::vector<OctHit> alone = trace_tbb(run, rays, false);
   const std::vector<OctHit> packed = trace_tbb(run, rays, true);
   ASSERT_EQ(alone.size(), rays.size());
   ASSERT_EQ(packed.size(), rays.size());
-  std::size_t hits = 0, mismatches = 0;
+  std::size_t hits = 0, mismatches = 0, refused = 0;
   for (std::size_t i = 0; i < rays.size(); ++i) {
     hits += alone[i].prim >= 0;
+    refused += alone[i].nodes_visited == 0u;
     if (std::memcmp(&alone[i], &packed[i], sizeof(OctHit)) != 0 && ++mismatches <= 5)
       ADD_FAILURE() << "ray " << i << ": alone prim " << alone[i].prim << " t " << alone[i].t
                     << " nodes " << alone[i].nodes_visited << " flags " << alone[i].flags
@@ -87,11 +114,19 @@ void expect_packets_match(const std::string& spec, Layout layout, TriangleTest t
   }
   EXPECT_EQ(mismatches, 0u);
   EXPECT_GT(hits, rays.size() / 8) << "the scene is barely hit; the test would prove little";
+  // Refused rays visit no node (nor do rays that miss the root's cube, which camera rays framing
+  // the scene rarely do): the hard lanes must be there.
+  if (hard_lanes) EXPECT_GT(refused, rays.size() / 8);
 }
 
 TEST(TbbPackets, TrianglesOnEveryLayout) {
   for (Layout layout : {Layout::Sparse, Layout::Hash, Layout::Linear})
     expect_packets_match("builtin:sphere:3", layout, TriangleTest::Watertight);
+}
+
+TEST(TbbPackets, RefusedSignedZeroAndAxisLanes) {
+  expect_packets_match("builtin:sphere:3", Layout::Sparse, TriangleTest::Watertight, true);
+  expect_packets_match("builtin:default", Layout::Sparse, TriangleTest::Watertight, true);
 }
 
 TEST(TbbPackets, MollerTrumboreTriangles) {
