@@ -96,7 +96,6 @@ oct_device_inline void packet_setup(oct_private const OctKernelGlobals* kg,
                                     oct_private OctPacket* pk) {
   int32_t valid[OCT_PACKET_LANES];
   int32_t neg[3][OCT_PACKET_LANES];
-  float4 o = kg->info.root_origin;
   for (int l = 0; l < OCT_PACKET_LANES; ++l) {
     OctVec3 org = vec3_make(in->org[0][l], in->org[1][l], in->org[2][l]);
     OctVec3 dir = vec3_make(in->dir[0][l], in->dir[1][l], in->dir[2][l]);
@@ -106,10 +105,11 @@ oct_device_inline void packet_setup(oct_private const OctKernelGlobals* kg,
       dir = vec3_make(1.0f, 1.0f, 1.0f);
     }
     OctRayState r = trace_ray_setup(kg, org, dir, ok ? in->tmin[l] : 1.0f, ok ? in->tmax[l] : 0.0f);
+    OctRayState cell = octree_cell_ray(kg, &r);
     valid[l] = ok ? -1 : 0;
-    pk->org[0][l] = r.org.x - o.x;
-    pk->org[1][l] = r.org.y - o.y;
-    pk->org[2][l] = r.org.z - o.z;
+    pk->org[0][l] = cell.org.x;
+    pk->org[1][l] = cell.org.y;
+    pk->org[2][l] = cell.org.z;
     pk->inv[0][l] = r.inv_dir.x;
     pk->inv[1][l] = r.inv_dir.y;
     pk->inv[2][l] = r.inv_dir.z;
