@@ -465,23 +465,28 @@ int run(int argc, char** argv) {
       interleaved ? "interleaved: one frame of each tracer per round" : "each tracer in a block",
       build_repeats,
       embree_robust ? " \"Embree robust\" rows: a second Embree scene with RTC_SCENE_FLAG_ROBUST; "
-                      "their ratios too are against the default scene's rows."
+                      "the ratio columns are against the default scene's rows, but for the last, "
+                      "time / E1 robust."
                     : "");
   std::string csv =
       "scene,primitives,tracer,backend,layout,traversal,width,height,threads,frames,median_ms,"
       "min_ms,max_ms,mrays_per_s,time_vs_embree1,speed_vs_embree1,time_vs_embree8,speed_vs_"
       "embree8,build_median_ms,build_min_ms,build_max_ms,build_time_vs_embree,layout_bytes,ref_"
       "validated,ref_ties,ref_mismatches,ties_vs_embree1,off_vs_embree1,ties_vs_embree8,off_vs_"
-      "embree8\n";
+      "embree8,time_vs_embree1_robust\n";
   std::string md = settings +
                    "\n\n| scene | prims | tracer | median ms (min..max) | Mrays/s | time / E1 | "
                    "speed / E1 | time / E8 | speed / E8 | build ms | build time / Embree | "
-                   "reference: ties, mismatches | vs E1: ties, off | vs E8: ties, off |\n"
-                   "|---|---:|---|---|---:|---:|---:|---:|---:|---:|---:|---|---|---|\n";
+                   "reference: ties, mismatches | vs E1: ties, off | vs E8: ties, off |" +
+                   std::string(embree_robust ? " time / E1 robust |\n" : "\n") +
+                   "|---|---:|---|---|---:|---:|---:|---:|---:|---:|---:|---|---|---|" +
+                   std::string(embree_robust ? "---:|\n" : "\n");
   for (const auto& r : rows) {
     const Row* e1 = embree_row(r.scene, "rtcIntersect1");
     const Row* e8 = embree_row(r.scene, "rtcIntersect8");
+    const Row* e1r = embree_row(r.scene, "robust rtcIntersect1");
     const double e1m = e1 ? e1->frame.median : 0, e8m = e8 ? e8->frame.median : 0;
+    const std::string t1r = ratio(r.frame.median, e1r ? e1r->frame.median : 0);
     const std::string t1 = ratio(r.frame.median, e1m), s1 = ratio(e1m, r.frame.median);
     const std::string t8 = ratio(r.frame.median, e8m), s8 = ratio(e8m, r.frame.median);
     const std::string bt = r.is_embree ? "" : ratio(r.build.median, e1 ? e1->build.median : 0);
@@ -490,19 +495,19 @@ int run(int argc, char** argv) {
     csv += fmt::format(
         "{},{},{},{},{},{},{},{},{},{},{:.3f},{:.3f},{:.3f},{:.2f},{},{},{},{},{:.3f},{:.3f},{:.3f}"
         ","
-        "{},{},{},{},{},{},{},{},{}\n",
+        "{},{},{},{},{},{},{},{},{},{}\n",
         r.scene, r.prims, r.tracer(), r.backend, r.layout, r.traversal, width, height, nthreads,
         frames, r.frame.median, r.frame.min, r.frame.max, mrays(r), t1, s1, t8, s8, r.build.median,
         r.build.min, r.build.max, bt, r.layout_bytes, r.ref.judged, r.ref.ties, r.ref.mismatches,
         r.is_embree ? "" : std::to_string(r.vs1.ties), r.is_embree ? "" : std::to_string(r.vs1.off),
-        r.is_embree ? "" : std::to_string(r.vs8.ties),
-        r.is_embree ? "" : std::to_string(r.vs8.off));
+        r.is_embree ? "" : std::to_string(r.vs8.ties), r.is_embree ? "" : std::to_string(r.vs8.off),
+        t1r);
     md += fmt::format(
         "| {} | {} | {} | {:.2f} ({:.2f}..{:.2f}) | {:.2f} | {} | {} | {} | {} | {:.1f} | {} | {}, "
-        "{} | {} | {} |\n",
+        "{} | {} | {} |{}\n",
         std::filesystem::path(r.scene).filename().string(), r.prims, r.tracer(), r.frame.median,
         r.frame.min, r.frame.max, mrays(r), t1, s1, t8, s8, r.build.median, bt, r.ref.ties,
-        r.ref.mismatches, vs1, vs8);
+        r.ref.mismatches, vs1, vs8, embree_robust ? " " + t1r + " |" : "");
   }
   bench::write_tables(csv_path, csv, md_path, md);
   return 0;
