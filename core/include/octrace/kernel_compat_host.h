@@ -22,8 +22,8 @@
 // such a loop only if the call is inlined, and its heuristics left the full triangle and sphere
 // tests out of line in the x86-64-v3 copies (one scalar call per lane; docs/decisions.md).
 #define oct_device_inline_always static inline __attribute__((always_inline))
-// For the packet walk itself (traverse_packet): inlined into its caller with the packet's setup,
-// GCC allocated the walk's registers worse and the trace was 5% slower (docs/decisions.md).
+// For the packet walk itself (traverse_packet): GCC inlined it into its caller together with the
+// packet's setup, and the trace was then 3% to 5% slower (docs/decisions.md).
 #define oct_device_noinline static __attribute__((noinline))
 #define oct_global
 #define oct_private
