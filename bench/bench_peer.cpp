@@ -5,14 +5,14 @@
 // RTC_SCENE_FLAG_NONE and RTC_BUILD_QUALITY_MEDIUM, and traces each frame two ways: single rays
 // (rtcIntersect1) and packets of 8 (rtcIntersect8); with --embree-robust a second Embree scene
 // built with RTC_SCENE_FLAG_ROBUST traces them too (rows "Embree robust ..."; the ratios stay
-// against the default scene's rows). octrace renders each --layouts x --traversals
-// pair on each --backends backend. Both see the scene as primary visibility (primary_only: no
-// lights, no mirrors or glass), so an octrace frame traces one ray per pixel and no shadow,
-// reflection or refraction rays; it still forms its rays, fetches each hit's surface and shades it
-// (ambient), which Embree's loop does not (it reads precomputed rays and stores id and t). So each
-// octrace configuration gets two rows: "frame" (the full render call, as above) and "trace" (the
-// backend's trace call on the same precomputed rays, storing an OctHit per ray: the work Embree's
-// loop does, plus octrace's per-ray counters, which every variant keeps).
+// against the default scene's rows, but for a last column, time / E1 robust). octrace renders each
+// --layouts x --traversals pair on each --backends backend. Both see the scene as primary
+// visibility (primary_only: no lights, no mirrors or glass), so an octrace frame traces one ray per
+// pixel and no shadow, reflection or refraction rays; it still forms its rays, fetches each hit's
+// surface and shades it (ambient), which Embree's loop does not (it reads precomputed rays and
+// stores id and t). So each octrace configuration gets two rows: "frame" (the full render call, as
+// above) and "trace" (the backend's trace call on the same precomputed rays, storing an OctHit per
+// ray: the work Embree's loop does, plus octrace's per-ray counters, which every variant keeps).
 //
 // Before anything of a scene is timed: Embree's and octrace's hits are judged against the
 // double-precision reference on a sample of rays (any octrace mismatch aborts, as in
@@ -224,9 +224,11 @@ int run(int argc, char** argv) {
   app.add_option("--max-layout-mb", max_layout_mb);
   app.add_option("--validate-rays", validate_rays, "rays judged against the reference");
   app.add_option("--embree-config", embree_config, "rtcNewDevice configuration string");
-  app.add_flag("--embree-robust", embree_robust,
-               "also trace with Embree scenes built with RTC_SCENE_FLAG_ROBUST (rows \"Embree "
-               "robust rtcIntersect1/8\"; every ratio stays against Embree's defaults)");
+  app.add_flag(
+      "--embree-robust", embree_robust,
+      "also trace with Embree scenes built with RTC_SCENE_FLAG_ROBUST (rows \"Embree "
+      "robust rtcIntersect1/8\" and a last column, time / E1 robust; every other ratio stays "
+      "against Embree's defaults)");
   app.add_flag("--quick", quick,
                "CI smoke run: 64x64, 1 frame, 1 build, small built-in scenes (options given "
                "explicitly still win)");
