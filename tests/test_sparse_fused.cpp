@@ -132,16 +132,21 @@ TEST(SparseFused, PrepareRunUsesTheSameBytes) {
   const PreparedScene& m = slotted.prepared;
   ASSERT_TRUE(same_bytes(m.sparse_nodes, two_steps.sparse_nodes));
   ASSERT_EQ(m.sparse_prims.size(), two_steps.sparse_prims.size());
-  std::vector<std::int32_t> prims(m.sparse_prims.size());
-  for (std::size_t r = 0; r < prims.size(); ++r)
-    prims[r] = m.slot_prims[static_cast<std::size_t>(m.sparse_prims[r])];
+  ASSERT_EQ(m.info.sparse.prim_refs, two_steps.sparse_params.prim_refs);
+  const std::uint32_t k = m.info.sparse.refs_per_word_log2;
+  ASSERT_EQ(k, two_steps.sparse_params.refs_per_word_log2);
+  std::vector<std::int32_t> slots(m.info.sparse.prim_refs), prims(slots.size()), ids(slots.size());
+  for (std::size_t r = 0; r < prims.size(); ++r) {
+    slots[r] = sparse_ref_at(m.sparse_prims, k, r);
+    prims[r] = m.slot_prims[static_cast<std::size_t>(slots[r])];
+    ids[r] = sparse_ref_at(two_steps.sparse_prims, k, r);
+  }
   for (const OctSparseNode& n : m.sparse_nodes)
     if (n.meta & OCT_SPARSE_LEAF_BIT)
       std::sort(prims.begin() + n.first, prims.begin() + n.first + (n.meta & ~OCT_SPARSE_LEAF_BIT));
-  EXPECT_TRUE(std::equal(prims.begin(), prims.end(), two_steps.sparse_prims.begin()));
-  EXPECT_FALSE(
-      std::equal(m.sparse_prims.begin(), m.sparse_prims.end(), two_steps.sparse_prims.begin()))
-      << "the Morton slots are the id order on this scene; the check proves nothing";
+  EXPECT_EQ(prims, ids);
+  EXPECT_NE(slots, ids) << "the Morton slots are the id order on this scene; the check proves "
+                           "nothing";
 }
 
 TEST(SparseFused, TooLargeIsRefusedWithTheSameMessage) {
@@ -149,7 +154,8 @@ TEST(SparseFused, TooLargeIsRefusedWithTheSameMessage) {
   const OctreeParams p{7, 1};
   const CanonicalOctree t = build_octree(s, p);
   LayoutLimits small;
-  small.max_bytes = sparse_layout_bytes(t.nodes.size() - t.empty_leaves, t.leaf_prims.size()) - 1;
+  small.max_bytes =
+      sparse_layout_bytes(t.nodes.size() - t.empty_leaves, t.leaf_prims.size(), 1999u) - 1;
   std::string two_steps, fused;
   try {
     pack_layout(t, Layout::Sparse, small);

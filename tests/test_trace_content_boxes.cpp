@@ -71,8 +71,8 @@ std::size_t expect_boxes_hold(const Scene& scene, const PreparedScene& p) {
       ++leaves;
       for (std::uint32_t i = 0; i < (n.meta & ~OCT_SPARSE_LEAF_BIT); ++i) {
         // A reference is a slot; the scene knows the primitive in it.
-        const auto id = static_cast<std::size_t>(
-            p.slot_prims[static_cast<std::size_t>(p.sparse_prims[n.first + i])]);
+        const auto id = static_cast<std::size_t>(p.slot_prims[static_cast<std::size_t>(
+            sparse_ref_at(p.sparse_prims, p.info.sparse.refs_per_word_log2, n.first + i))]);
         double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
         if (id < triangles) {
           for (std::uint32_t v : scene.triangles[id].v)
@@ -129,8 +129,12 @@ TEST(SparseContentBoxes, UsedForScenesWithTriangles) {
     const PreparedScene p = sparse_run(load_scene(spec)).prepared;
     const bool cloud = std::string(spec).find("points") != std::string::npos;
     EXPECT_EQ(p.info.sparse.content_boxes, cloud ? 0u : 1u);
-    EXPECT_EQ(p.layout_stats.bytes, std::uint64_t{p.info.sparse.node_count} * (cloud ? 8 : 16) +
-                                        std::uint64_t{p.info.sparse.prim_refs} * 4);
+    // The references in words of 2^k (octree/sparse/format.h).
+    const std::uint64_t words =
+        sparse_ref_words(p.info.sparse.prim_refs, p.info.sparse.refs_per_word_log2);
+    EXPECT_EQ(p.sparse_prims.size(), words);
+    EXPECT_EQ(p.layout_stats.bytes,
+              std::uint64_t{p.info.sparse.node_count} * (cloud ? 8 : 16) + words * 4);
   }
 }
 

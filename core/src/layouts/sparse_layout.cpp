@@ -12,6 +12,8 @@
 // summed in order, and each block then numbers its own from its sum on, so the result does not
 // depend on the thread count.
 #include <fmt/format.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_reduce.h>
 
 #include <algorithm>
 #include <array>
@@ -32,7 +34,6 @@ namespace {
 
 // A node's record and its content box (prepare_scene adds the boxes: sparse_bounds.cpp).
 constexpr std::uint64_t kSparseNodeBytes = sizeof(OctSparseNode) + sizeof(OctSparseBounds);
-constexpr std::uint64_t kSparseRefBytes = sizeof(std::int32_t);
 static_assert(kSparseNodeBytes == 16);
 
 // Nodes numbered per block of this many.
@@ -43,27 +44,65 @@ bool stored(const CanonicalOctree& tree, std::size_t i) {
   return i == 0 || tree.nodes[i].kind != OCT_NODE_EMPTY_LEAF;
 }
 
+// The largest of the first `refs` leaf references (0 for none), which sets their width.
+template <class Ids>
+std::uint32_t largest_ref(const Ids& ids, std::size_t refs) {
+  const auto max_of = [&](std::size_t b, std::size_t e, std::uint32_t m) {
+    for (std::size_t r = b; r < e; ++r) m = std::max(m, static_cast<std::uint32_t>(ids[r]));
+    return m;
+  };
+  if (refs < 2 * kFillGrain) return max_of(0, refs, 0u);
+  return tbb::parallel_reduce(
+      tbb::blocked_range<std::size_t>(0, refs, kFillGrain), 0u,
+      [&](const tbb::blocked_range<std::size_t>& r, std::uint32_t m) {
+        return max_of(r.begin(), r.end(), m);
+      },
+      [](std::uint32_t a, std::uint32_t b) { return std::max(a, b); });
+}
+
 // Refuses the layout, naming its size, before anything is allocated. Node indices are 32-bit and
 // primitive offsets are signed 32-bit in the kernel.
 std::uint64_t checked_bytes(std::uint64_t tree_nodes, std::uint64_t count, std::uint64_t refs,
-                            const LayoutLimits& limits) {
-  const std::uint64_t bytes = sparse_layout_bytes(count, refs);
+                            std::uint32_t largest, const LayoutLimits& limits) {
+  const std::uint64_t bytes = sparse_layout_bytes(count, refs, largest);
   if (bytes > limits.max_bytes || count > std::numeric_limits<std::uint32_t>::max() ||
       refs > static_cast<std::uint64_t>(std::numeric_limits<std::int32_t>::max()))
     throw Error(fmt::format(
         "the sparse layout for {} octree nodes needs {:.1f} MiB ({} nodes x {} bytes plus {} leaf "
         "references x {} bytes), over the limit of {:.1f} MiB; use a smaller --max-depth or a "
         "larger --max-prims-per-leaf",
-        tree_nodes, mib(bytes), count, kSparseNodeBytes, refs, kSparseRefBytes,
-        mib(limits.max_bytes)));
+        tree_nodes, mib(bytes), count, kSparseNodeBytes, refs,
+        4u >> sparse_refs_per_word_log2(largest), mib(limits.max_bytes)));
   return bytes;
 }
 
-// The leaf references, as the kernel reads them.
+// The leaf references, as the kernel reads them: 2^k to a word (format.h), each word written from
+// its own references.
 template <class Ids>
-void copy_refs(const Ids& ids, std::size_t refs, PackedLayout& out) {
-  out.sparse_prims = sized_for_filling<std::int32_t>(refs);
-  for_blocks(refs, [&](std::size_t r) { out.sparse_prims[r] = static_cast<std::int32_t>(ids[r]); });
+void copy_refs(const Ids& ids, std::size_t refs, std::uint32_t largest, PackedLayout& out) {
+  const std::uint32_t k = sparse_refs_per_word_log2(largest);
+  const auto words = static_cast<std::size_t>(sparse_ref_words(refs, k));
+  out.sparse_params.refs_per_word_log2 = k;
+  out.sparse_prims = sized_for_filling<std::uint32_t>(words);
+  const std::uint32_t bits = 32u >> k;
+  for_blocks(words, [&](std::size_t w) {
+    std::uint32_t word = 0;
+    const std::size_t first = w << k, end = std::min(refs, (w + 1) << k);
+    for (std::size_t r = first; r < end; ++r)
+      word |= static_cast<std::uint32_t>(ids[r]) << ((r - first) * bits);
+    out.sparse_prims[w] = word;
+  });
+}
+
+// The references' checks and copy, before the nodes are written: the layout's bytes.
+template <class Ids>
+std::uint64_t place_refs(const Ids& ids, std::uint64_t tree_nodes, std::uint64_t count,
+                         const LayoutLimits& limits, PackedLayout& out) {
+  const auto refs = static_cast<std::size_t>(ids.size());
+  const std::uint32_t largest = largest_ref(ids, refs);
+  const std::uint64_t bytes = checked_bytes(tree_nodes, count, refs, largest, limits);
+  copy_refs(ids, refs, largest, out);
+  return bytes;
 }
 
 // A stored internal node's record, given the kinds of its eight children (stored when not empty,
@@ -155,8 +194,7 @@ void pack_sparse(const CanonicalOctree& tree, const LayoutLimits& limits, Packed
       index[i] = stored(tree, i) ? static_cast<std::uint32_t>(c++) : 0u;
   });
   const std::uint64_t refs = tree.leaf_prims.size();
-  const std::uint64_t bytes = checked_bytes(nodes, count, refs, limits);
-  copy_refs(tree.leaf_prims, static_cast<std::size_t>(refs), out);
+  const std::uint64_t bytes = place_refs(tree.leaf_prims, nodes, count, limits, out);
   out.sparse_nodes = sized_for_filling<OctSparseNode>(static_cast<std::size_t>(count));
   for_blocks(nodes, [&](std::size_t i) {
     if (!stored(tree, i)) return;
@@ -194,8 +232,7 @@ void pack_sparse_levels_serial(const Levels& levels, std::uint64_t nodes,
     count += stored[d];
   }
   const std::uint64_t refs = levels.leaf_prims.size();
-  const std::uint64_t bytes = checked_bytes(nodes, count, refs, limits);
-  copy_refs(levels.leaf_prims, static_cast<std::size_t>(refs), out);
+  const std::uint64_t bytes = place_refs(levels.leaf_prims, nodes, count, limits, out);
   out.sparse_nodes = sized_for_filling<OctSparseNode>(static_cast<std::size_t>(count));
   std::uint64_t at = 0;
   for (std::size_t d = 0; d < lv.size(); ++d) {
@@ -261,8 +298,7 @@ void pack_sparse_levels(const Levels& levels, const LayoutLimits& limits, Packed
     internal += k[2];
   }
   const std::uint64_t refs = levels.leaf_prims.size();
-  const std::uint64_t bytes = checked_bytes(nodes, count, refs, limits);
-  copy_refs(levels.leaf_prims, static_cast<std::size_t>(refs), out);
+  const std::uint64_t bytes = place_refs(levels.leaf_prims, nodes, count, limits, out);
   out.sparse_nodes = sized_for_filling<OctSparseNode>(static_cast<std::size_t>(count));
   for_ranges(ranges, [&](std::size_t k) {
     const NodeRange& r = ranges[k];
