@@ -40,7 +40,9 @@ PreparedScene tiny_scene(bool with_sphere) {
   p.hash_nodes = {OctHashNode{}};
   p.leaf_matrix = {-1};
   p.sparse_nodes = {OctSparseNode{}};
-  p.sparse_prims = {0xffffffffu};
+  p.sparse_prims = {-1};
+  p.sparse_prims16 = {0};
+  p.sparse_prims8 = {0};
   p.prim_normals.assign(p.prims.size(), OctPrimNormals{-1, -1, -1, -1});
   p.slot_prims = slot_prims_in_id_order(p.prims.size());
   p.tri_vertices = tri_vertices_of(p);

@@ -207,17 +207,15 @@ void expect_sparse_walk_matches(const Scene& s, const CanonicalOctree& t, const 
   EXPECT_EQ(p.sparse_params.prim_refs, t.leaf_prims.size()) << "no padding, no copies";
   const std::uint32_t largest =
       t.leaf_prims.empty() ? 0u : *std::max_element(t.leaf_prims.begin(), t.leaf_prims.end());
-  const std::uint32_t k = p.sparse_params.refs_per_word_log2;
-  EXPECT_EQ(k, sparse_refs_per_word_log2(largest));
-  const std::uint64_t words = (t.leaf_prims.size() + (1u << k) - 1) >> k;
-  EXPECT_EQ(p.sparse_prims.size(), words) << "whole words, none to spare";
+  const std::uint32_t narrow = p.sparse_params.ref_narrow;
+  EXPECT_EQ(narrow, sparse_ref_narrow(largest));
+  EXPECT_EQ(sparse_ref_capacity(p, narrow), t.leaf_prims.size());
+  EXPECT_EQ(p.sparse_prims.size() + p.sparse_prims16.size() + p.sparse_prims8.size(),
+            t.leaf_prims.size())
+      << "references in one buffer only";
   for (std::size_t r = 0; r < t.leaf_prims.size(); ++r)
-    ASSERT_EQ(sparse_ref_at(p.sparse_prims, k, r), static_cast<std::int32_t>(t.leaf_prims[r]))
-        << "reference " << r << " of " << t.leaf_prims.size() << ", 2^" << k << " to a word";
-  if (words != 0 && (t.leaf_prims.size() & ((1u << k) - 1)) != 0)
-    EXPECT_EQ(p.sparse_prims[words - 1] >> ((t.leaf_prims.size() & ((1u << k) - 1)) * (32u >> k)),
-              0u)
-        << "the last word's unused fields are zero";
+    ASSERT_EQ(sparse_ref_at(p, narrow, r), static_cast<std::int32_t>(t.leaf_prims[r]))
+        << "reference " << r << " of " << t.leaf_prims.size() << ", " << (32u >> narrow) << "-bit";
   EXPECT_TRUE(p.linear_nodes.empty() && p.hash_nodes.empty() && p.leaf_matrix.empty());
   const HostKernelScene ks(s, p);
   const OctKernelGlobals* kg = ks.kg();
@@ -261,7 +259,8 @@ void expect_sparse_walk_matches(const Scene& s, const CanonicalOctree& t, const 
   EXPECT_EQ(stored, t.nodes.size() - t.empty_leaves + (t.nodes[0].kind == OCT_NODE_EMPTY_LEAF));
   EXPECT_EQ(p.stats.nodes, stored);
   EXPECT_EQ(p.stats.leaf_refs, t.leaf_prims.size());
-  EXPECT_EQ(p.stats.bytes, stored * 16 + words * 4);  // record + content box, reference words
+  // record + content box, references at their width
+  EXPECT_EQ(p.stats.bytes, stored * 16 + t.leaf_prims.size() * (4u >> narrow));
   EXPECT_EQ(p.stats.bytes, sparse_layout_bytes(stored, t.leaf_prims.size(), largest));
   EXPECT_EQ(p.stats.depth, t.depth);
 }
@@ -511,24 +510,20 @@ TEST(Layouts, DepthTenLinearIsRefusedBeforeAllocating) {
 }
 
 // The leaf references take the narrowest width that holds the largest: 8 bits up to id 255, 16
-// up to 65535, 32 above, each side of both edges, with reference counts that leave the last word
-// part empty; the walk reads every leaf's list back (expect_sparse_walk_matches).
+// up to 65535, 32 above, each side of both edges; the walk reads every leaf's list back
+// (expect_sparse_walk_matches).
 TEST(Layouts, SparseReferenceWidthFollowsTheLargestId) {
-  EXPECT_EQ(sparse_refs_per_word_log2(0u), 2u);
-  EXPECT_EQ(sparse_refs_per_word_log2(255u), 2u);
-  EXPECT_EQ(sparse_refs_per_word_log2(256u), 1u);
-  EXPECT_EQ(sparse_refs_per_word_log2(65535u), 1u);
-  EXPECT_EQ(sparse_refs_per_word_log2(65536u), 0u);
-  EXPECT_EQ(sparse_ref_words(0, 2), 0u);
-  EXPECT_EQ(sparse_ref_words(5, 2), 2u);
-  EXPECT_EQ(sparse_ref_words(5, 1), 3u);
-  EXPECT_EQ(sparse_ref_words(5, 0), 5u);
+  EXPECT_EQ(sparse_ref_narrow(0u), 2u);
+  EXPECT_EQ(sparse_ref_narrow(255u), 2u);
+  EXPECT_EQ(sparse_ref_narrow(256u), 1u);
+  EXPECT_EQ(sparse_ref_narrow(65535u), 1u);
+  EXPECT_EQ(sparse_ref_narrow(65536u), 0u);
   for (const auto& [points, k] : std::vector<std::pair<std::uint32_t, std::uint32_t>>{
            {255, 2}, {256, 2}, {257, 1}, {65536, 1}, {65537, 0}}) {
     const Scene s = make_cloud(points, 7);
     const CanonicalOctree t = build_octree(s, OctreeParams{5, 4});
     const PackedLayout p = pack_layout(t, Layout::Sparse, LayoutLimits{});
-    EXPECT_EQ(p.sparse_params.refs_per_word_log2, k) << points << " points";
+    EXPECT_EQ(p.sparse_params.ref_narrow, k) << points << " points";
     expect_sparse_walk_matches(s, t, p);
   }
 }

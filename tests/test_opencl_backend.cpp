@@ -61,6 +61,8 @@ PreparedScene tiny_scene(std::uint32_t layout, std::uint32_t features) {
   s.leaf_matrix = {0, 1};                                          // 2 rows x 1 column
   s.sparse_nodes = {OctSparseNode{OCT_SPARSE_LEAF_BIT | 2u, 0u}};  // a root leaf with both
   s.sparse_prims = {0, 1};
+  s.sparse_prims16 = {0};
+  s.sparse_prims8 = {0};
   s.prim_normals = {OctPrimNormals{-1, -1, -1, -1}, OctPrimNormals{-1, -1, -1, -1}};
   s.slot_prims = slot_prims_in_id_order(s.prims.size());
   s.tri_vertices = tri_vertices_of(s);

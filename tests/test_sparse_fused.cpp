@@ -36,6 +36,8 @@ void expect_same_layout(const PackedLayout& a, const PackedLayout& b) {
   EXPECT_EQ(a.sparse_nodes.size(), b.sparse_nodes.size());
   EXPECT_TRUE(same_bytes(a.sparse_nodes, b.sparse_nodes)) << "sparse_nodes differ";
   EXPECT_TRUE(same_bytes(a.sparse_prims, b.sparse_prims)) << "sparse_prims differ";
+  EXPECT_TRUE(same_bytes(a.sparse_prims16, b.sparse_prims16)) << "sparse_prims16 differ";
+  EXPECT_TRUE(same_bytes(a.sparse_prims8, b.sparse_prims8)) << "sparse_prims8 differ";
   EXPECT_EQ(std::memcmp(&a.sparse_params, &b.sparse_params, sizeof a.sparse_params), 0);
   EXPECT_EQ(std::memcmp(&a.root_box, &b.root_box, sizeof a.root_box), 0);
   EXPECT_EQ(std::memcmp(&a.root_origin, &b.root_origin, sizeof a.root_origin), 0);
@@ -133,13 +135,13 @@ TEST(SparseFused, PrepareRunUsesTheSameBytes) {
   ASSERT_TRUE(same_bytes(m.sparse_nodes, two_steps.sparse_nodes));
   ASSERT_EQ(m.sparse_prims.size(), two_steps.sparse_prims.size());
   ASSERT_EQ(m.info.sparse.prim_refs, two_steps.sparse_params.prim_refs);
-  const std::uint32_t k = m.info.sparse.refs_per_word_log2;
-  ASSERT_EQ(k, two_steps.sparse_params.refs_per_word_log2);
+  const std::uint32_t k = m.info.sparse.ref_narrow;
+  ASSERT_EQ(k, two_steps.sparse_params.ref_narrow);
   std::vector<std::int32_t> slots(m.info.sparse.prim_refs), prims(slots.size()), ids(slots.size());
   for (std::size_t r = 0; r < prims.size(); ++r) {
-    slots[r] = sparse_ref_at(m.sparse_prims, k, r);
+    slots[r] = sparse_ref_at(m, k, r);
     prims[r] = m.slot_prims[static_cast<std::size_t>(slots[r])];
-    ids[r] = sparse_ref_at(two_steps.sparse_prims, k, r);
+    ids[r] = sparse_ref_at(two_steps, k, r);
   }
   for (const OctSparseNode& n : m.sparse_nodes)
     if (n.meta & OCT_SPARSE_LEAF_BIT)

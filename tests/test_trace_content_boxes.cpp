@@ -72,7 +72,7 @@ std::size_t expect_boxes_hold(const Scene& scene, const PreparedScene& p) {
       for (std::uint32_t i = 0; i < (n.meta & ~OCT_SPARSE_LEAF_BIT); ++i) {
         // A reference is a slot; the scene knows the primitive in it.
         const auto id = static_cast<std::size_t>(p.slot_prims[static_cast<std::size_t>(
-            sparse_ref_at(p.sparse_prims, p.info.sparse.refs_per_word_log2, n.first + i))]);
+            sparse_ref_at(p, p.info.sparse.ref_narrow, n.first + i))]);
         double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
         if (id < triangles) {
           for (std::uint32_t v : scene.triangles[id].v)
@@ -129,12 +129,11 @@ TEST(SparseContentBoxes, UsedForScenesWithTriangles) {
     const PreparedScene p = sparse_run(load_scene(spec)).prepared;
     const bool cloud = std::string(spec).find("points") != std::string::npos;
     EXPECT_EQ(p.info.sparse.content_boxes, cloud ? 0u : 1u);
-    // The references in words of 2^k (octree/sparse/format.h).
-    const std::uint64_t words =
-        sparse_ref_words(p.info.sparse.prim_refs, p.info.sparse.refs_per_word_log2);
-    EXPECT_EQ(p.sparse_prims.size(), words);
-    EXPECT_EQ(p.layout_stats.bytes,
-              std::uint64_t{p.info.sparse.node_count} * (cloud ? 8 : 16) + words * 4);
+    // The references at their width (octree/sparse/format.h).
+    const std::uint32_t narrow = p.info.sparse.ref_narrow;
+    EXPECT_EQ(sparse_ref_capacity(p, narrow), p.info.sparse.prim_refs);
+    EXPECT_EQ(p.layout_stats.bytes, std::uint64_t{p.info.sparse.node_count} * (cloud ? 8 : 16) +
+                                        std::uint64_t{p.info.sparse.prim_refs} * (4u >> narrow));
   }
 }
 

@@ -1,8 +1,8 @@
 // The sparse layout's leaf references at each of their widths (core/kernel/octree/sparse/format.h:
-// 8, 16 or 32 bits, packed into words, by the largest reference): scenes whose largest slot needs
-// each width trace on every backend here exactly as the hash layout does (its leaf lists are a
-// separate 32-bit matrix), and the upload refuses a width out of range, a word count short of the
-// references, and a packed reference that names no primitive.
+// 8, 16 or 32 bits, in sparse_prims8, sparse_prims16 or sparse_prims, by the largest reference):
+// scenes whose largest slot needs each width trace on every backend here exactly as the hash
+// layout does (its leaf lists are a separate 32-bit matrix), and the upload refuses a width out of
+// range, a buffer short of the references, and a reference that names no primitive.
 #include <gtest/gtest.h>
 
 #include <bit>
@@ -46,7 +46,7 @@ void expect_widths_trace_like_hash(const std::string& backend_name) {
     SCOPED_TRACE(backend_name + " " + spec);
     const Scene s = load_scene(spec);
     const PreparedScene sparse = prepared(s, Layout::Sparse);
-    ASSERT_EQ(sparse.info.sparse.refs_per_word_log2, k) << "the scene no longer needs this width";
+    ASSERT_EQ(sparse.info.sparse.ref_narrow, k) << "the scene no longer needs this width";
     const std::vector<OctRay> rays = test::probe_rays(s, 4096, 11);
     const std::vector<OctHit> a = trace(*backend, sparse, rays);
     const std::vector<OctHit> b = trace(*backend, prepared(s, Layout::Hash), rays);
@@ -93,22 +93,23 @@ std::string upload_error(const PreparedScene& p) {
 
 TEST(SparseReferences, UploadRefusesAWidthCountOrIdOutOfRange) {
   const PreparedScene good = prepared(load_scene("builtin:boxes"), Layout::Sparse);
-  ASSERT_EQ(good.info.sparse.refs_per_word_log2, 2u);
+  ASSERT_EQ(good.info.sparse.ref_narrow, 2u);
   ASSERT_GT(good.info.sparse.prim_refs, 4u);
   EXPECT_EQ(upload_error(good), "");
 
   PreparedScene p = good;
-  p.info.sparse.refs_per_word_log2 = 3u;
-  EXPECT_NE(upload_error(p).find("refs_per_word_log2 is 3"), std::string::npos) << upload_error(p);
+  p.info.sparse.ref_narrow = 3u;
+  EXPECT_NE(upload_error(p).find("ref_narrow is 3"), std::string::npos) << upload_error(p);
 
-  // Read as 32-bit references, the words are a quarter of what the references need.
+  // Said to be 32-bit references, which the one-entry sparse_prims does not hold.
   p = good;
-  p.info.sparse.refs_per_word_log2 = 0u;
-  EXPECT_NE(upload_error(p).find("sparse_prims (words)"), std::string::npos) << upload_error(p);
+  p.info.sparse.ref_narrow = 0u;
+  EXPECT_NE(upload_error(p).find("sparse_prims entries but the buffer holds 1"), std::string::npos)
+      << upload_error(p);
 
-  // The second 8-bit field of the first word set to the primitive count.
+  // The second reference set to the primitive count.
   p = good;
-  p.sparse_prims[0] = (p.sparse_prims[0] & ~0xff00u) | ((p.info.prim_count & 0xffu) << 8);
+  p.sparse_prims8[1] = static_cast<std::uint8_t>(p.info.prim_count);
   ASSERT_LT(p.info.prim_count, 256u);
   EXPECT_NE(upload_error(p).find("sparse leaf reference 1 names primitive " +
                                  std::to_string(p.info.prim_count)),

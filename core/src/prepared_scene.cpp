@@ -183,9 +183,8 @@ void check_sparse_links(const PreparedScene& scene, const std::string& backend) 
       throw Error(fmt::format("{} upload: sparse node {} reaches {} {} of {}", backend, k, what,
                               end, limit));
   }
-  const std::uint32_t k = i.sparse.refs_per_word_log2;
   for (std::uint32_t r = 0; r < i.sparse.prim_refs; ++r) {
-    const std::int32_t id = sparse_ref_at(scene.sparse_prims, k, r);
+    const std::int32_t id = sparse_ref_at(scene, i.sparse.ref_narrow, r);
     if (id < 0 || static_cast<std::uint32_t>(id) >= i.prim_count)
       throw Error(fmt::format("{} upload: sparse leaf reference {} names primitive {} of {}",
                               backend, r, id, i.prim_count));
@@ -282,11 +281,12 @@ void check_prepared_scene(const PreparedScene& scene, const std::string& backend
            scene.hash_nodes.size());
   }
   within("sparse_nodes", i.sparse.node_count, scene.sparse_nodes.size());
-  if (i.sparse.refs_per_word_log2 > 2u)
-    throw Error(fmt::format("{} upload: sparse refs_per_word_log2 is {}, not 0, 1 or 2", backend,
-                            i.sparse.refs_per_word_log2));
-  within("sparse_prims (words)", sparse_ref_words(i.sparse.prim_refs, i.sparse.refs_per_word_log2),
-         scene.sparse_prims.size());
+  if (i.sparse.ref_narrow > 2u)
+    throw Error(fmt::format("{} upload: sparse ref_narrow is {}, not 0, 1 or 2", backend,
+                            i.sparse.ref_narrow));
+  within(i.sparse.ref_narrow == 0 ? "sparse_prims"
+                                  : (i.sparse.ref_narrow == 1 ? "sparse_prims16" : "sparse_prims8"),
+         i.sparse.prim_refs, sparse_ref_capacity(scene, i.sparse.ref_narrow));
   if (i.layout == OCT_LAYOUT_SPARSE) {
     check_sparse_links(scene, backend);
     // The walk enters a node only where the ray meets its content box, so a box that does not

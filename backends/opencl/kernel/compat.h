@@ -36,6 +36,8 @@
 /* float4 is built in and 16-byte aligned, as the host's alignas(16) struct is. */
 typedef uint uint32_t;
 typedef int int32_t;
+typedef ushort uint16_t;
+typedef uchar uint8_t;
 
 /* Scalar math. With -cl-fp32-correctly-rounded-divide-sqrt (passed when the device reports
  * CL_FP_CORRECTLY_ROUNDED_DIVIDE_SQRT) sqrt and `/` are correctly rounded as on the host;

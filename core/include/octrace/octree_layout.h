@@ -75,19 +75,28 @@ struct PackedLayout {
 std::uint64_t linear_node_count(int depth);
 // Bytes of the linear layout for a tree before it is allocated.
 std::uint64_t linear_layout_bytes(int depth, std::uint64_t leaves, std::uint32_t leaf_rows);
-// OctSparseParams.refs_per_word_log2 for a tree whose largest leaf reference is `largest`: 2
-// (8-bit references) up to 255, 1 (16-bit) up to 65535, 0 (32-bit) above.
-std::uint32_t sparse_refs_per_word_log2(std::uint32_t largest);
-// Words of sparse_prims for `refs` references packed 2^k to a word.
-std::uint64_t sparse_ref_words(std::uint64_t refs, std::uint32_t k);
+// OctSparseParams.ref_narrow for a tree whose largest leaf reference is `largest`: 2 (8-bit
+// references, sparse_prims8) up to 255, 1 (16-bit, sparse_prims16) up to 65535, 0 (32-bit,
+// sparse_prims) above.
+std::uint32_t sparse_ref_narrow(std::uint32_t largest);
 // Bytes of the sparse layout: 16 per stored node (its record and its content box), and its leaf
-// references at the width that holds `largest_ref`, in whole words.
+// references at the width that holds `largest_ref`.
 std::uint64_t sparse_layout_bytes(std::uint64_t nodes, std::uint64_t refs,
                                   std::uint32_t largest_ref);
-// Leaf reference r of a sparse_prims buffer packed 2^k to a word (the kernel's
-// sparse_ref_in_word); r must be below the buffer's references.
-std::int32_t sparse_ref_at(const HostBuffer<std::uint32_t>& words, std::uint32_t k,
-                           std::uint64_t r);
+// Entries of the reference buffer that `narrow` names, in a PackedLayout or a PreparedScene.
+template <class Buffers>
+std::size_t sparse_ref_capacity(const Buffers& b, std::uint32_t narrow) {
+  return narrow == 0 ? b.sparse_prims.size()
+                     : (narrow == 1 ? b.sparse_prims16.size() : b.sparse_prims8.size());
+}
+// Leaf reference r, as the kernel's sparse_leaf_prim reads it; r below sparse_ref_capacity.
+template <class Buffers>
+std::int32_t sparse_ref_at(const Buffers& b, std::uint32_t narrow, std::uint64_t r) {
+  const auto i = static_cast<std::size_t>(r);
+  return narrow == 0
+             ? b.sparse_prims[i]
+             : (narrow == 1 ? std::int32_t{b.sparse_prims16[i]} : std::int32_t{b.sparse_prims8[i]});
+}
 
 // The thesis's own accounting (section 3.3.3, Table 1): a full tree of height h has 8^h leaves and
 // 8^(h-1) internal nodes in its formula; memory in indices = full tree + leaves * rows.

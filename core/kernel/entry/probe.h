@@ -16,7 +16,7 @@
   X(OctLeafMatrixParams, rows) X(OctLeafMatrixParams, columns)                                  \
   X(OctSparseNode, meta) X(OctSparseNode, first) X(OctSparseParams, node_count)                 \
   X(OctSparseParams, prim_refs) X(OctSparseParams, content_boxes)                              \
-  X(OctSparseParams, refs_per_word_log2)                                                        \
+  X(OctSparseParams, ref_narrow)                                                                \
   X(OctSparseBounds, lo) X(OctSparseBounds, hi)                                                 \
   X(OctPrim, v0) X(OctPrim, v1) X(OctPrim, v2) X(OctPrim, meta)                                 \
   X(OctPrimNormals, n0) X(OctPrimNormals, n1) X(OctPrimNormals, n2)                             \

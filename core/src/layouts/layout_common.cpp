@@ -152,25 +152,14 @@ std::uint64_t linear_layout_bytes(int depth, std::uint64_t leaves, std::uint32_t
                  sat_mul(sat_mul(leaves, leaf_rows), kMatrixEntryBytes));
 }
 
-std::uint32_t sparse_refs_per_word_log2(std::uint32_t largest) {
+std::uint32_t sparse_ref_narrow(std::uint32_t largest) {
   return largest <= 0xffu ? 2u : largest <= 0xffffu ? 1u : 0u;
-}
-
-std::uint64_t sparse_ref_words(std::uint64_t refs, std::uint32_t k) {
-  return (refs >> k) + ((refs & ((std::uint64_t{1} << k) - 1)) != 0);
 }
 
 std::uint64_t sparse_layout_bytes(std::uint64_t nodes, std::uint64_t refs,
                                   std::uint32_t largest_ref) {
   return sat_add(sat_mul(nodes, sizeof(OctSparseNode) + sizeof(OctSparseBounds)),
-                 sat_mul(sparse_ref_words(refs, sparse_refs_per_word_log2(largest_ref)),
-                         sizeof(std::uint32_t)));
-}
-
-std::int32_t sparse_ref_at(const HostBuffer<std::uint32_t>& words, std::uint32_t k,
-                           std::uint64_t r) {
-  return sparse_ref_in_word(words[static_cast<std::size_t>(r >> k)], static_cast<std::uint32_t>(r),
-                            k);
+                 sat_mul(refs, sizeof(std::int32_t) >> sparse_ref_narrow(largest_ref)));
 }
 
 // The thesis writes the full tree of height h as 8^h leaves plus 8^(h-1) internal nodes, which

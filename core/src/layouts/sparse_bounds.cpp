@@ -121,9 +121,9 @@ struct BoundsWalk {
   const PreparedScene& scene;
   std::size_t nodes;
   std::size_t prim_count;
-  std::uint32_t refs_per_word_log2;  // of sparse_prims, at most 2
-  std::size_t refs;                  // leaf references that sparse_prims holds
-  const PrimBox* prims;              // by primitive id
+  std::uint32_t ref_narrow;  // OctSparseParams.ref_narrow, at most 2
+  std::size_t refs;          // leaf references its buffer holds
+  const PrimBox* prims;      // by primitive id
   OctSparseBounds* out;
 
   ExactBox leaf(const OctSparseNode& n) const {
@@ -132,7 +132,7 @@ struct BoundsWalk {
     for (std::uint32_t i = 0; i < count; ++i) {
       const std::size_t r = std::size_t{n.first} + i;
       if (r >= refs) break;
-      const std::int32_t id = sparse_ref_at(scene.sparse_prims, refs_per_word_log2, r);
+      const std::int32_t id = sparse_ref_at(scene, ref_narrow, r);
       if (id < 0 || static_cast<std::size_t>(id) >= prim_count) continue;
       const PrimBox& p = prims[id];
       b.add(ExactBox{{p.lo[0], p.lo[1], p.lo[2]}, {p.hi[0], p.hi[1], p.hi[2]}});
@@ -194,11 +194,12 @@ HostBuffer<OctSparseBounds> sparse_bounds_of(const PreparedScene& scene) {
   prims.reset(prim_count);
   for_blocks(prim_count,
              [&](std::size_t id) { prims[id] = prim_box(scene, id, first_sphere, origin); });
-  // A word count or width out of range, which check_prepared_scene reports, reads fewer references.
-  const std::uint32_t k = std::min(info.sparse.refs_per_word_log2, 2u);
+  // A width or a reference count out of range, which check_prepared_scene reports, reads fewer
+  // references.
+  const std::uint32_t narrow = std::min(info.sparse.ref_narrow, 2u);
   const std::size_t refs =
-      std::min<std::size_t>(info.sparse.prim_refs, scene.sparse_prims.size() << k);
-  const BoundsWalk walk{scene, nodes, prim_count, k, refs, prims.data(), out.data()};
+      std::min<std::size_t>(info.sparse.prim_refs, sparse_ref_capacity(scene, narrow));
+  const BoundsWalk walk{scene, nodes, prim_count, narrow, refs, prims.data(), out.data()};
   walk.node(0, info.root_box, 0);
   return out;
 }

@@ -71,27 +71,29 @@ std::uint64_t checked_bytes(std::uint64_t tree_nodes, std::uint64_t count, std::
         "the sparse layout for {} octree nodes needs {:.1f} MiB ({} nodes x {} bytes plus {} leaf "
         "references x {} bytes), over the limit of {:.1f} MiB; use a smaller --max-depth or a "
         "larger --max-prims-per-leaf",
-        tree_nodes, mib(bytes), count, kSparseNodeBytes, refs,
-        4u >> sparse_refs_per_word_log2(largest), mib(limits.max_bytes)));
+        tree_nodes, mib(bytes), count, kSparseNodeBytes, refs, 4u >> sparse_ref_narrow(largest),
+        mib(limits.max_bytes)));
   return bytes;
 }
 
-// The leaf references, as the kernel reads them: 2^k to a word (format.h), each word written from
-// its own references.
+// The leaf references, as the kernel reads them: in the buffer of the narrowest width that holds
+// the largest (format.h); the other two keep one entry (prepare_scene's never_empty).
+template <class T, class Ids>
+void fill_refs(const Ids& ids, std::size_t refs, HostBuffer<T>& out) {
+  out = sized_for_filling<T>(refs);
+  for_blocks(refs, [&](std::size_t r) { out[r] = static_cast<T>(ids[r]); });
+}
+
 template <class Ids>
 void copy_refs(const Ids& ids, std::size_t refs, std::uint32_t largest, PackedLayout& out) {
-  const std::uint32_t k = sparse_refs_per_word_log2(largest);
-  const auto words = static_cast<std::size_t>(sparse_ref_words(refs, k));
-  out.sparse_params.refs_per_word_log2 = k;
-  out.sparse_prims = sized_for_filling<std::uint32_t>(words);
-  const std::uint32_t bits = 32u >> k;
-  for_blocks(words, [&](std::size_t w) {
-    std::uint32_t word = 0;
-    const std::size_t first = w << k, end = std::min(refs, (w + 1) << k);
-    for (std::size_t r = first; r < end; ++r)
-      word |= static_cast<std::uint32_t>(ids[r]) << ((r - first) * bits);
-    out.sparse_prims[w] = word;
-  });
+  const std::uint32_t narrow = sparse_ref_narrow(largest);
+  out.sparse_params.ref_narrow = narrow;
+  if (narrow == 0)
+    fill_refs(ids, refs, out.sparse_prims);
+  else if (narrow == 1)
+    fill_refs(ids, refs, out.sparse_prims16);
+  else
+    fill_refs(ids, refs, out.sparse_prims8);
 }
 
 // The references' checks and copy, before the nodes are written: the layout's bytes.

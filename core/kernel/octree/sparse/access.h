@@ -90,22 +90,22 @@ oct_device_inline void sparse_node(oct_private const OctKernelGlobals* kg, int h
   out->key = 0u;
 }
 
-/* Leaf reference r of sparse_prims (format.h), given the word that holds it, word r >> k, where
- * k is OctSparseParams.refs_per_word_log2: the (r mod 2^k)-th field of 32 / 2^k bits. With k = 0
- * that is the whole word, so an all-ones word reads as -1. The host reads the buffer with this
- * function too (sparse_prims_at, core/src/layouts). */
-oct_device_inline int sparse_ref_in_word(uint32_t word, uint32_t r, uint32_t k) {
-  uint32_t bits = 32u >> k;
-  uint32_t field = r & ((1u << k) - 1u);
-  return (int)((word >> (field * bits)) & (0xffffffffu >> (32u - bits)));
+/* The i-th primitive of a leaf, from the reference buffer that `narrow` names (format.h,
+ * OctSparseParams.ref_narrow): one load of 4, 2 or 1 bytes. A caller that has tested the scene's
+ * ref_narrow once passes the constant 0 for 32-bit references, which leaves the load alone. */
+oct_device_inline_always int sparse_leaf_prim_at(oct_private const OctKernelGlobals* kg,
+                                                 oct_private const OctNodeRef* leaf, uint32_t i,
+                                                 uint32_t narrow) {
+  if (i >= leaf->key) return -1;
+  int r = leaf->leaf + (int)i;
+  if (narrow == 0u) return oct_fetch(kg, sparse_prims, r);
+  if (narrow == 1u) return (int)oct_fetch(kg, sparse_prims16, r);
+  return (int)oct_fetch(kg, sparse_prims8, r);
 }
 
 oct_device_inline int sparse_leaf_prim(oct_private const OctKernelGlobals* kg,
                                        oct_private const OctNodeRef* leaf, uint32_t i) {
-  if (i >= leaf->key) return -1;
-  uint32_t k = kg->info.sparse.refs_per_word_log2;
-  uint32_t r = (uint32_t)leaf->leaf + i;
-  return sparse_ref_in_word(oct_fetch(kg, sparse_prims, (int)(r >> k)), r, k);
+  return sparse_leaf_prim_at(kg, leaf, i, kg->info.sparse.ref_narrow);
 }
 
 #endif

@@ -9,14 +9,14 @@
  * Accessors in octree/sparse/access.h.
  *
  *   sparse_nodes  node 0 is the root; the stored children of a node are contiguous
- *   sparse_prims  every leaf's primitive ids, leaf after leaf, ascending within a leaf, packed
- *                 into 32-bit words at the narrowest of 8, 16 or 32 bits that holds the largest
- *                 id (OctSparseParams.refs_per_word_log2; reference r is bits (r mod n) * 32 / n
- *                 up of word r / n, for n references per word)
+ *   sparse_prims  every leaf's primitive ids, leaf after leaf, ascending within a leaf, as 32-bit
+ *                 references; or, when the largest id fits, the same in sparse_prims16 (16-bit)
+ *                 or sparse_prims8 (8-bit), and the other two buffers hold one unused entry
+ *                 (OctSparseParams.ref_narrow says which buffer)
  *   sparse_bounds each node's content box (OctSparseBounds), at the node's index
  *
  * Memory: 16 bytes per existing node (record and content box) plus 1, 2 or 4 bytes per leaf
- * reference (a scene of up to 256, up to 65536, or more primitives), rounded up to a word. */
+ * reference (a largest primitive id up to 255, up to 65535, or above). */
 #ifndef OCT_KERNEL_OCTREE_SPARSE_FORMAT_H
 #define OCT_KERNEL_OCTREE_SPARSE_FORMAT_H
 
@@ -36,17 +36,16 @@ typedef struct OctSparseNode {
 } OctSparseNode;
 OCT_STATIC_ASSERT(sizeof(OctSparseNode) == 8, oct_sparse_node_size);
 
-/* bytes 0..3 node_count (entries of sparse_nodes), 4..7 prim_refs (leaf references in
- * sparse_prims, which holds ceil(prim_refs / 2^refs_per_word_log2) words),
+/* bytes 0..3 node_count (entries of sparse_nodes), 4..7 prim_refs (leaf references),
  * 8..11 content_boxes (1: sparse_bounds holds every node's content box and the walk tests them;
  * 0: the walk ignores sparse_bounds; prepare_scene sets 1 for scenes with triangles: on the point
- * clouds the test cost more than it culled), 12..15 refs_per_word_log2 (0: 32-bit references, 1:
- * 16-bit, 2: 8-bit). 16 bytes. */
+ * clouds the test cost more than it culled), 12..15 ref_narrow (where the leaf references are:
+ * 0 sparse_prims, 32-bit; 1 sparse_prims16; 2 sparse_prims8). 16 bytes. */
 typedef struct OctSparseParams {
   uint32_t node_count;
   uint32_t prim_refs;
   uint32_t content_boxes;
-  uint32_t refs_per_word_log2;
+  uint32_t ref_narrow;
 } OctSparseParams;
 OCT_STATIC_ASSERT(sizeof(OctSparseParams) == 16, oct_sparse_params_size);
 
@@ -65,7 +64,9 @@ typedef struct OctSparseBounds {
 } OctSparseBounds;
 OCT_STATIC_ASSERT(sizeof(OctSparseBounds) == 8, oct_sparse_bounds_size);
 
-#define OCT_SPARSE_BUFFERS(X) \
-  X(OctSparseNode, sparse_nodes) X(uint32_t, sparse_prims) X(OctSparseBounds, sparse_bounds)
+#define OCT_SPARSE_BUFFERS(X)    \
+  X(OctSparseNode, sparse_nodes) \
+  X(int32_t, sparse_prims)       \
+  X(uint16_t, sparse_prims16) X(uint8_t, sparse_prims8) X(OctSparseBounds, sparse_bounds)
 
 #endif
