@@ -25,6 +25,7 @@
 #include "octrace/reference.h"
 #include "octrace/registry.h"
 #include "octrace/scenes.h"
+#include "trace_on.h"
 
 namespace octrace {
 namespace {
@@ -75,10 +76,7 @@ std::vector<OctRay> down_rays(float lo, float hi, int n) {
 
 std::vector<OctHit> trace(Backend& backend, const PreparedScene& p,
                           const std::vector<OctRay>& rays) {
-  auto ds = backend.upload(p);
-  std::vector<OctHit> hits;
-  backend.trace(*ds, rays, hits);
-  return hits;
+  return test::trace_on(backend, p, rays);
 }
 
 // Bit for bit; returns the rays that hit.

@@ -17,6 +17,7 @@
 #include "octrace/registry.h"
 #include "octrace/scenes.h"
 #include "test_support.h"
+#include "trace_on.h"
 
 namespace octrace {
 namespace {
@@ -26,14 +27,6 @@ PreparedScene prepared(const Scene& s, Layout layout) {
   o.layout = layout;
   o.traversal = Traversal::Ordered;
   return prepare_run(s, o).prepared;
-}
-
-std::vector<OctHit> trace(Backend& backend, const PreparedScene& p,
-                          const std::vector<OctRay>& rays) {
-  auto ds = backend.upload(p);
-  std::vector<OctHit> hits;
-  backend.trace(*ds, rays, hits);
-  return hits;
 }
 
 void expect_widths_trace_like_hash(const std::string& backend_name) {
@@ -48,8 +41,8 @@ void expect_widths_trace_like_hash(const std::string& backend_name) {
     const PreparedScene sparse = prepared(s, Layout::Sparse);
     ASSERT_EQ(sparse.info.sparse.ref_narrow, k) << "the scene no longer needs this width";
     const std::vector<OctRay> rays = test::probe_rays(s, 4096, 11);
-    const std::vector<OctHit> a = trace(*backend, sparse, rays);
-    const std::vector<OctHit> b = trace(*backend, prepared(s, Layout::Hash), rays);
+    const std::vector<OctHit> a = test::trace_on(*backend, sparse, rays);
+    const std::vector<OctHit> b = test::trace_on(*backend, prepared(s, Layout::Hash), rays);
     ASSERT_EQ(a.size(), rays.size());
     ASSERT_EQ(b.size(), rays.size());
     std::size_t hits = 0, differing = 0;
