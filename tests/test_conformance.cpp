@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <tbb/parallel_for.h>
 
+#include <bit>
 #include <cmath>
 #include <cstdio>
 #include <functional>
@@ -295,6 +296,34 @@ TEST_P(Conformance, MatchesTbbImage) {
   for (std::size_t i = 0; i < a.size(); ++i) differ += a[i].hit.prim != b[i].hit.prim;
   EXPECT_LE(differ, a.size() / 10000 + 1);
   EXPECT_GE(image_psnr(a, b), 50.0);
+}
+
+// The walk, not only its answers: a ray whose hit is TBB's bit for bit (the same primitive and
+// t) visited as many nodes as it did on TBB, whose packets count each lane's nodes as the one-ray
+// walk does (tests/test_tbb_packets.cpp). A backend that walked cells it could skip (a lost early
+// exit, a content box not tested) and still found the same hits fails here, not in the tests
+// above. Nearly every ray must be such a ray, so the comparison covers the walk.
+TEST_P(Conformance, SameHitVisitsTbbsNodes) {
+  if (backend_->name() == "tbb") GTEST_SKIP() << "TBB is the baseline of this comparison";
+  auto tbb = create_backend("tbb");
+  auto tds = tbb->upload(run_.prepared);
+  std::vector<OctHit> a, b;
+  backend_->trace(*ds_, fx_->rays, a);
+  tbb->trace(*tds, fx_->rays, b);
+  ASSERT_EQ(a.size(), fx_->rays.size());
+  ASSERT_EQ(b.size(), fx_->rays.size());
+  std::size_t same = 0, differ = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (a[i].prim != b[i].prim ||
+        std::bit_cast<std::uint32_t>(a[i].t) != std::bit_cast<std::uint32_t>(b[i].t))
+      continue;
+    ++same;
+    if (a[i].nodes_visited != b[i].nodes_visited && ++differ <= 5)
+      ADD_FAILURE() << "ray " << i << " (prim " << a[i].prim << "): " << a[i].nodes_visited
+                    << " nodes on " << backend_->name() << ", " << b[i].nodes_visited << " on tbb";
+  }
+  EXPECT_EQ(differ, 0u) << "of " << same << " rays with TBB's hit";
+  EXPECT_GE(same, a.size() - a.size() / 100) << "rays whose hit is TBB's bit for bit";
 }
 
 std::vector<std::size_t> scene_indices() {
