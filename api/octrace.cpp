@@ -169,6 +169,12 @@ void build_stats(RendererData& d) {
                  {"leaves", st.leaves},       {"empty_leaves", st.empty_leaves},
                  {"internal", st.internal},   {"depth", st.depth},
                  {"leaf_refs", st.leaf_refs}, {"bytes", st.bytes}};
+  // The sparse layout's leaf corners, a copy of the triangles' corners apart from the layout's
+  // bytes (core/kernel/octree/sparse/format.h); 0 where the scene has none.
+  const OctSceneInfo& info = d.run.prepared.info;
+  j["octree"]["leaf_corner_bytes"] = (info.sparse.flags & OCT_SPARSE_LEAF_CORNERS) != 0u
+                                         ? sparse_corner_bytes(info.sparse.prim_refs)
+                                         : 0u;
   j["primitives"] = d.scene.primitive_count();
   // The names are for people and scripts; the mask is the kernel's own view of the same bits.
   j["features"] = feature_names(d.run.prepared.info.features);
@@ -289,6 +295,7 @@ Renderer::Renderer(const Scene& scene, const Settings& settings)
   d.popts = detail::pipeline_options(settings, s);
   d.backend = create_backend(settings.backend, detail::backend_options(settings));
   detail::check_device_option(settings.device, d.backend->name());
+  d.popts.leaf_corners = d.backend->traces_packets();
   d.run = prepare_run(s, d.popts);
   const auto t_up = std::chrono::steady_clock::now();
   // The buffers are not needed here again (stats read only info and layout_stats), so a backend

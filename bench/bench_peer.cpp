@@ -13,6 +13,9 @@
 // stores id and t). So each octrace configuration gets two rows: "frame" (the full render call, as
 // above) and "trace" (the backend's trace call on the same precomputed rays, storing an OctHit per
 // ray: the work Embree's loop does, plus octrace's per-ray counters, which every variant keeps).
+// The trace call gets the rays in the order Embree's loop takes them, 8x8 pixel tiles
+// (embree::tile_order; before 2026-12-24 it got them in row order, 2-3% slower on the meshes,
+// docs/benchmarks.md).
 //
 // Before anything of a scene is timed: Embree's and octrace's hits are judged against the
 // double-precision reference on a sample of rays (any octrace mismatch aborts, as in
@@ -186,7 +189,7 @@ std::string ratio(double a, double b) { return b > 0 ? fmt::format("{:.3f}", a /
 int run(int argc, char** argv) {
   CLI::App app{"octrace against Intel Embree 3: same scenes, same primary rays, same threads"};
   std::vector<std::string> scenes, backends{"tbb"}, layouts{"linear", "hash", "sparse"},
-      traversals{"bfs", "ordered"}, slot_orders{"auto"};
+      traversals{"bfs", "ordered"}, slot_orders{"auto"}, leaf_corners{"on"};
   unsigned width = 512, height = 512;
   int frames = 10, build_repeats = 3, max_depth = 6, max_prims = 12, points_max_prims = 12;
   int threads = 0;
@@ -209,6 +212,11 @@ int run(int argc, char** argv) {
                  "<layout>/id-slots)")
       ->delimiter(',')
       ->check(CLI::IsMember({"auto", "morton", "id"}));
+  app.add_option("--leaf-corners", leaf_corners,
+                 "the sparse layout's leaf corners (PipelineOptions::leaf_corners): on (the "
+                 "default), off (rows named sparse/no-corners; other layouts have none)")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"on", "off"}));
   app.add_option("--width", width);
   app.add_option("--height", height);
   app.add_option("--frames", frames, "timed frames per tracer, after one warm-up");
@@ -247,11 +255,15 @@ int run(int argc, char** argv) {
   if (frames < 1) throw OptionError("--frames", "must be at least 1");
   if (build_repeats < 1) throw OptionError("--build-repeats", "must be at least 1");
   if (threads < 0) throw OptionError("--threads", "must be 0 (all) or a thread count");
-  std::vector<std::tuple<Layout, Traversal, std::string>> configs;  // names checked first
+  // Names checked first.
+  std::vector<std::tuple<Layout, Traversal, std::string, bool>> configs;
   for (const auto& l : layouts)
     for (const auto& t : traversals)
       for (const auto& so : slot_orders)
-        configs.emplace_back(parse_layout(l), parse_traversal(t), so);
+        for (const auto& lc : leaf_corners) {
+          if (lc == "off" && parse_layout(l) != Layout::Sparse) continue;
+          configs.emplace_back(parse_layout(l), parse_traversal(t), so, lc == "on");
+        }
 
   const bool interleaved = timing == "interleaved";
   const int nthreads = threads > 0 ? threads : tbb::info::default_concurrency();
@@ -274,6 +286,11 @@ int run(int argc, char** argv) {
     const FrameParams frame =
         make_frame(*scene.camera, scene.lights, scene.background, width, height);
     const std::vector<OctRay> rays = camera_rays(frame);
+    // octrace's trace call takes the rays in Embree's loop order (8x8 tiles): the same rays in the
+    // same order. Its hit k is then pixel order[k]'s.
+    const std::vector<std::uint32_t> order = embree::tile_order(width, height);
+    std::vector<OctRay> tiled_rays(rays.size());
+    for (std::size_t k = 0; k < order.size(); ++k) tiled_rays[k] = rays[order[k]];
     const ReferenceTracer ref(scene);
     const bench::ReferenceSample sample = bench::reference_sample(ref, rays, validate_rays);
 
@@ -323,7 +340,7 @@ int run(int argc, char** argv) {
     // octrace: every configuration built, uploaded, rendered once and validated.
     std::vector<OctConfig> octs;
     for (const auto& lb : live)
-      for (const auto& [layout, traversal, slots] : configs) {
+      for (const auto& [layout, traversal, slots, corners] : configs) {
         Backend* backend = lb.backend.get();
         const RaysOnly rays_only(lb.rays_only);
         OctConfig c;
@@ -332,7 +349,8 @@ int run(int argc, char** argv) {
         c.row.scene = spec;
         c.row.prims = scene.prim_count();
         c.row.backend = lb.name;
-        c.row.layout = layout_name(layout) + (slots == "auto" ? "" : "/" + slots + "-slots");
+        c.row.layout = layout_name(layout) + (slots == "auto" ? "" : "/" + slots + "-slots") +
+                       (corners ? "" : "/no-corners");
         c.row.traversal = traversal_name(traversal);
         const std::string what =
             fmt::format("{} octrace {} {} {}", spec, c.row.backend, c.row.layout, c.row.traversal);
@@ -341,6 +359,7 @@ int run(int argc, char** argv) {
         o.traversal = traversal;
         o.slots = slots == "auto" ? SlotOrder::Auto
                                   : (slots == "morton" ? SlotOrder::Morton : SlotOrder::Id);
+        o.leaf_corners = corners;
         o.octree.max_depth = max_depth;
         o.octree.max_prims_per_leaf = points ? points_max_prims : max_prims;
         o.limits.max_bytes = static_cast<std::uint64_t>(max_layout_mb * 1024 * 1024);
@@ -369,14 +388,19 @@ int run(int argc, char** argv) {
         c.row.ref = bench::require_sample(what, ref, rays, sample,
                                           [&](std::size_t i) { return pixels[i].hit; });
         std::vector<OctHit> traced;
-        backend->trace(*c.ds, rays, traced);
-        for (std::size_t i = 0; i < rays.size(); ++i)
-          if (traced[i].prim != pixels[i].hit.prim ||
-              (traced[i].prim >= 0 && traced[i].t != pixels[i].hit.t))
-            throw Error(fmt::format(
-                "{}: the trace call's hit of ray {} (prim {} t {}) is not the "
-                "frame's (prim {} t {})",
-                what, i, traced[i].prim, traced[i].t, pixels[i].hit.prim, pixels[i].hit.t));
+        backend->trace(*c.ds, tiled_rays, traced);
+        if (traced.size() != rays.size())
+          throw Error(fmt::format("{}: the trace call gave {} hits for {} rays", what,
+                                  traced.size(), rays.size()));
+        for (std::size_t k = 0; k < order.size(); ++k) {
+          const OctHit& h = traced[k];
+          const OctHit& want = pixels[order[k]].hit;
+          if (h.prim != want.prim || (h.prim >= 0 && h.t != want.t))
+            throw Error(
+                fmt::format("{}: the trace call's hit of pixel {} (prim {} t {}) is not the "
+                            "frame's (prim {} t {})",
+                            what, order[k], h.prim, h.t, want.prim, want.t));
+        }
         for (int m = 0; m < 2; ++m) {
           const Agreement a = compare_hits(ref, rays, pixels, *peer[m]);
           (m == 0 ? c.row.vs1 : c.row.vs8) = a;
@@ -418,7 +442,7 @@ int run(int argc, char** argv) {
       if ((k - ne) % 2 == 0)
         return time_frames(*c.backend, *c.ds, frame, 1, pixels).frame_ms.front();
       const auto t0 = std::chrono::steady_clock::now();
-      c.backend->trace(*c.ds, rays, hits);
+      c.backend->trace(*c.ds, tiled_rays, hits);
       return ms_since(t0);
     };
     if (interleaved) {
@@ -459,7 +483,8 @@ int run(int argc, char** argv) {
       "(no "
       "lights, mirrors or glass): octrace \"frame\" rows render (one ray per pixel, surface fetch, "
       "ambient shading, 48-byte pixel writes), octrace \"trace\" rows only intersect the same "
-      "precomputed rays (hit id, t and counters per ray), as Embree frames do. time = octrace / "
+      "precomputed rays (hit id, t and counters per ray), as Embree frames do, in Embree's order "
+      "(tile after tile). time = octrace / "
       "Embree median ms "
       "(above 1: Embree is faster); speed = octrace / Embree Mrays/s = 1 / time. Build: octrace's "
       "octree build plus layout packing, Embree's rtcCommitScene.{}",

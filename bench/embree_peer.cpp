@@ -182,4 +182,14 @@ void trace_frame(RTCScene scene, Mode mode, const std::vector<OctRay>& rays, uns
   });
 }
 
+std::vector<std::uint32_t> tile_order(unsigned width, unsigned height) {
+  std::vector<std::uint32_t> order;
+  order.reserve(std::size_t{width} * height);
+  for (unsigned y0 = 0; y0 < height; y0 += kTile)
+    for (unsigned x0 = 0; x0 < width; x0 += kTile)
+      for (unsigned y = y0; y < std::min(height, y0 + kTile); ++y)
+        for (unsigned x = x0; x < std::min(width, x0 + kTile); ++x) order.push_back(y * width + x);
+  return order;
+}
+
 }  // namespace octrace::bench::embree

@@ -56,4 +56,9 @@ const char* mode_name(Mode m);  // "rtcIntersect1", "rtcIntersect8"
 void trace_frame(RTCScene scene, Mode mode, const std::vector<OctRay>& rays, unsigned width,
                  unsigned height, std::size_t triangles, Hits& out);
 
+// The pixels of a width x height image in the order trace_frame takes them: tile after tile (the
+// tiles of 8x8 pixels in row order), each tile's rows top first. octrace's trace call gets the
+// rays in this order too, so that both tracers walk the same rays in the same order.
+std::vector<std::uint32_t> tile_order(unsigned width, unsigned height);
+
 }  // namespace octrace::bench::embree

@@ -172,7 +172,46 @@ void expect_same_pixels(const std::string& spec, std::uint32_t spp) {
 TEST(TbbPackets, RenderedPixels) {
   expect_same_pixels("builtin:default", 1);
   expect_same_pixels("builtin:room", 1);
+  // Triangles only: packets test some leaves from the leaf corners, and count their tests alike.
+  expect_same_pixels("builtin:sphere:3", 1);
   expect_same_pixels("builtin:points:4000", 2);
+}
+
+// The leaf corners (traverse_packet.h, packet_leaf_blocks) change no hit and no count: the same
+// packets with and without them give the same records, bit for bit, on scenes where the block
+// test takes some leaves and packet_prim the others.
+TEST(TbbPackets, LeafCornersChangeNoHit) {
+  std::vector<std::string> specs = {"builtin:sphere:3", "builtin:boxes"};
+  const auto bunny = test::model_path("bun_zipper_res4.ply");
+  if (std::filesystem::exists(bunny)) specs.push_back(bunny.string());
+  for (const std::string& spec : specs) {
+    SCOPED_TRACE(spec);
+    const Scene s = load_scene(spec);
+    PipelineOptions o;
+    o.layout = Layout::Sparse;
+    o.traversal = Traversal::Ordered;
+    const PreparedRun with = prepare_run(s, o);
+    o.leaf_corners = false;
+    const PreparedRun without = prepare_run(s, o);
+    ASSERT_NE(with.prepared.info.sparse.flags & OCT_SPARSE_LEAF_CORNERS, 0u);
+    ASSERT_EQ(without.prepared.info.sparse.flags & OCT_SPARSE_LEAF_CORNERS, 0u);
+    std::vector<OctRay> rays = packet_rays(s, with);
+    add_hard_lanes(rays);
+    const std::vector<OctHit> a = trace_tbb(with, rays, true);
+    const std::vector<OctHit> b = trace_tbb(without, rays, true);
+    ASSERT_EQ(a.size(), rays.size());
+    ASSERT_EQ(b.size(), rays.size());
+    std::size_t mismatches = 0, hits = 0;
+    for (std::size_t i = 0; i < rays.size(); ++i) {
+      hits += a[i].prim >= 0;
+      if (std::memcmp(&a[i], &b[i], sizeof(OctHit)) != 0 && ++mismatches <= 5)
+        ADD_FAILURE() << "ray " << i << ": with corners prim " << a[i].prim << " t " << a[i].t
+                      << " nodes " << a[i].nodes_visited << ", without prim " << b[i].prim << " t "
+                      << b[i].t << " nodes " << b[i].nodes_visited;
+    }
+    EXPECT_EQ(mismatches, 0u);
+    EXPECT_GT(hits, rays.size() / 8) << "the scene is barely hit; the test would prove little";
+  }
 }
 
 TEST(TbbPackets, Bunny) {

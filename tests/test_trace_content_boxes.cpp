@@ -128,7 +128,8 @@ TEST(SparseContentBoxes, UsedForScenesWithTriangles) {
     SCOPED_TRACE(spec);
     const PreparedScene p = sparse_run(load_scene(spec)).prepared;
     const bool cloud = std::string(spec).find("points") != std::string::npos;
-    EXPECT_EQ(p.info.sparse.content_boxes, cloud ? 0u : 1u);
+    EXPECT_EQ(p.info.sparse.flags & OCT_SPARSE_CONTENT_BOXES,
+              cloud ? 0u : OCT_SPARSE_CONTENT_BOXES);
     // The references at their width (octree/sparse/format.h).
     const std::uint32_t narrow = p.info.sparse.ref_narrow;
     EXPECT_EQ(sparse_ref_capacity(p, narrow), p.info.sparse.prim_refs);
@@ -153,7 +154,7 @@ TEST(SparseContentBoxes, UploadRefusesABoxThatDoesNotMatch) {
         << e.what();
   }
   p.sparse_bounds[leaf] = sparse_bounds_of(p)[leaf];
-  p.info.sparse.content_boxes = 2;
+  p.info.sparse.flags |= 4u;  // no such flag
   EXPECT_THROW(check_prepared_scene(p, "test"), Error);
 }
 
@@ -167,8 +168,8 @@ std::vector<OctHit> trace(const PreparedScene& p, const std::vector<OctRay>& ray
   return hits;
 }
 
-// The same rays with the boxes and without (content_boxes 0): the same primitive, t and flags for
-// every ray, never more nodes visited, and fewer in all.
+// The same rays with the boxes and without (OCT_SPARSE_CONTENT_BOXES cleared): the same primitive,
+// t and flags for every ray, never more nodes visited, and fewer in all.
 TEST(SparseContentBoxes, SameHitsFewerNodes) {
   for (const char* spec : {"builtin:sphere:3", "builtin:default"}) {
     SCOPED_TRACE(spec);
@@ -176,9 +177,9 @@ TEST(SparseContentBoxes, SameHitsFewerNodes) {
     PreparedRun run = sparse_run(s);
     const FrameParams frame = make_frame(*s.camera, s.lights, s.background, 97, 61);
     const std::vector<OctRay> rays = camera_rays(frame);
-    run.prepared.info.sparse.content_boxes = 1;
+    run.prepared.info.sparse.flags |= OCT_SPARSE_CONTENT_BOXES;
     const std::vector<OctHit> with = trace(run.prepared, rays);
-    run.prepared.info.sparse.content_boxes = 0;
+    run.prepared.info.sparse.flags &= ~OCT_SPARSE_CONTENT_BOXES;
     const std::vector<OctHit> without = trace(run.prepared, rays);
     ASSERT_EQ(with.size(), rays.size());
     ASSERT_EQ(without.size(), rays.size());
@@ -211,7 +212,7 @@ TEST(SparseContentBoxes, OpenclWalksTheNodesTbbWalks) {
   OCT_BACKEND_OR_SKIP(opencl, "opencl");
   const Scene s = load_scene("builtin:sphere:3");
   const PreparedRun run = sparse_run(s);
-  ASSERT_EQ(run.prepared.info.sparse.content_boxes, 1u);
+  ASSERT_NE(run.prepared.info.sparse.flags & OCT_SPARSE_CONTENT_BOXES, 0u);
   const FrameParams frame = make_frame(*s.camera, s.lights, s.background, 97, 61);
   const std::vector<OctRay> rays = camera_rays(frame);
   const std::vector<OctHit> tbb = trace(run.prepared, rays);

@@ -145,19 +145,20 @@ class CudaBackend : public Backend {
     cuda_detail::set_device(device_);
 
     auto s = std::make_unique<CudaScene>();
-    s->info = scene.info;
+    // The one-ray walk reads no leaf corners (prepared_scene.h, one_ray_buffer).
+    s->info = one_ray_info(scene.info);
     s->kernel = v;
     s->variant = kernel_variants()[chosen].name;
     s->owner = this;
-#define OCT_X_UPLOAD(type, name)             \
-  upload_vector(s->name, scene.name, #name); \
+#define OCT_X_UPLOAD(type, name)                                    \
+  upload_vector(s->name, one_ray_buffer(scene, scene.name), #name); \
   s->kg.name = static_cast<const type*>(s->name.get());
     OCT_SCENE_BUFFERS(OCT_X_UPLOAD)
 #undef OCT_X_UPLOAD
     // A trace has no lights; keep one zeroed light bound so every pointer is valid.
     upload_vector(s->lights, std::vector<OctLight>(1, OctLight{}), "lights");
     s->kg.lights = static_cast<const OctLight*>(s->lights.get());
-    s->kg.info = scene.info;
+    s->kg.info = s->info;
     return s;
   }
 

@@ -77,9 +77,11 @@ class OpenclBackend final : public Backend {
     check_backend_supports(*this, scene.info);
     check_prepared_scene(scene, "opencl");
     auto ds = std::make_unique<OpenclDeviceScene>();
-    ds->info = scene.info;
+    // The one-ray walk reads no leaf corners (prepared_scene.h, one_ray_buffer).
+    ds->info = one_ray_info(scene.info);
     ds->owner = this;
-#define OCT_X_UPLOAD(type, bname) ds->bname = create_input(#bname, scene.bname);
+#define OCT_X_UPLOAD(type, bname) \
+  ds->bname = create_input(#bname, one_ray_buffer(scene, scene.bname));
     OCT_SCENE_BUFFERS(OCT_X_UPLOAD)
 #undef OCT_X_UPLOAD
     // Lights change per frame; until the first frame the kernels see one zeroed light.

@@ -66,6 +66,7 @@ PreparedRun prepare_run(const Scene& scene, const PipelineOptions& opts) {
       prepare_scene(scene, std::move(packed),
                     opts.features.value_or(scene.features()) | accuracy_bits(opts.accuracy), slots);
   run.prepared.info.traversal = static_cast<std::uint32_t>(opts.traversal);
+  if (opts.leaf_corners) add_sparse_corners(run.prepared);
   const auto t2 = std::chrono::steady_clock::now();
   run.octree_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
   run.layout_ms = std::chrono::duration<double, std::milli>(t2 - t1).count();

@@ -6,6 +6,7 @@
 #include <bit>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <numbers>
 #include <span>
 #include <utility>
@@ -13,6 +14,7 @@
 
 #include "octrace/accuracy.h"
 #include "octrace/error.h"
+#include "octrace/file_io.h"
 #include "parallel_fill.h"
 #include "triangle_slots.h"
 
@@ -108,7 +110,7 @@ PreparedScene prepare_scene(const Scene& scene, PackedLayout&& layout, std::uint
   // culled (docs/decisions.md, content boxes), and the walk then ignores them.
   if (info.layout == OCT_LAYOUT_SPARSE && !scene.triangles.empty()) {
     p.sparse_bounds = sparse_bounds_of(p);
-    info.sparse.content_boxes = 1u;
+    info.sparse.flags |= OCT_SPARSE_CONTENT_BOXES;
   } else if (info.layout == OCT_LAYOUT_SPARSE) {
     // The packing counted a box per node (sparse_layout_bytes), before the scene's kinds were
     // known.
@@ -145,6 +147,43 @@ HostBuffer<float4> tri_vertices_of(const PreparedScene& scene) {
   return out;
 }
 
+std::uint64_t sparse_corner_bytes(std::uint64_t refs) {
+  return 9 * std::uint64_t{OCT_SPARSE_CORNER_STRIDE(refs)} * sizeof(float);
+}
+
+HostBuffer<float> sparse_corners_of(const PreparedScene& scene) {
+  const OctSceneInfo& i = scene.info;
+  const std::uint32_t refs = i.sparse.prim_refs;
+  const std::size_t stride = OCT_SPARSE_CORNER_STRIDE(refs);
+  require_memory(fmt::format("the leaf corners of {} sparse leaf references", refs),
+                 sparse_corner_bytes(refs));
+  HostBuffer<float> out(9 * stride, 0.0f);
+  for_blocks(refs, [&](std::size_t r) {
+    const std::int32_t slot = sparse_ref_at(scene, i.sparse.ref_narrow, r);
+    const std::size_t s = slot >= 0 ? static_cast<std::size_t>(slot) : scene.tri_vertices.size();
+    for (int v = 0; v < 3; ++v) {
+      const float4 c = 3 * s + 2 < scene.tri_vertices.size() ? scene.tri_vertices[3 * s + v]
+                                                             : float4{0, 0, 0, 0};
+      out[(3 * v + 0) * stride + r] = c.x;
+      out[(3 * v + 1) * stride + r] = c.y;
+      out[(3 * v + 2) * stride + r] = c.z;
+    }
+  });
+  return out;
+}
+
+void add_sparse_corners(PreparedScene& scene) {
+  OctSceneInfo& i = scene.info;
+  // packet_leaf_blocks tests triangles alone.
+  if (i.layout != OCT_LAYOUT_SPARSE || i.sphere_count != 0 || i.prim_count == 0) return;
+  // The kernel indexes the rows with a signed 32-bit int (traverse_packet.h).
+  if (9 * std::uint64_t{OCT_SPARSE_CORNER_STRIDE(i.sparse.prim_refs)} >
+      static_cast<std::uint64_t>(std::numeric_limits<std::int32_t>::max()))
+    return;
+  scene.sparse_corners = sparse_corners_of(scene);
+  i.sparse.flags |= OCT_SPARSE_LEAF_CORNERS;
+}
+
 HostBuffer<std::int32_t> slot_prims_in_id_order(std::size_t prim_count) {
   HostBuffer<std::int32_t> out(prim_count);
   for (std::size_t s = 0; s < prim_count; ++s) out[s] = static_cast<std::int32_t>(s);
@@ -152,6 +191,30 @@ HostBuffer<std::int32_t> slot_prims_in_id_order(std::size_t prim_count) {
 }
 
 namespace {
+
+// The packet walk tests a leaf's triangles from sparse_corners instead of tri_vertices, where the
+// scene has them: each entry must be its reference's corner, and the scene must hold no sphere
+// (that walk tests triangles only).
+void check_sparse_corners(const PreparedScene& scene, const std::string& backend) {
+  const OctSceneInfo& i = scene.info;
+  if (i.sphere_count != 0)
+    throw Error(fmt::format("{} upload: sparse leaf corners in a scene with {} spheres", backend,
+                            i.sphere_count));
+  const std::size_t stride = OCT_SPARSE_CORNER_STRIDE(i.sparse.prim_refs);
+  if (scene.sparse_corners.size() < 9 * stride)
+    throw Error(
+        fmt::format("{} upload: sparse_corners holds {} entries, not the 9 rows of {} "
+                    "that {} references need",
+                    backend, scene.sparse_corners.size(), stride, i.sparse.prim_refs));
+  const HostBuffer<float> want = sparse_corners_of(scene);
+  for (std::size_t k = 0; k < want.size(); ++k)
+    if (std::bit_cast<std::uint32_t>(want[k]) !=
+        std::bit_cast<std::uint32_t>(scene.sparse_corners[k]))
+      throw Error(
+          fmt::format("{} upload: sparse_corners entry {} (row {}, reference {}) is not "
+                      "its reference's corner (sparse_corners_of gives the buffer)",
+                      backend, k, k / stride, k % stride));
+}
 
 // The kernel follows the sparse layout's links without bounds checks, so every link is checked
 // once here: children and leaf ranges inside their buffers, primitive ids below prim_count.
@@ -291,10 +354,11 @@ void check_prepared_scene(const PreparedScene& scene, const std::string& backend
     check_sparse_links(scene, backend);
     // The walk enters a node only where the ray meets its content box, so a box that does not
     // hold what the node holds would drop hits: each must be the one sparse_bounds_of gives.
-    if (i.sparse.content_boxes > 1u)
-      throw Error(fmt::format("{} upload: sparse content_boxes is {}, not 0 or 1", backend,
-                              i.sparse.content_boxes));
-    if (i.sparse.content_boxes != 0u) {
+    if ((i.sparse.flags & ~OCT_SPARSE_FLAGS_ALL) != 0u)
+      throw Error(fmt::format("{} upload: sparse flags {:#x} has bits outside {:#x}", backend,
+                              i.sparse.flags, OCT_SPARSE_FLAGS_ALL));
+    if ((i.sparse.flags & OCT_SPARSE_LEAF_CORNERS) != 0u) check_sparse_corners(scene, backend);
+    if ((i.sparse.flags & OCT_SPARSE_CONTENT_BOXES) != 0u) {
       within("sparse_bounds", i.sparse.node_count, scene.sparse_bounds.size());
       const HostBuffer<OctSparseBounds> want = sparse_bounds_of(scene);
       for (std::uint32_t k = 0; k < i.sparse.node_count; ++k)

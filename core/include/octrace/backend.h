@@ -52,6 +52,11 @@ class Backend {
   virtual std::uint32_t supported_layouts() const = 0;
   virtual std::uint32_t supported_traversals() const = 0;
 
+  // True when the backend's kernels trace rays in packets (core/kernel/octree/traverse_packet.h),
+  // the only walk that reads the sparse layout's leaf corners: a scene prepared for any other
+  // backend needs none (PipelineOptions::leaf_corners), and its upload leaves them out.
+  virtual bool traces_packets() const { return false; }
+
   virtual std::unique_ptr<DeviceScene> upload(const PreparedScene& scene) = 0;
   // upload, for a caller that no longer needs the buffers: a backend whose device memory is host
   // memory (TBB) keeps them instead of copying them (24 to 30 ms and 15 MB of the bunny's upload

@@ -34,6 +34,12 @@ struct PipelineOptions {
   // The order of the triangles in their slots (core/kernel/base/buffer_list.h). Hits report
   // primitive ids in every order, and are the same.
   SlotOrder slots = SlotOrder::Auto;
+  // The sparse layout's leaf corners (core/kernel/octree/sparse/format.h, sparse_corners), for
+  // scenes of triangles only: 36 bytes per leaf reference, a copy of the corners in leaf order
+  // from which the TBB backend's packets test eight triangles of a leaf at once for one ray
+  // (docs/decisions.md, leaf corners). Off: every leaf is tested through tri_vertices, with the
+  // same hits. The backends that trace no packets never upload them.
+  bool leaf_corners = true;
 };
 
 struct PreparedRun {

@@ -44,8 +44,33 @@ HostBuffer<std::int32_t> slot_prims_in_id_order(std::size_t prim_count);
 // The sparse_bounds buffer of `scene` (core/kernel/octree/sparse/format.h, OctSparseBounds) from
 // its sparse nodes, leaf references, tri_vertices, spheres and root cube: every node's content
 // box (core/src/layouts/sparse_bounds.cpp). One zeroed entry for a scene without sparse nodes.
-// prepare_scene fills it, and sets OctSparseParams.content_boxes, for scenes with triangles.
+// prepare_scene fills it, and sets OCT_SPARSE_CONTENT_BOXES, for scenes with triangles.
 HostBuffer<OctSparseBounds> sparse_bounds_of(const PreparedScene& scene);
+
+// The sparse_corners buffer of `scene` (core/kernel/octree/sparse/format.h) from its leaf
+// references and tri_vertices: 9 rows of OCT_SPARSE_CORNER_STRIDE(prim_refs) floats, each
+// reference's triangle corners, coordinate by coordinate. Throws ResourceError when its
+// sparse_corner_bytes exceed the memory budget.
+HostBuffer<float> sparse_corners_of(const PreparedScene& scene);
+std::uint64_t sparse_corner_bytes(std::uint64_t refs);
+// Fills sparse_corners and sets OCT_SPARSE_LEAF_CORNERS for a sparse scene of triangles only;
+// leaves any other scene alone (prepare_run, PipelineOptions::leaf_corners). Without them the
+// packet walk tests every leaf through tri_vertices, with the same hits.
+void add_sparse_corners(PreparedScene& scene);
+// What a backend that never traces packets (every backend but TBB) uploads for buffer `b` of
+// `scene`: `b`, or one zeroed entry for sparse_corners, which only the packet walk reads; with
+// that, the info without OCT_SPARSE_LEAF_CORNERS (one_ray_info).
+template <class T>
+const HostBuffer<T>& one_ray_buffer(const PreparedScene& scene, const HostBuffer<T>& b) {
+  static const HostBuffer<T> unused(1, T{});
+  return static_cast<const void*>(&b) == static_cast<const void*>(&scene.sparse_corners) ? unused
+                                                                                         : b;
+}
+inline OctSceneInfo one_ray_info(const OctSceneInfo& info) {
+  OctSceneInfo out = info;
+  out.sparse.flags &= ~OCT_SPARSE_LEAF_CORNERS;
+  return out;
+}
 
 // Throws Error naming the backend and the buffer when the info asks for more entries than a
 // buffer holds, or a buffer is empty; every backend's upload calls it, since a CPU device would

@@ -73,7 +73,8 @@ oct_device_inline int layout_leaf_prim(oct_private const OctKernelGlobals* kg,
 oct_device_inline int layout_content_box(oct_private const OctKernelGlobals* kg,
                                          oct_private const OctNodeRef* node, oct_private float* lo,
                                          oct_private float* hi) {
-  if (OCT_LAYOUT_IS(kg, OCT_LAYOUT_SPARSE) && kg->info.sparse.content_boxes != 0u) {
+  if (OCT_LAYOUT_IS(kg, OCT_LAYOUT_SPARSE) &&
+      (kg->info.sparse.flags & OCT_SPARSE_CONTENT_BOXES) != 0u) {
     sparse_content_box(kg, node, lo, hi);
     return 1;
   }

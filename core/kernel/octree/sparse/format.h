@@ -14,9 +14,18 @@
  *                 or sparse_prims8 (8-bit), and the other two buffers hold one unused entry
  *                 (OctSparseParams.ref_narrow says which buffer)
  *   sparse_bounds each node's content box (OctSparseBounds), at the node's index
+ *   sparse_corners the corners of the triangle each leaf reference names, in reference order and
+ *                 one row per coordinate: entry (3 v + a) * OCT_SPARSE_CORNER_STRIDE(prim_refs) + r
+ *                 is coordinate a (x, y, z) of corner v of reference r's triangle (its
+ *                 tri_vertices entry 3 s + v), zeros past the last reference; present where
+ *                 OctSparseParams.flags has OCT_SPARSE_LEAF_CORNERS, one unused entry elsewhere.
+ *                 It lets a packet test eight triangles of a leaf for one ray with eight-wide
+ *                 loads (octree/traverse_packet.h, packet_leaf_blocks).
  *
  * Memory: 16 bytes per existing node (record and content box) plus 1, 2 or 4 bytes per leaf
- * reference (a largest primitive id up to 255, up to 65535, or above). */
+ * reference (a largest primitive id up to 255, up to 65535, or above); the leaf corners, where
+ * built, 36 bytes more per reference (a copy of the triangles' corners, counted apart from the
+ * layout's bytes, as tri_vertices is). */
 #ifndef OCT_KERNEL_OCTREE_SPARSE_FORMAT_H
 #define OCT_KERNEL_OCTREE_SPARSE_FORMAT_H
 
@@ -36,15 +45,27 @@ typedef struct OctSparseNode {
 } OctSparseNode;
 OCT_STATIC_ASSERT(sizeof(OctSparseNode) == 8, oct_sparse_node_size);
 
+/* OctSparseParams.flags. CONTENT_BOXES: sparse_bounds holds every node's content box and the walk
+ * tests them (without it the walk ignores sparse_bounds; prepare_scene sets it for scenes with
+ * triangles: on the point clouds the test cost more than it culled). LEAF_CORNERS: sparse_corners
+ * holds the leaves' triangle corners (prepare_run sets it for scenes of triangles only, whose nine
+ * rows have fewer than 2^31 entries, the kernel's signed index; the backends that never trace
+ * packets upload the scene without them). */
+#define OCT_SPARSE_CONTENT_BOXES 1u
+#define OCT_SPARSE_LEAF_CORNERS 2u
+#define OCT_SPARSE_FLAGS_ALL 3u
+
+/* Row length of sparse_corners for `refs` references: the references and 8 entries to spare, so
+ * that an eight-wide load at any reference stays inside its row, rounded up to a multiple of 8. */
+#define OCT_SPARSE_CORNER_STRIDE(refs) ((((uint32_t)(refs)) + 15u) & ~7u)
+
 /* bytes 0..3 node_count (entries of sparse_nodes), 4..7 prim_refs (leaf references),
- * 8..11 content_boxes (1: sparse_bounds holds every node's content box and the walk tests them;
- * 0: the walk ignores sparse_bounds; prepare_scene sets 1 for scenes with triangles: on the point
- * clouds the test cost more than it culled), 12..15 ref_narrow (where the leaf references are:
- * 0 sparse_prims, 32-bit; 1 sparse_prims16; 2 sparse_prims8). 16 bytes. */
+ * 8..11 flags (OCT_SPARSE_*), 12..15 ref_narrow (where the leaf references are: 0 sparse_prims,
+ * 32-bit; 1 sparse_prims16; 2 sparse_prims8). 16 bytes. */
 typedef struct OctSparseParams {
   uint32_t node_count;
   uint32_t prim_refs;
-  uint32_t content_boxes;
+  uint32_t flags;
   uint32_t ref_narrow;
 } OctSparseParams;
 OCT_STATIC_ASSERT(sizeof(OctSparseParams) == 16, oct_sparse_params_size);
@@ -67,6 +88,8 @@ OCT_STATIC_ASSERT(sizeof(OctSparseBounds) == 8, oct_sparse_bounds_size);
 #define OCT_SPARSE_BUFFERS(X)    \
   X(OctSparseNode, sparse_nodes) \
   X(int32_t, sparse_prims)       \
-  X(uint16_t, sparse_prims16) X(uint8_t, sparse_prims8) X(OctSparseBounds, sparse_bounds)
+  X(uint16_t, sparse_prims16)    \
+  X(uint8_t, sparse_prims8)      \
+  X(OctSparseBounds, sparse_bounds) X(float, sparse_corners)
 
 #endif
