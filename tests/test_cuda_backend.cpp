@@ -43,6 +43,7 @@ PreparedScene tiny_scene(bool with_sphere) {
   p.sparse_prims = {-1};
   p.sparse_prims16 = {0};
   p.sparse_prims8 = {0};
+  p.sparse_corners = {0.0f};
   p.prim_normals.assign(p.prims.size(), OctPrimNormals{-1, -1, -1, -1});
   p.slot_prims = slot_prims_in_id_order(p.prims.size());
   p.tri_vertices = tri_vertices_of(p);

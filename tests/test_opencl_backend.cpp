@@ -63,6 +63,7 @@ PreparedScene tiny_scene(std::uint32_t layout, std::uint32_t features) {
   s.sparse_prims = {0, 1};
   s.sparse_prims16 = {0};
   s.sparse_prims8 = {0};
+  s.sparse_corners = {0.0f};
   s.prim_normals = {OctPrimNormals{-1, -1, -1, -1}, OctPrimNormals{-1, -1, -1, -1}};
   s.slot_prims = slot_prims_in_id_order(s.prims.size());
   s.tri_vertices = tri_vertices_of(s);

@@ -177,9 +177,9 @@ TEST(TbbPackets, RenderedPixels) {
   expect_same_pixels("builtin:points:4000", 2);
 }
 
-// The leaf corners (traverse_packet.h, packet_leaf_blocks) change no hit and no count: the same
-// packets with and without them give the same records, bit for bit, on scenes where the block
-// test takes some leaves and packet_prim the others.
+// The leaf corners (octree/sparse/corners.h) change no hit and no count: the same rays with and
+// without them give the same records, bit for bit, in packets (where the block test takes some
+// leaves and packet_prim the others) and ray by ray (blocks for leaves of 3 or more triangles).
 TEST(TbbPackets, LeafCornersChangeNoHit) {
   std::vector<std::string> specs = {"builtin:sphere:3", "builtin:boxes"};
   const auto bunny = test::model_path("bun_zipper_res4.ply");
@@ -197,20 +197,24 @@ TEST(TbbPackets, LeafCornersChangeNoHit) {
     ASSERT_EQ(without.prepared.info.sparse.flags & OCT_SPARSE_LEAF_CORNERS, 0u);
     std::vector<OctRay> rays = packet_rays(s, with);
     add_hard_lanes(rays);
-    const std::vector<OctHit> a = trace_tbb(with, rays, true);
-    const std::vector<OctHit> b = trace_tbb(without, rays, true);
-    ASSERT_EQ(a.size(), rays.size());
-    ASSERT_EQ(b.size(), rays.size());
-    std::size_t mismatches = 0, hits = 0;
-    for (std::size_t i = 0; i < rays.size(); ++i) {
-      hits += a[i].prim >= 0;
-      if (std::memcmp(&a[i], &b[i], sizeof(OctHit)) != 0 && ++mismatches <= 5)
-        ADD_FAILURE() << "ray " << i << ": with corners prim " << a[i].prim << " t " << a[i].t
-                      << " nodes " << a[i].nodes_visited << ", without prim " << b[i].prim << " t "
-                      << b[i].t << " nodes " << b[i].nodes_visited;
+    // In packets and ray by ray (the one-ray leaf test reads the corners too, leaf_test.h).
+    for (const bool packets : {true, false}) {
+      SCOPED_TRACE(packets ? "packets" : "ray by ray");
+      const std::vector<OctHit> a = trace_tbb(with, rays, packets);
+      const std::vector<OctHit> b = trace_tbb(without, rays, packets);
+      ASSERT_EQ(a.size(), rays.size());
+      ASSERT_EQ(b.size(), rays.size());
+      std::size_t mismatches = 0, hits = 0;
+      for (std::size_t i = 0; i < rays.size(); ++i) {
+        hits += a[i].prim >= 0;
+        if (std::memcmp(&a[i], &b[i], sizeof(OctHit)) != 0 && ++mismatches <= 5)
+          ADD_FAILURE() << "ray " << i << ": with corners prim " << a[i].prim << " t " << a[i].t
+                        << " nodes " << a[i].nodes_visited << ", without prim " << b[i].prim
+                        << " t " << b[i].t << " nodes " << b[i].nodes_visited;
+      }
+      EXPECT_EQ(mismatches, 0u);
+      EXPECT_GT(hits, rays.size() / 8) << "the scene is barely hit; the test would prove little";
     }
-    EXPECT_EQ(mismatches, 0u);
-    EXPECT_GT(hits, rays.size() / 8) << "the scene is barely hit; the test would prove little";
   }
 }
 

@@ -21,6 +21,7 @@
 #define OCT_KERNEL_OCTREE_TRAVERSE_PACKET_H
 
 #include "kernel/base/kernel_globals.h"
+#include "kernel/base/lanes8.h"
 #include "kernel/base/vec3.h"
 #include "kernel/geom/box.h"
 #include "kernel/geom/hit.h"
@@ -29,22 +30,11 @@
 #include "kernel/octree/cell_ray.h"
 #include "kernel/octree/layout.h"
 #include "kernel/octree/node_ref.h"
+#include "kernel/octree/sparse/corners.h"
 #include "kernel/octree/traverse_ordered.h"
 
 /* Rays per packet: one AVX2 register of floats, and a row segment of a camera's rays. */
-#define OCT_PACKET_LANES 8
-OCT_STATIC_ASSERT(OCT_PACKET_LANES == 8, oct_packet_lanes_match_oct_lane_bits8);
-
-/* Bit l set where flag[l] is negative, of eight lane flags (each 0 or -1) that a loop over the
- * lanes wrote: every lane mask below is made this way. A backend's compat header may define a
- * faster one and OCT_HAVE_LANE_BITS8 (the host's is one movemask on AVX2). */
-#ifndef OCT_HAVE_LANE_BITS8
-oct_device_inline uint32_t oct_lane_bits8(oct_private const int32_t* flag) {
-  uint32_t bits = 0u;
-  for (int l = 0; l < OCT_PACKET_LANES; ++l) bits |= flag[l] < 0 ? (1u << l) : 0u;
-  return bits;
-}
-#endif
+#define OCT_PACKET_LANES OCT_LANES8
 
 /* A packet's input: up to OCT_PACKET_LANES rays as the caller has them (world frame, one array per
  * component), lanes count .. OCT_PACKET_LANES - 1 unused. The entries fill it (entry/entry.h). */
@@ -345,82 +335,39 @@ oct_device_inline void packet_prim(oct_private const OctKernelGlobals* kg,
 }
 
 /* 1 when the triangles of `leaf` are tested by packet_leaf_blocks, eight triangles for one lane at
- * a time: a sparse leaf whose corners the scene stores (OCT_SPARSE_LEAF_CORNERS), lanes that share
- * their axes and the watertight test, and fewer lane-blocks (walking lanes x blocks of eight) than
- * triangles, which packet_prim tests for all eight lanes at once, one triangle at a time. Measured
+ * a time: the scene's leaf corners apply (octree/sparse/corners.h), the lanes share their axes,
+ * and there are fewer lane-blocks (walking lanes x blocks of eight) than triangles, which
+ * packet_prim tests for all eight lanes at once, one triangle at a time. Measured
  * (docs/decisions.md, leaf corners): a leaf reached by a few of the packet's lanes, the bunny's
  * usual case (2.8 of 8 on average), costs those lanes far less as blocks; a leaf that most lanes
  * reach, as the Cornell box's walls are, less as packet_prim's tests. */
 oct_device_inline int packet_leaf_in_blocks(oct_private const OctKernelGlobals* kg,
                                             oct_private const OctPacket* pk,
                                             oct_private const OctNodeRef* leaf, uint32_t lanes) {
-  if (!OCT_LAYOUT_IS(kg, OCT_LAYOUT_SPARSE) ||
-      (kg->info.sparse.flags & OCT_SPARSE_LEAF_CORNERS) == 0u || !pk->same_axes ||
-      !OCT_HAS_FEATURE(&kg->info, OCT_FEATURE_TRIANGLES) ||
-      OCT_HAS_FEATURE(&kg->info, OCT_ACCURACY_TRI_MT))
-    return 0;
+  if (!pk->same_axes || !sparse_corners_apply(kg)) return 0;
   uint32_t blocks = (leaf->key + 7u) >> 3;
   return oct_popcount(lanes) * blocks < leaf->key;
 }
 
 /* The triangles of a sparse leaf (packet_leaf_in_blocks) for every lane of `lanes`: per block of
- * eight of the leaf's references, the corners are read once, eight-wide, from sparse_corners'
- * rows of the packet's axes (octree/sparse/format.h), then each walking lane runs the triangle
- * test on the eight triangles at once, in packet_triangle's two steps (the edge functions, and
- * the whole test only when some triangle of the block is inside them) and with its arithmetic:
- * the same corner minus the lane's permuted origin, the same triangle_edges_sheared and
- * triangle_t, so each (lane, triangle) pair gets the value packet_prim and the one-ray test give,
- * bit for bit. Entries of a block past the leaf's end (the next leaf's triangles, or the row's
- * zeros) are computed and masked off. The caller counts the tests. */
+ * eight of the leaf's references, the corners are read once on the packet's axes, then each
+ * walking lane tests the eight at once (sparse_block_test), with the values packet_prim and the
+ * one-ray test give each (lane, triangle) pair. The caller counts the tests. */
 oct_device_inline void packet_leaf_blocks(oct_private const OctKernelGlobals* kg,
                                           oct_private const OctPacket* pk,
                                           oct_private const OctNodeRef* leaf, uint32_t lanes,
                                           oct_private OctHitState* hits) {
-  uint32_t n = leaf->key;
-  uint32_t stride = OCT_SPARSE_CORNER_STRIDE(kg->info.sparse.prim_refs);
-  uint32_t narrow = kg->info.sparse.ref_narrow;
-  for (uint32_t b = 0u; b < n; b += 8u) {
-    float q[3][3][OCT_PACKET_LANES]; /* [corner][axis][triangle], axes permuted to pk->k */
-    for (int v = 0; v < 3; ++v)
-      for (int a = 0; a < 3; ++a) {
-        /* A signed index, which cannot wrap: the eight loads are then one contiguous load (an
-         * unsigned one may wrap between them, and was compiled to eight). */
-        int row = (3 * v + pk->k[a]) * (int)stride + leaf->leaf + (int)b;
-        for (int j = 0; j < OCT_PACKET_LANES; ++j)
-          q[v][a][j] = oct_fetch(kg, sparse_corners, row + j);
-      }
-    uint32_t in_leaf = n - b >= 8u ? 0xffu : (1u << (n - b)) - 1u;
+  for (uint32_t b = 0u; b < leaf->key; b += 8u) {
+    OctCornerBlock c;
+    sparse_corner_block(kg, leaf, b, pk->k[0], pk->k[1], pk->k[2], &c);
+    uint32_t in_leaf = sparse_block_mask(leaf, b);
     for (int l = 0; l < OCT_PACKET_LANES; ++l) {
       if (((lanes >> l) & 1u) == 0u) continue;
-      float sx = pk->shear[0][l], sy = pk->shear[1][l], sz = pk->shear[2][l];
-      float ox = pk->sorg[0][l], oy = pk->sorg[1][l], oz = pk->sorg[2][l];
-      int32_t inside[OCT_PACKET_LANES];
-      for (int j = 0; j < OCT_PACKET_LANES; ++j) {
-        float u, v, w, ts, te;
-        int in = triangle_edges_sheared(sx, sy, sz, q[0][0][j] - ox, q[0][1][j] - oy,
-                                        q[0][2][j] - oz, q[1][0][j] - ox, q[1][1][j] - oy,
-                                        q[1][2][j] - oz, q[2][0][j] - ox, q[2][1][j] - oy,
-                                        q[2][2][j] - oz, OCT_TRI_EDGES_ONLY, &u, &v, &w, &ts, &te);
-        inside[j] = in ? -1 : 0;
-      }
-      if ((oct_lane_bits8(inside) & in_leaf) == 0u) continue;
-      float t[OCT_PACKET_LANES];
-      int32_t got[OCT_PACKET_LANES];
-      for (int j = 0; j < OCT_PACKET_LANES; ++j) {
-        float u, v, w, ts, te;
-        int in = triangle_edges_sheared(sx, sy, sz, q[0][0][j] - ox, q[0][1][j] - oy,
-                                        q[0][2][j] - oz, q[1][0][j] - ox, q[1][1][j] - oy,
-                                        q[1][2][j] - oz, q[2][0][j] - ox, q[2][1][j] - oy,
-                                        q[2][2][j] - oz, OCT_TRI_FULL, &u, &v, &w, &ts, &te);
-        float tl = triangle_t(pk->tmin[l], pk->tmax[l], u, v, w, ts, te);
-        t[j] = in ? tl : -1.0f;
-        got[j] = t[j] >= 0.0f ? -1 : 0;
-      }
-      uint32_t hit = oct_lane_bits8(got) & in_leaf;
-      for (int j = 0; j < OCT_PACKET_LANES; ++j)
-        if ((hit >> j) & 1u)
-          hit_offer(&hits[l],
-                    prim_of_slot(kg, sparse_leaf_prim_at(kg, leaf, b + (uint32_t)j, narrow)), t[j]);
+      float t[OCT_LANES8];
+      uint32_t hit =
+          sparse_block_test(&c, pk->shear[0][l], pk->shear[1][l], pk->shear[2][l], pk->sorg[0][l],
+                            pk->sorg[1][l], pk->sorg[2][l], pk->tmin[l], pk->tmax[l], in_leaf, t);
+      if (hit != 0u) sparse_block_offer(kg, leaf, b, hit, t, &hits[l]);
     }
   }
 }
