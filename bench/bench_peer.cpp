@@ -359,7 +359,9 @@ int run(int argc, char** argv) {
         o.traversal = traversal;
         o.slots = slots == "auto" ? SlotOrder::Auto
                                   : (slots == "morton" ? SlotOrder::Morton : SlotOrder::Id);
-        o.leaf_corners = corners;
+        // As the library does (Renderer): corners only for a backend that reads them, so that
+        // the other backends' builds do not count them.
+        o.leaf_corners = corners && backend->traces_packets();
         o.octree.max_depth = max_depth;
         o.octree.max_prims_per_leaf = points ? points_max_prims : max_prims;
         o.limits.max_bytes = static_cast<std::uint64_t>(max_layout_mb * 1024 * 1024);

@@ -86,7 +86,11 @@ std::uint64_t default_memory_budget() {
 
 std::uint64_t memory_budget() {
   const std::uint64_t b = g_budget.load();
-  return b ? b : default_memory_budget();
+  if (b) return b;
+  // Asked once: sysconf(_SC_PHYS_PAGES) is a system call (sysinfo), 2 to 3 us on the development
+  // VM, which a 36-triangle scene's whole build (13 us) paid for each check.
+  static const std::uint64_t physical_half = default_memory_budget();
+  return physical_half;
 }
 
 void set_memory_budget(std::uint64_t bytes) { g_budget.store(bytes ? bytes : 1); }

@@ -155,8 +155,10 @@ HostBuffer<float> sparse_corners_of(const PreparedScene& scene) {
   const OctSceneInfo& i = scene.info;
   const std::uint32_t refs = i.sparse.prim_refs;
   const std::size_t stride = OCT_SPARSE_CORNER_STRIDE(refs);
-  require_memory(fmt::format("the leaf corners of {} sparse leaf references", refs),
-                 sparse_corner_bytes(refs));
+  // The message only when it is needed: a small scene's whole build takes some microseconds.
+  const std::uint64_t bytes = sparse_corner_bytes(refs);
+  if (bytes > memory_budget())
+    require_memory(fmt::format("the leaf corners of {} sparse leaf references", refs), bytes);
   HostBuffer<float> out(9 * stride, 0.0f);
   for_blocks(refs, [&](std::size_t r) {
     const std::int32_t slot = sparse_ref_at(scene, i.sparse.ref_narrow, r);

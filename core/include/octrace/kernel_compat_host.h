@@ -46,6 +46,10 @@ static inline std::uint32_t oct_popcount(std::uint32_t v) {
   return static_cast<std::uint32_t>(std::popcount(v));
 }
 
+// The one-ray leaf test's blocks of eight triangles (octree/sparse/corners.h, leaf_test.h): on the
+// host their eight-wide loops are vector code.
+#define OCT_HAVE_LEAF_BLOCKS 1
+
 #if defined(__AVX2__)
 // octree/traverse_packet.h's oct_lane_bits8 as one movemask, where GCC builds the portable loop's
 // mask as a chain of shifts and ors.

@@ -38,6 +38,7 @@ oct_device_inline_always void leaf_test_refs(oct_private const OctKernelGlobals*
  * the hits and the count of leaf_test_refs, whose one-triangle tests give each triangle the same
  * value, bit for bit. For a closest-hit query only: an occlusion query stops at its first hit in
  * the leaf's order, which a block does not know. */
+#if OCT_HAVE_LEAF_BLOCKS
 oct_device_inline void leaf_test_blocks(oct_private const OctKernelGlobals* kg,
                                         oct_private const OctRayState* ray,
                                         oct_private const OctNodeRef* leaf,
@@ -54,15 +55,18 @@ oct_device_inline void leaf_test_blocks(oct_private const OctKernelGlobals* kg,
   }
   hit->prims_tested += leaf->key;
 }
+#endif
 
 oct_device_inline void leaf_test(oct_private const OctKernelGlobals* kg,
                                  oct_private const OctRayState* ray,
                                  oct_private const OctNodeRef* leaf, oct_private OctHitState* hit,
                                  int any_hit) {
+#if OCT_HAVE_LEAF_BLOCKS
   if (!any_hit && leaf->key >= OCT_LEAF_BLOCKS_MIN && sparse_corners_apply(kg)) {
     leaf_test_blocks(kg, ray, leaf, hit);
     return;
   }
+#endif
   uint32_t narrow = OCT_LAYOUT_IS(kg, OCT_LAYOUT_SPARSE) ? kg->info.sparse.ref_narrow : 0u;
   if (narrow == 0u) {
     leaf_test_refs(kg, ray, leaf, hit, any_hit, 0u);

@@ -16,6 +16,15 @@
 #include "kernel/octree/node_ref.h"
 #include "kernel/octree/sparse/access.h"
 
+/* 1 where the one-ray walk tests leaves in blocks (leaf_test.h): the host's compat header sets it,
+ * for TBB. OpenCL and CUDA trace with no corners (their uploads leave them out), and the block
+ * code compiled into their one-ray walk all the same, never run, made PoCL's walk 40% slower
+ * (bunny 15.8 -> 22.2 ms: PoCL vectorizes across work items, and the private arrays of a block
+ * stood in its way), so there it is not compiled. */
+#ifndef OCT_HAVE_LEAF_BLOCKS
+#define OCT_HAVE_LEAF_BLOCKS 0
+#endif
+
 /* Eight triangles' corners, permuted to a ray's axes: q[v][a][j] is coordinate k[a] of corner v
  * of the block's triangle j. */
 typedef struct OctCornerBlock {
@@ -34,8 +43,9 @@ oct_device_inline int sparse_corners_apply(oct_private const OctKernelGlobals* k
 /* The block of the leaf's references b .. b + 7 on axes kx, ky, kz. Entries past the leaf's end
  * are the next leaf's triangles, or the rows' zeros: callers mask them off (sparse_block_mask). */
 oct_device_inline_always void sparse_corner_block(oct_private const OctKernelGlobals* kg,
-                                           oct_private const OctNodeRef* leaf, uint32_t b, int kx,
-                                           int ky, int kz, oct_private OctCornerBlock* out) {
+                                                  oct_private const OctNodeRef* leaf, uint32_t b,
+                                                  int kx, int ky, int kz,
+                                                  oct_private OctCornerBlock* out) {
   int stride = (int)OCT_SPARSE_CORNER_STRIDE(kg->info.sparse.prim_refs);
   int k[3];
   k[0] = kx;
@@ -60,27 +70,27 @@ oct_device_inline uint32_t sparse_block_mask(oct_private const OctNodeRef* leaf,
  * ray's axes; range tmin .. tmax), in packet_triangle's two steps: the edge functions of all eight,
  * then, only when some triangle is inside its edges, the whole test. Returns the triangles hit,
  * with their distances in t[]. */
-oct_device_inline_always uint32_t sparse_block_test(oct_private const OctCornerBlock* c, float sx, float sy,
-                                             float sz, float ox, float oy, float oz, float tmin,
-                                             float tmax, uint32_t in_leaf,
-                                             oct_private float* t) {
+oct_device_inline_always uint32_t sparse_block_test(oct_private const OctCornerBlock* c, float sx,
+                                                    float sy, float sz, float ox, float oy,
+                                                    float oz, float tmin, float tmax,
+                                                    uint32_t in_leaf, oct_private float* t) {
   int32_t inside[OCT_LANES8];
   for (int j = 0; j < OCT_LANES8; ++j) {
     float u, v, w, ts, te;
-    int in = triangle_edges_sheared(
-        sx, sy, sz, c->q[0][0][j] - ox, c->q[0][1][j] - oy, c->q[0][2][j] - oz, c->q[1][0][j] - ox,
-        c->q[1][1][j] - oy, c->q[1][2][j] - oz, c->q[2][0][j] - ox, c->q[2][1][j] - oy,
-        c->q[2][2][j] - oz, OCT_TRI_EDGES_ONLY, &u, &v, &w, &ts, &te);
+    int in = triangle_edges_sheared(sx, sy, sz, c->q[0][0][j] - ox, c->q[0][1][j] - oy,
+                                    c->q[0][2][j] - oz, c->q[1][0][j] - ox, c->q[1][1][j] - oy,
+                                    c->q[1][2][j] - oz, c->q[2][0][j] - ox, c->q[2][1][j] - oy,
+                                    c->q[2][2][j] - oz, OCT_TRI_EDGES_ONLY, &u, &v, &w, &ts, &te);
     inside[j] = in ? -1 : 0;
   }
   if ((oct_lane_bits8(inside) & in_leaf) == 0u) return 0u;
   int32_t got[OCT_LANES8];
   for (int j = 0; j < OCT_LANES8; ++j) {
     float u, v, w, ts, te;
-    int in = triangle_edges_sheared(
-        sx, sy, sz, c->q[0][0][j] - ox, c->q[0][1][j] - oy, c->q[0][2][j] - oz, c->q[1][0][j] - ox,
-        c->q[1][1][j] - oy, c->q[1][2][j] - oz, c->q[2][0][j] - ox, c->q[2][1][j] - oy,
-        c->q[2][2][j] - oz, OCT_TRI_FULL, &u, &v, &w, &ts, &te);
+    int in = triangle_edges_sheared(sx, sy, sz, c->q[0][0][j] - ox, c->q[0][1][j] - oy,
+                                    c->q[0][2][j] - oz, c->q[1][0][j] - ox, c->q[1][1][j] - oy,
+                                    c->q[1][2][j] - oz, c->q[2][0][j] - ox, c->q[2][1][j] - oy,
+                                    c->q[2][2][j] - oz, OCT_TRI_FULL, &u, &v, &w, &ts, &te);
     float tl = triangle_t(tmin, tmax, u, v, w, ts, te);
     t[j] = in ? tl : -1.0f;
     got[j] = t[j] >= 0.0f ? -1 : 0;
