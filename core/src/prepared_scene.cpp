@@ -151,6 +151,24 @@ std::uint64_t sparse_corner_bytes(std::uint64_t refs) {
   return 9 * std::uint64_t{OCT_SPARSE_CORNER_STRIDE(refs)} * sizeof(float);
 }
 
+namespace {
+
+// Entries r of the nine rows of sparse_corners: the corners of leaf reference r's triangle,
+// coordinate by coordinate (its tri_vertices entries), zeros for a slot outside them.
+void reference_corners(const PreparedScene& scene, std::size_t r, float* out) {
+  const std::int32_t slot = sparse_ref_at(scene, scene.info.sparse.ref_narrow, r);
+  const std::size_t s = slot >= 0 ? static_cast<std::size_t>(slot) : scene.tri_vertices.size();
+  for (int v = 0; v < 3; ++v) {
+    const float4 c =
+        3 * s + 2 < scene.tri_vertices.size() ? scene.tri_vertices[3 * s + v] : float4{0, 0, 0, 0};
+    out[3 * v] = c.x;
+    out[3 * v + 1] = c.y;
+    out[3 * v + 2] = c.z;
+  }
+}
+
+}  // namespace
+
 HostBuffer<float> sparse_corners_of(const PreparedScene& scene) {
   const OctSceneInfo& i = scene.info;
   const std::uint32_t refs = i.sparse.prim_refs;
@@ -161,15 +179,9 @@ HostBuffer<float> sparse_corners_of(const PreparedScene& scene) {
     require_memory(fmt::format("the leaf corners of {} sparse leaf references", refs), bytes);
   HostBuffer<float> out(9 * stride, 0.0f);
   for_blocks(refs, [&](std::size_t r) {
-    const std::int32_t slot = sparse_ref_at(scene, i.sparse.ref_narrow, r);
-    const std::size_t s = slot >= 0 ? static_cast<std::size_t>(slot) : scene.tri_vertices.size();
-    for (int v = 0; v < 3; ++v) {
-      const float4 c = 3 * s + 2 < scene.tri_vertices.size() ? scene.tri_vertices[3 * s + v]
-                                                             : float4{0, 0, 0, 0};
-      out[(3 * v + 0) * stride + r] = c.x;
-      out[(3 * v + 1) * stride + r] = c.y;
-      out[(3 * v + 2) * stride + r] = c.z;
-    }
+    float c[9];
+    reference_corners(scene, r, c);
+    for (std::size_t row = 0; row < 9; ++row) out[row * stride + r] = c[row];
   });
   return out;
 }
@@ -208,14 +220,20 @@ void check_sparse_corners(const PreparedScene& scene, const std::string& backend
         fmt::format("{} upload: sparse_corners holds {} entries, not the 9 rows of {} "
                     "that {} references need",
                     backend, scene.sparse_corners.size(), stride, i.sparse.prim_refs));
-  const HostBuffer<float> want = sparse_corners_of(scene);
-  for (std::size_t k = 0; k < want.size(); ++k)
-    if (std::bit_cast<std::uint32_t>(want[k]) !=
-        std::bit_cast<std::uint32_t>(scene.sparse_corners[k]))
-      throw Error(
-          fmt::format("{} upload: sparse_corners entry {} (row {}, reference {}) is not "
-                      "its reference's corner (sparse_corners_of gives the buffer)",
-                      backend, k, k / stride, k % stride));
+  // Entry by entry, without a second copy of the buffer.
+  for (std::size_t r = 0; r < stride; ++r) {
+    float want[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
+    if (r < i.sparse.prim_refs) reference_corners(scene, r, want);
+    for (std::size_t row = 0; row < 9; ++row) {
+      const std::size_t k = row * stride + r;
+      if (std::bit_cast<std::uint32_t>(want[row]) !=
+          std::bit_cast<std::uint32_t>(scene.sparse_corners[k]))
+        throw Error(
+            fmt::format("{} upload: sparse_corners entry {} (row {}, reference {}) is not "
+                        "its reference's corner (sparse_corners_of gives the buffer)",
+                        backend, k, row, r));
+    }
+  }
 }
 
 // The kernel follows the sparse layout's links without bounds checks, so every link is checked

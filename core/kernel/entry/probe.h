@@ -15,7 +15,7 @@
   X(OctHashNode, level) X(OctHashParams, slots) X(OctHashParams, bucket)                        \
   X(OctLeafMatrixParams, rows) X(OctLeafMatrixParams, columns)                                  \
   X(OctSparseNode, meta) X(OctSparseNode, first) X(OctSparseParams, node_count)                 \
-  X(OctSparseParams, prim_refs) X(OctSparseParams, flags)                              \
+  X(OctSparseParams, prim_refs) X(OctSparseParams, flags)                                       \
   X(OctSparseParams, ref_narrow)                                                                \
   X(OctSparseBounds, lo) X(OctSparseBounds, hi)                                                 \
   X(OctPrim, v0) X(OctPrim, v1) X(OctPrim, v2) X(OctPrim, meta)                                 \
