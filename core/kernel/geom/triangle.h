@@ -7,6 +7,7 @@
 #ifndef OCT_KERNEL_GEOM_TRIANGLE_H
 #define OCT_KERNEL_GEOM_TRIANGLE_H
 
+#include "kernel/base/lanes8.h"
 #include "kernel/base/vec3.h"
 #include "kernel/geom/ray.h"
 
@@ -111,6 +112,41 @@ oct_device_inline float triangle_t(float tmin, float tmax, float u, float v, flo
   float bound = t_scaled_err >= 0.0f ? t_scaled_err : 0.0f;
   int hit = (det != 0.0f) & (t > tmin) & (t < tmax) & !(t <= bound / oct_fabsf(det));
   return hit ? t : -1.0f;
+}
+
+/* triangle_intersect for eight (ray, triangle) pairs at once, in eight-wide loops: pair j's
+ * corners relative to its ray's origin and permuted to its ray's axes in r[corner][axis][j], its
+ * ray's shear and range in sx[j] .. tmax[j]. The edge functions of all eight first
+ * (OCT_TRI_EDGES_ONLY), and only when some pair of `mask` is inside its edges the whole test again
+ * without its early exit, then triangle_t: the one-ray test's values, bit for bit. Most pairs miss,
+ * and then the distance, its bound and both divisions are skipped. r is read only. Fills t[j]
+ * (negative for a miss) and returns the pairs of `mask` hit. The packet walk's two forms use it:
+ * one triangle against eight rays (octree/traverse_packet.h) and eight triangles of a leaf against
+ * one ray (octree/sparse/corners.h). */
+oct_device_inline_always uint32_t triangle_test8(
+    oct_private float (*r)[3][OCT_LANES8], oct_private const float* sx, oct_private const float* sy,
+    oct_private const float* sz, oct_private const float* tmin, oct_private const float* tmax,
+    uint32_t mask, oct_private float* t) {
+  int32_t flag[OCT_LANES8];
+  for (int j = 0; j < OCT_LANES8; ++j) {
+    float u, v, w, ts, te;
+    int in = triangle_edges_sheared(sx[j], sy[j], sz[j], r[0][0][j], r[0][1][j], r[0][2][j],
+                                    r[1][0][j], r[1][1][j], r[1][2][j], r[2][0][j], r[2][1][j],
+                                    r[2][2][j], OCT_TRI_EDGES_ONLY, &u, &v, &w, &ts, &te);
+    flag[j] = in ? -1 : 0;
+    t[j] = -1.0f;
+  }
+  if ((oct_lane_bits8(flag) & mask) == 0u) return 0u;
+  for (int j = 0; j < OCT_LANES8; ++j) {
+    float u, v, w, ts, te;
+    int in = triangle_edges_sheared(sx[j], sy[j], sz[j], r[0][0][j], r[0][1][j], r[0][2][j],
+                                    r[1][0][j], r[1][1][j], r[1][2][j], r[2][0][j], r[2][1][j],
+                                    r[2][2][j], OCT_TRI_FULL, &u, &v, &w, &ts, &te);
+    float tl = triangle_t(tmin[j], tmax[j], u, v, w, ts, te);
+    t[j] = in ? tl : -1.0f;
+    flag[j] = t[j] >= 0.0f ? -1 : 0;
+  }
+  return oct_lane_bits8(flag) & mask;
 }
 
 /* The distance t in (tmin, tmax), or a negative value for a miss. */

@@ -243,12 +243,9 @@ oct_device_inline void packet_offer(oct_private const OctKernelGlobals* kg,
     if ((hit >> l) & 1u) hit_offer(&hits[l], prim, t[l]);
 }
 
-/* triangle_intersect of triangle `id` for every lane at once, into t[]: the edge functions first
- * (triangle_edges_sheared's OCT_TRI_EDGES_ONLY), and only when some lane of `lanes` is inside its
- * edges the whole test again without its early exit, then triangle_t: the one-ray test's values.
- * Most triangles a packet tests are missed by all of its lanes, which then skip the distance, its
- * bound and both divisions. The corners are permuted once to the packet's shared axes;
- * subtracting the permuted origin gives the components triangle_edges takes from p - org. */
+/* triangle_intersect of triangle `id` for every lane at once, into t[] (triangle_test8, with
+ * each lane's own ray). The corners are permuted once to the packet's shared axes; subtracting the
+ * permuted origin gives the components triangle_edges takes from p - org. */
 oct_device_inline void packet_triangle(oct_private const OctKernelGlobals* kg,
                                        oct_private const OctPacket* pk, int id, uint32_t lanes,
                                        oct_private float* t) {
@@ -260,29 +257,10 @@ oct_device_inline void packet_triangle(oct_private const OctKernelGlobals* kg,
   for (int v = 0; v < 3; ++v)
     for (int a = 0; a < 3; ++a) q[v][a] = vec3_get(p[v], pk->k[a]);
   float r[3][3][OCT_PACKET_LANES]; /* [corner][axis][lane]: corner minus the lane's origin */
-  int32_t inside[OCT_PACKET_LANES];
   for (int l = 0; l < OCT_PACKET_LANES; ++l)
     for (int v = 0; v < 3; ++v)
       for (int a = 0; a < 3; ++a) r[v][a][l] = q[v][a] - pk->sorg[a][l];
-  for (int l = 0; l < OCT_PACKET_LANES; ++l) {
-    float u, v, w, ts, te;
-    int in = triangle_edges_sheared(pk->shear[0][l], pk->shear[1][l], pk->shear[2][l], r[0][0][l],
-                                    r[0][1][l], r[0][2][l], r[1][0][l], r[1][1][l], r[1][2][l],
-                                    r[2][0][l], r[2][1][l], r[2][2][l], OCT_TRI_EDGES_ONLY, &u, &v,
-                                    &w, &ts, &te);
-    inside[l] = in ? -1 : 0;
-    t[l] = -1.0f;
-  }
-  if ((oct_lane_bits8(inside) & lanes) == 0u) return;
-  for (int l = 0; l < OCT_PACKET_LANES; ++l) {
-    float u, v, w, ts, te;
-    int in = triangle_edges_sheared(pk->shear[0][l], pk->shear[1][l], pk->shear[2][l], r[0][0][l],
-                                    r[0][1][l], r[0][2][l], r[1][0][l], r[1][1][l], r[1][2][l],
-                                    r[2][0][l], r[2][1][l], r[2][2][l], OCT_TRI_FULL, &u, &v, &w,
-                                    &ts, &te);
-    float tl = triangle_t(pk->tmin[l], pk->tmax[l], u, v, w, ts, te);
-    t[l] = in ? tl : -1.0f;
-  }
+  triangle_test8(r, pk->shear[0], pk->shear[1], pk->shear[2], pk->tmin, pk->tmax, lanes, t);
 }
 
 /* prim_test of primitive `id` for the lanes in `lanes`, by prim_intersect's choices: the robust

@@ -67,35 +67,27 @@ oct_device_inline uint32_t sparse_block_mask(oct_private const OctNodeRef* leaf,
 }
 
 /* The block's triangles of `in_leaf` against one ray (shear sx, sy, sz; origin ox, oy, oz on the
- * ray's axes; range tmin .. tmax), in packet_triangle's two steps: the edge functions of all eight,
- * then, only when some triangle is inside its edges, the whole test. Returns the triangles hit,
- * with their distances in t[]. */
+ * ray's axes; range tmin .. tmax): triangle_test8 with the ray in every lane. Returns the
+ * triangles hit, with their distances in t[]. */
 oct_device_inline_always uint32_t sparse_block_test(oct_private const OctCornerBlock* c, float sx,
                                                     float sy, float sz, float ox, float oy,
                                                     float oz, float tmin, float tmax,
                                                     uint32_t in_leaf, oct_private float* t) {
-  int32_t inside[OCT_LANES8];
+  float r[3][3][OCT_LANES8];
+  float ray[5][OCT_LANES8]; /* sx, sy, sz, tmin, tmax in every lane */
   for (int j = 0; j < OCT_LANES8; ++j) {
-    float u, v, w, ts, te;
-    int in = triangle_edges_sheared(sx, sy, sz, c->q[0][0][j] - ox, c->q[0][1][j] - oy,
-                                    c->q[0][2][j] - oz, c->q[1][0][j] - ox, c->q[1][1][j] - oy,
-                                    c->q[1][2][j] - oz, c->q[2][0][j] - ox, c->q[2][1][j] - oy,
-                                    c->q[2][2][j] - oz, OCT_TRI_EDGES_ONLY, &u, &v, &w, &ts, &te);
-    inside[j] = in ? -1 : 0;
+    for (int v = 0; v < 3; ++v) {
+      r[v][0][j] = c->q[v][0][j] - ox;
+      r[v][1][j] = c->q[v][1][j] - oy;
+      r[v][2][j] = c->q[v][2][j] - oz;
+    }
+    ray[0][j] = sx;
+    ray[1][j] = sy;
+    ray[2][j] = sz;
+    ray[3][j] = tmin;
+    ray[4][j] = tmax;
   }
-  if ((oct_lane_bits8(inside) & in_leaf) == 0u) return 0u;
-  int32_t got[OCT_LANES8];
-  for (int j = 0; j < OCT_LANES8; ++j) {
-    float u, v, w, ts, te;
-    int in = triangle_edges_sheared(sx, sy, sz, c->q[0][0][j] - ox, c->q[0][1][j] - oy,
-                                    c->q[0][2][j] - oz, c->q[1][0][j] - ox, c->q[1][1][j] - oy,
-                                    c->q[1][2][j] - oz, c->q[2][0][j] - ox, c->q[2][1][j] - oy,
-                                    c->q[2][2][j] - oz, OCT_TRI_FULL, &u, &v, &w, &ts, &te);
-    float tl = triangle_t(tmin, tmax, u, v, w, ts, te);
-    t[j] = in ? tl : -1.0f;
-    got[j] = t[j] >= 0.0f ? -1 : 0;
-  }
-  return oct_lane_bits8(got) & in_leaf;
+  return triangle_test8(r, ray[0], ray[1], ray[2], ray[3], ray[4], in_leaf, t);
 }
 
 /* Offers the block's hits `hit` (sparse_block_test) to *h, by their primitives' ids. */
