@@ -11,6 +11,7 @@
 
 #include <cstdint>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "octrace/octree.h"
@@ -73,10 +74,18 @@ std::size_t expect_exact_tree(const Scene& s, const CanonicalOctree& t) {
 }
 
 void expect_exact(const Scene& s, const OctreeParams& p) {
-  for (OctreeBuildMode mode : {OctreeBuildMode::Serial, OctreeBuildMode::Parallel}) {
-    SCOPED_TRACE(mode == OctreeBuildMode::Serial ? "serial" : "parallel");
-    const CanonicalOctree t = build_octree(s, p, OctreeBuildOptions{mode});
-    EXPECT_GT(expect_exact_tree(s, t), 1u);
+  // Auto takes the four-lane tests where this CPU has AVX2, which the build machines do; Baseline
+  // always the two-lane ones.
+  for (OctreeBuildIsa isa : {OctreeBuildIsa::Auto, OctreeBuildIsa::Baseline}) {
+    for (OctreeBuildMode mode : {OctreeBuildMode::Serial, OctreeBuildMode::Parallel}) {
+      SCOPED_TRACE(std::string(mode == OctreeBuildMode::Serial ? "serial" : "parallel") +
+                   (isa == OctreeBuildIsa::Auto ? ", auto" : ", baseline"));
+      OctreeBuildOptions o;
+      o.mode = mode;
+      o.isa = isa;
+      const CanonicalOctree t = build_octree(s, p, o);
+      EXPECT_GT(expect_exact_tree(s, t), 1u);
+    }
   }
 }
 

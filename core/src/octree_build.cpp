@@ -458,8 +458,9 @@ void build_octree_levels(const Scene& scene, const OctreeParams& params,
   root.half = frame.half;
   root.count = static_cast<std::uint32_t>(scene.prim_count());
   levels.nodes.emplace_back(1, root, &arena);
-  build_levels(Classifier(scene.triangles.size()), params, frame.parallel, &pages, &arena, refs,
-               levels);
+  build_levels(Classifier(scene.triangles.size(),
+                          options.isa == OctreeBuildIsa::Auto && cells::cpu_has_avx2()),
+               params, frame.parallel, &pages, &arena, refs, levels);
   write(levels, frame);
 }
 

@@ -85,62 +85,86 @@ inline bool sat_triangle_cube(const glm::dvec3& v0, const glm::dvec3& v1, const 
 }
 
 // Two doubles in one vector register (SSE2 on x86-64, NEON on ARM64), through the GCC and Clang
-// vector extension, and the lane masks their comparisons give.
+// vector extension, and the lane masks their comparisons give; and four, for the builder's AVX2
+// copy of the classification (octree_classify.h), where the CPU has it.
 using Double2 = double __attribute__((vector_size(16)));
 using Mask2 = std::int64_t __attribute__((vector_size(16)));
+using Double4 = double __attribute__((vector_size(32)));
 
-inline Double2 abs2(Double2 v) {
-  Mask2 bits;
+// The lanes of a vector of doubles, and the mask type its comparisons give.
+template <class D>
+inline constexpr int kLanes = static_cast<int>(sizeof(D) / sizeof(double));
+template <class D>
+using MaskOf = decltype(D{} < D{});
+
+// Always inlined, as everything below that takes a vector: a copy made out of line would be
+// compiled for the baseline instruction set, which passes a four-double vector in memory. GCC
+// warns (-Wpsabi) about that ABI at each such signature even when every call is inlined, which
+// they are. GCC gives it for a template at the end of the file that instantiates it, so it is off
+// from here to the end of each file that includes this header (private to core/src, and no function
+// of octrace's interface takes such a vector).
+#pragma GCC diagnostic ignored "-Wpsabi"
+template <class D>
+[[gnu::always_inline]] inline D abs_lanes(D v) {
+  MaskOf<D> bits;
   std::memcpy(&bits, &v, sizeof v);
-  bits &= Mask2{INT64_MAX, INT64_MAX};
+  bits &= INT64_MAX;
   std::memcpy(&v, &bits, sizeof v);
   return v;
 }
 
+// Per lane: whether the projections p0..p2 lie all beyond r or all beyond -r.
+template <class D>
+[[gnu::always_inline]] inline MaskOf<D> separated_lanes(D p0, D p1, D p2, D r) {
+  return ((p0 > r) & (p1 > r) & (p2 > r)) | ((p0 < -r) & (p1 < -r) & (p2 < -r));
+}
+
 // One point per lane.
-struct Point2 {
-  Double2 x, y, z;
+template <class D>
+struct PointN {
+  D x, y, z;
 };
 
-// sat_triangle_cube for two (triangle, cube) pairs at once, lane l holding triangle l's corners a,
-// b, c and cube l's centre (cx, cy, cz) and half-size h: bit l of the result is set when
+// sat_triangle_cube for kLanes<D> (triangle, cube) pairs at once, lane l holding triangle l's
+// corners a, b, c and cube l's centre (cx, cy, cz) and half-size h: bit l of the result is set when
 // sat_triangle_cube(a_l - c_l, b_l - c_l, c_l - c_l, h_l) would return true. Each lane evaluates
 // the same floating-point expressions in the same order (the differences, glm's cross and dot
 // products as they are written in glm, each projection and radius), only all of them instead of
 // stopping at the first separating axis: the octree builder runs this test for most primitives
 // that straddle a node's children, and there the scalar test's early exits mispredicted and took a
 // third of a small scene's build. tests/test_octree_exact.cpp checks that the builder's trees are
-// those of the scalar test.
-inline unsigned sat_triangle_cubes2(const Point2& a, const Point2& b, const Point2& c, Double2 cx,
-                                    Double2 cy, Double2 cz, Double2 h) {
-  const auto separated = [](Double2 p0, Double2 p1, Double2 p2, Double2 r) {
-    return ((p0 > r) & (p1 > r) & (p2 > r)) | ((p0 < -r) & (p1 < -r) & (p2 < -r));
-  };
-  const Double2 v0x = a.x - cx, v0y = a.y - cy, v0z = a.z - cz;
-  const Double2 v1x = b.x - cx, v1y = b.y - cy, v1z = b.z - cz;
-  const Double2 v2x = c.x - cx, v2y = c.y - cy, v2z = c.z - cz;
-  Mask2 sep =
-      separated(v0x, v1x, v2x, h) | separated(v0y, v1y, v2y, h) | separated(v0z, v1z, v2z, h);
-  const Double2 ex[3] = {v1x - v0x, v2x - v1x, v0x - v2x};
-  const Double2 ey[3] = {v1y - v0y, v2y - v1y, v0y - v2y};
-  const Double2 ez[3] = {v1z - v0z, v2z - v1z, v0z - v2z};
+// those of the scalar test, with two lanes and with four.
+template <class D>
+[[gnu::always_inline]] inline unsigned sat_triangle_cubes(const PointN<D>& a, const PointN<D>& b,
+                                                          const PointN<D>& c, D cx, D cy, D cz,
+                                                          D h) {
+  const D v0x = a.x - cx, v0y = a.y - cy, v0z = a.z - cz;
+  const D v1x = b.x - cx, v1y = b.y - cy, v1z = b.z - cz;
+  const D v2x = c.x - cx, v2y = c.y - cy, v2z = c.z - cz;
+  MaskOf<D> sep = separated_lanes(v0x, v1x, v2x, h) | separated_lanes(v0y, v1y, v2y, h) |
+                  separated_lanes(v0z, v1z, v2z, h);
+  const D ex[3] = {v1x - v0x, v2x - v1x, v0x - v2x};
+  const D ey[3] = {v1y - v0y, v2y - v1y, v0y - v2y};
+  const D ez[3] = {v1z - v0z, v2z - v1z, v0z - v2z};
   // glm::cross(edges[0], edges[1]) and glm::dot(n, v0).
-  const Double2 nx = ey[0] * ez[1] - ey[1] * ez[0];
-  const Double2 ny = ez[0] * ex[1] - ez[1] * ex[0];
-  const Double2 nz = ex[0] * ey[1] - ex[1] * ey[0];
-  const Double2 d = nx * v0x + ny * v0y + nz * v0z;
+  const D nx = ey[0] * ez[1] - ey[1] * ez[0];
+  const D ny = ez[0] * ex[1] - ez[1] * ex[0];
+  const D nz = ex[0] * ey[1] - ex[1] * ey[0];
+  const D d = nx * v0x + ny * v0y + nz * v0z;
   // !(|d| <= r) in the scalar test, so a NaN separates here too.
-  sep |= ~(abs2(d) <= h * (abs2(nx) + abs2(ny) + abs2(nz)));
+  sep |= ~(abs_lanes(d) <= h * (abs_lanes(nx) + abs_lanes(ny) + abs_lanes(nz)));
   for (int k = 0; k < 3; ++k) {
-    const Double2 x = ex[k], y = ey[k], z = ez[k];
-    sep |=
-        separated(y * v0z - z * v0y, y * v1z - z * v1y, y * v2z - z * v2y, h * (abs2(z) + abs2(y)));
-    sep |=
-        separated(z * v0x - x * v0z, z * v1x - x * v1z, z * v2x - x * v2z, h * (abs2(z) + abs2(x)));
-    sep |=
-        separated(x * v0y - y * v0x, x * v1y - y * v1x, x * v2y - y * v2x, h * (abs2(y) + abs2(x)));
+    const D x = ex[k], y = ey[k], z = ez[k];
+    sep |= separated_lanes(y * v0z - z * v0y, y * v1z - z * v1y, y * v2z - z * v2y,
+                           h * (abs_lanes(z) + abs_lanes(y)));
+    sep |= separated_lanes(z * v0x - x * v0z, z * v1x - x * v1z, z * v2x - x * v2z,
+                           h * (abs_lanes(z) + abs_lanes(x)));
+    sep |= separated_lanes(x * v0y - y * v0x, x * v1y - y * v1x, x * v2y - y * v2x,
+                           h * (abs_lanes(y) + abs_lanes(x)));
   }
-  return static_cast<unsigned>((sep[0] == 0) | (sep[1] == 0) << 1);
+  unsigned bits = 0;
+  for (int l = 0; l < kLanes<D>; ++l) bits |= static_cast<unsigned>(sep[l] == 0) << l;
+  return bits;
 }
 
 // sphere_box_overlap's test (Arvo's, strict: octree_cells.cpp) for two cubes at once, lane l of

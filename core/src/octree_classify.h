@@ -165,18 +165,57 @@ struct PrimRef {
 };
 static_assert(std::is_trivially_default_constructible_v<PrimRef>);
 
+// Whether the builder has a copy of the classification for AVX2 (x86-64, GCC or Clang): there the
+// exact triangle tests run four at a time, elsewhere two at a time; both give the same answers.
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define OCTRACE_CLASSIFY_AVX2 1
+#else
+#define OCTRACE_CLASSIFY_AVX2 0
+#endif
+
+// Whether this CPU (and its operating system) runs AVX2 code.
+inline bool cpu_has_avx2() {
+#if OCTRACE_CLASSIFY_AVX2
+  __builtin_cpu_init();
+  return __builtin_cpu_supports("avx2") != 0;
+#else
+  return false;
+#endif
+}
+
 // Decides which children of a node list each primitive.
 class Classifier {
  public:
-  explicit Classifier(std::size_t triangles) : triangles_(triangles) {}
+  // wide: use the AVX2 copy; the caller asks cpu_has_avx2 (OctreeBuildOptions::isa).
+  Classifier(std::size_t triangles, bool wide)
+      : triangles_(triangles), wide_(wide && OCTRACE_CLASSIFY_AVX2) {}
 
   // The children (bit o for octant o) that list each of the n primitives from p on, into
-  // sets[0..n): the exact tests' answers, which the shortcuts give where they decide. The exact
-  // triangle tests left after the shortcuts are collected over a batch of primitives and run two
-  // at a time, each lane its own triangle and child, so that no lane idles where a triangle has an
-  // odd number of them (most have one to three).
+  // sets[0..n): the exact tests' answers, which the shortcuts give where they decide.
   void children(const ChildFrame& f, const PrimRef* p, std::uint32_t n, std::uint8_t* sets) const {
+#if OCTRACE_CLASSIFY_AVX2
+    if (wide_) return children_avx2(f, p, n, sets);
+#endif
+    children_in<Double2>(f, p, n, sets);
+  }
+
+ private:
+#if OCTRACE_CLASSIFY_AVX2
+  __attribute__((target("avx2"))) void children_avx2(const ChildFrame& f, const PrimRef* p,
+                                                     std::uint32_t n, std::uint8_t* sets) const {
+    children_in<Double4>(f, p, n, sets);
+  }
+#endif
+
+  // children with the exact triangle tests left after the shortcuts collected over a batch of
+  // primitives and run kLanes<D> at a time, each lane its own triangle and child, so that no lane
+  // idles where a triangle has fewer of them (most have one to three). Inlined into each copy,
+  // which compiles it for its instruction set.
+  template <class D>
+  [[gnu::always_inline]] void children_in(const ChildFrame& f, const PrimRef* p, std::uint32_t n,
+                                          std::uint8_t* sets) const {
     constexpr std::uint32_t kBatch = 64;
+    constexpr int kN = kLanes<D>;
     std::uint8_t test_prim[8 * kBatch], test_child[8 * kBatch];
     for (std::uint32_t b = 0; b < n; b += kBatch) {
       const std::uint32_t e = std::min(n, b + kBatch);
@@ -191,20 +230,29 @@ class Classifier {
           test_child[tests++] = static_cast<std::uint8_t>(std::countr_zero(rest));
         }
       }
-      for (std::uint32_t t = 0; t < tests; t += 2) {
-        const std::uint32_t u = t + 1 < tests ? t + 1 : t;  // an odd test out runs in both lanes
-        const PrimRef &p0 = p[b + test_prim[t]], &p1 = p[b + test_prim[u]];
-        const int o0 = test_child[t], o1 = test_child[u];
-        const auto corner = [&](int k) {
-          return Point2{Double2{p0.v[k].x, p1.v[k].x}, Double2{p0.v[k].y, p1.v[k].y},
-                        Double2{p0.v[k].z, p1.v[k].z}};
-        };
-        const unsigned lanes = sat_triangle_cubes2(
-            corner(0), corner(1), corner(2), Double2{f.dcentres[o0].x, f.dcentres[o1].x},
-            Double2{f.dcentres[o0].y, f.dcentres[o1].y},
-            Double2{f.dcentres[o0].z, f.dcentres[o1].z}, Double2{f.enlarged[o0], f.enlarged[o1]});
-        sets[b + test_prim[t]] |= static_cast<std::uint8_t>((lanes & 1u) << o0);
-        sets[b + test_prim[u]] |= static_cast<std::uint8_t>((lanes >> 1) << o1);
+      for (std::uint32_t t = 0; t < tests; t += kN) {
+        // Lanes past the last test run the last test again.
+        std::uint32_t at[kN];
+        PointN<D> corner[3] = {};
+        D cx = {}, cy = {}, cz = {}, h = {};
+        for (int l = 0; l < kN; ++l) {
+          at[l] = std::min(t + static_cast<std::uint32_t>(l), tests - 1);
+          const PrimRef& r = p[b + test_prim[at[l]]];
+          const int o = test_child[at[l]];
+          for (int k = 0; k < 3; ++k) {
+            corner[k].x[l] = r.v[k].x;
+            corner[k].y[l] = r.v[k].y;
+            corner[k].z[l] = r.v[k].z;
+          }
+          cx[l] = f.dcentres[o].x;
+          cy[l] = f.dcentres[o].y;
+          cz[l] = f.dcentres[o].z;
+          h[l] = f.enlarged[o];
+        }
+        const unsigned lanes = sat_triangle_cubes(corner[0], corner[1], corner[2], cx, cy, cz, h);
+        for (int l = 0; l < kN; ++l)
+          sets[b + test_prim[at[l]]] |=
+              static_cast<std::uint8_t>((lanes >> l & 1u) << test_child[at[l]]);
       }
     }
   }
@@ -283,6 +331,7 @@ class Classifier {
   }
 
   std::size_t triangles_;
+  bool wide_;
 };
 
 }  // namespace octrace::cells

@@ -57,8 +57,14 @@ enum class OctreeBuildMode {
   Parallel,  // on the calling thread's TBB arena (tbb::global_control limits it)
 };
 
+// Auto: the builder's exact triangle-box tests run four at a time where the CPU has AVX2 (an
+// x86-64 build with GCC or Clang), two at a time elsewhere; Baseline: two at a time everywhere.
+// The trees are the same (tests/test_octree_exact.cpp).
+enum class OctreeBuildIsa { Auto, Baseline };
+
 struct OctreeBuildOptions {
   OctreeBuildMode mode = OctreeBuildMode::Auto;
+  OctreeBuildIsa isa = OctreeBuildIsa::Auto;
   // The triangles' slots (core/kernel/base/buffer_list.h): entry s is the triangle in slot s, and
   // the tree's leaf lists name slots (the tree is the one built from the scene with its triangles
   // in that order). Empty: slot s holds triangle s. Throws Error if it is not a permutation of the
