@@ -295,7 +295,7 @@ Renderer::Renderer(const Scene& scene, const Settings& settings)
   d.popts = detail::pipeline_options(settings, s);
   d.backend = create_backend(settings.backend, detail::backend_options(settings));
   detail::check_device_option(settings.device, d.backend->name());
-  d.popts.leaf_corners = d.backend->traces_packets();
+  d.popts.leaf_corners = d.backend->reads_leaf_corners();
   d.run = prepare_run(s, d.popts);
   const auto t_up = std::chrono::steady_clock::now();
   // The buffers are not needed here again (stats read only info and layout_stats), so a backend

@@ -118,10 +118,11 @@ struct Row {
 };
 
 // An octrace configuration of one scene: validated first, timed after every validation passed.
-// "tbb-rays" in --backends: the TBB backend tracing ray by ray (OCTRACE_TBB_PACKETS=off, set
-// around each of its calls), as OpenCL and CUDA do, so that a run measures what the packet
-// traversal gains, and OpenCL against the same algorithm, as ratios of one run.
+// "tbb-rays" and "opencl-rays" in --backends: the TBB or OpenCL backend tracing ray by ray
+// (OCTRACE_TBB_PACKETS=off, OCTRACE_OPENCL_PACKETS=off, set around each of its calls), as CUDA
+// does, so that a run measures what the packet traversal gains, as ratios of one run.
 constexpr const char* kTbbRays = "tbb-rays";
+constexpr const char* kOpenclRays = "opencl-rays";
 
 struct LiveBackend {
   std::unique_ptr<Backend> backend;
@@ -129,14 +130,19 @@ struct LiveBackend {
   bool rays_only = false;
 };
 
-// Sets OCTRACE_TBB_PACKETS=off for its lifetime when asked to.
+// Sets OCTRACE_TBB_PACKETS=off and OCTRACE_OPENCL_PACKETS=off (each backend reads its own) for
+// its lifetime when asked to.
 class RaysOnly {
  public:
   explicit RaysOnly(bool on) : on_(on) {
-    if (on_) setenv("OCTRACE_TBB_PACKETS", "off", 1);
+    if (!on_) return;
+    setenv("OCTRACE_TBB_PACKETS", "off", 1);
+    setenv("OCTRACE_OPENCL_PACKETS", "off", 1);
   }
   ~RaysOnly() {
-    if (on_) unsetenv("OCTRACE_TBB_PACKETS");
+    if (!on_) return;
+    unsetenv("OCTRACE_TBB_PACKETS");
+    unsetenv("OCTRACE_OPENCL_PACKETS");
   }
   RaysOnly(const RaysOnly&) = delete;
   RaysOnly& operator=(const RaysOnly&) = delete;
@@ -201,8 +207,10 @@ int run(int argc, char** argv) {
   app.add_option("--scenes", scenes,
                  "scene specs (default: the shared meshes found, and builtin:points:16000)")
       ->delimiter(',');
-  app.add_option("--backends", backends,
-                 "octrace backends; tbb-rays: TBB tracing ray by ray, without its packets")
+  app.add_option(
+         "--backends", backends,
+         "octrace backends; tbb-rays, opencl-rays: TBB or OpenCL tracing ray by ray, without "
+         "their packets")
       ->delimiter(',');
   app.add_option("--layouts", layouts, "octrace layouts")->delimiter(',');
   app.add_option("--traversals", traversals, "octrace traversals")->delimiter(',');
@@ -274,8 +282,8 @@ int run(int argc, char** argv) {
   const std::string version = embree::version(device.get());
   std::vector<LiveBackend> live;
   for (const auto& b : backends) {
-    const bool rays_only = b == kTbbRays;
-    if (auto be = bench::backend_or_skip(rays_only ? "tbb" : b))
+    const bool rays_only = b == kTbbRays || b == kOpenclRays;
+    if (auto be = bench::backend_or_skip(b == kTbbRays ? "tbb" : (b == kOpenclRays ? "opencl" : b)))
       live.push_back(LiveBackend{std::move(be), b, rays_only});
   }
 
@@ -361,7 +369,7 @@ int run(int argc, char** argv) {
                                   : (slots == "morton" ? SlotOrder::Morton : SlotOrder::Id);
         // As the library does (Renderer): corners only for a backend that reads them, so that
         // the other backends' builds do not count them.
-        o.leaf_corners = corners && backend->traces_packets();
+        o.leaf_corners = corners && backend->reads_leaf_corners();
         o.octree.max_depth = max_depth;
         o.octree.max_prims_per_leaf = points ? points_max_prims : max_prims;
         o.limits.max_bytes = static_cast<std::uint64_t>(max_layout_mb * 1024 * 1024);

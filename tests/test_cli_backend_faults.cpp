@@ -109,9 +109,11 @@ TEST(CliBackendFaults, OpenclDeviceOutOfMemory) {
 TEST(CliBackendFaults, OpenclDeviceLostWhileRunning) {
   BACKEND_OR_SKIP("opencl");
   const RenderOutputs out;
-  expect_fault("opencl-lost", kRender + " --backend opencl" + out.args(),
-               {"opencl: clFinish(oct_render) failed: CL_OUT_OF_RESOURCES (-5)", "lost or reset"});
-  expect_fault("opencl-lost", kCheck, {"opencl: clFinish(oct_render) failed"});
+  // The kernel is oct_render on a GPU, oct_render_packets on a CPU device (opencl_backend.cpp).
+  expect_fault(
+      "opencl-lost", kRender + " --backend opencl" + out.args(),
+      {"opencl: clFinish(oct_render", ") failed: CL_OUT_OF_RESOURCES (-5)", "lost or reset"});
+  expect_fault("opencl-lost", kCheck, {"opencl: clFinish(oct_render", ") failed"});
 }
 
 TEST(CliBackendFaults, TraceWritesNoHitsWhenTheDeviceFails) {
@@ -119,7 +121,8 @@ TEST(CliBackendFaults, TraceWritesNoHitsWhenTheDeviceFails) {
   const auto rays = rays_file();
   const std::string args = "trace builtin:room --backend opencl --rays " + rays.string() +
                            " --hits " + (scratch_dir() / "h.bin").string();
-  expect_fault("opencl-lost", args, {"opencl: clFinish(oct_trace) failed: CL_OUT_OF_RESOURCES"});
+  expect_fault("opencl-lost", args,
+               {"opencl: clFinish(oct_trace", ") failed: CL_OUT_OF_RESOURCES"});
   expect_fault("opencl-alloc", args, {"CL_MEM_OBJECT_ALLOCATION_FAILURE"});
 }
 

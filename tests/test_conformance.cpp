@@ -300,8 +300,8 @@ TEST_P(Conformance, MatchesTbbImage) {
 
 // The walk, not only its answers: a ray whose hit is TBB's bit for bit (the same primitive and
 // t) visited as many nodes as it did on TBB, whose packets count each lane's nodes as the one-ray
-// walk does (tests/test_tbb_packets.cpp). A backend that walked cells it could skip (a lost early
-// exit, a content box not tested) and still found the same hits fails here, not in the tests
+// walk does (tests/test_backend_packets.cpp). A backend that walked cells it could skip (a lost
+// early exit, a content box not tested) and still found the same hits fails here, not in the tests
 // above. Nearly every ray must be such a ray, so the comparison covers the walk.
 TEST_P(Conformance, SameHitVisitsTbbsNodes) {
   if (backend_->name() == "tbb") GTEST_SKIP() << "TBB is the baseline of this comparison";

@@ -5,7 +5,7 @@
 // reference's corner, read here from the primitive records rather than from tri_vertices; the
 // upload refuses a wrong entry, a short buffer and corners in a scene with spheres; the backends
 // that trace no packets upload none. That the packets get the one-ray walk's hits with them is
-// tests/test_tbb_packets.cpp's (LeafCornersChangeNoHit there).
+// tests/test_backend_packets.cpp's (LeafCornersChangeNoHit there).
 #include <gtest/gtest.h>
 
 #include <bit>
@@ -109,15 +109,15 @@ TEST(LeafCorners, UploadRefusesCornersThatDoNotMatch) {
   expect_refused(spheres, "spheres");
 }
 
-// A backend that traces no packets uploads one unused entry for the corners and the info without
+// A backend that reads no leaf corners uploads one unused entry for them and the info without
 // the flag; every other buffer as it is.
-TEST(LeafCorners, OneRayBackendsUploadNone) {
+TEST(LeafCorners, BackendsWithoutCornersUploadNone) {
   const PreparedScene p = prepared("builtin:sphere:3", Layout::Sparse);
   ASSERT_TRUE(has_corners(p));
-  EXPECT_EQ(one_ray_buffer(p, p.sparse_corners).size(), 1u);
-  EXPECT_EQ(&one_ray_buffer(p, p.sparse_prims16), &p.sparse_prims16);
-  EXPECT_EQ(&one_ray_buffer(p, p.tri_vertices), &p.tri_vertices);
-  const OctSceneInfo i = one_ray_info(p.info);
+  EXPECT_EQ(cornerless_buffer(p, p.sparse_corners).size(), 1u);
+  EXPECT_EQ(&cornerless_buffer(p, p.sparse_prims16), &p.sparse_prims16);
+  EXPECT_EQ(&cornerless_buffer(p, p.tri_vertices), &p.tri_vertices);
+  const OctSceneInfo i = cornerless_info(p.info);
   EXPECT_EQ(i.sparse.flags, p.info.sparse.flags & ~OCT_SPARSE_LEAF_CORNERS);
   EXPECT_NE(i.sparse.flags & OCT_SPARSE_CONTENT_BOXES, 0u);
 }

@@ -151,7 +151,7 @@ TEST(TriangleSlots, NeighboursShareNearbySlots) {
   EXPECT_TRUE(identity(prepared(s, SlotOrder::Auto)));
 }
 
-// TBB's trace in both of its walks (OCTRACE_TBB_PACKETS, test_tbb_packets.cpp), on the layouts
+// TBB's trace in both of its walks (OCTRACE_TBB_PACKETS, test_backend_packets.cpp), on the layouts
 // and traversals that read leaf references, and a scene of ties.
 TEST(TriangleSlots, SameHitsAsTheIdOrder) {
   struct Case {

@@ -145,13 +145,13 @@ class CudaBackend : public Backend {
     cuda_detail::set_device(device_);
 
     auto s = std::make_unique<CudaScene>();
-    // The one-ray walk reads no leaf corners (prepared_scene.h, one_ray_buffer).
-    s->info = one_ray_info(scene.info);
+    // CUDA reads no leaf corners (prepared_scene.h, cornerless_buffer).
+    s->info = cornerless_info(scene.info);
     s->kernel = v;
     s->variant = kernel_variants()[chosen].name;
     s->owner = this;
-#define OCT_X_UPLOAD(type, name)                                    \
-  upload_vector(s->name, one_ray_buffer(scene, scene.name), #name); \
+#define OCT_X_UPLOAD(type, name)                                       \
+  upload_vector(s->name, cornerless_buffer(scene, scene.name), #name); \
   s->kg.name = static_cast<const type*>(s->name.get());
     OCT_SCENE_BUFFERS(OCT_X_UPLOAD)
 #undef OCT_X_UPLOAD

@@ -8,8 +8,10 @@
 
 #include <algorithm>
 #include <array>
+#include <cstdlib>
 #include <cstring>
 #include <limits>
+#include <string_view>
 
 #include "common/test_fault.h"
 #include "octrace/error.h"
@@ -28,6 +30,22 @@ using namespace opencl_detail;
 
 namespace {
 
+// Rays per work item of the packet kernels: OCT_PACKET_LANES (core/kernel/octree/traverse_packet.h;
+// tests/test_opencl_packets.cpp would see rays left untraced if the two disagreed).
+constexpr std::size_t kPacketLanes = 8;
+
+// Whether a call runs the packet kernels (entry.cl's oct_render_packets and oct_trace_packets,
+// eight rays per work item) or one ray per work item: packets on a CPU device, where PoCL makes
+// vector code of a packet's loops and none of a walk spread over work items; one ray elsewhere (a
+// GPU spreads work items over its lanes itself). OCTRACE_OPENCL_PACKETS=off or =on overrides
+// that, read at each call: for the test that both give the same bits and for measuring the gain.
+bool use_packets(bool cpu_device) {
+  const char* v = std::getenv("OCTRACE_OPENCL_PACKETS");
+  if (v != nullptr && std::string_view(v) == "off") return false;
+  if (v != nullptr && std::string_view(v) == "on") return true;
+  return cpu_device;
+}
+
 std::uint64_t g_max_alloc_override = 0;
 
 // A device buffer that keeps its allocation between calls and grows when a call needs more.
@@ -45,6 +63,10 @@ class OpenclDeviceScene : public DeviceScene {
   Kernel render_kernel, trace_kernel;
   std::array<std::size_t, 2> render_local{1, 1};  // work-group shape of every render launch
   std::size_t trace_local = 1;                    // work-group size of every trace launch
+  // The packet kernels and their work-group shapes, counted in work items (packets).
+  Kernel render_packets, trace_packets;
+  std::array<std::size_t, 2> render_packets_local{1, 1};
+  std::size_t trace_packets_local = 1;
   const void* owner = nullptr;
 };
 
@@ -77,11 +99,12 @@ class OpenclBackend final : public Backend {
     check_backend_supports(*this, scene.info);
     check_prepared_scene(scene, "opencl");
     auto ds = std::make_unique<OpenclDeviceScene>();
-    // The one-ray walk reads no leaf corners (prepared_scene.h, one_ray_buffer).
-    ds->info = one_ray_info(scene.info);
+    // OpenCL reads no leaf corners, in neither of its walks (prepared_scene.h, cornerless_buffer;
+    // Backend::reads_leaf_corners says why).
+    ds->info = cornerless_info(scene.info);
     ds->owner = this;
 #define OCT_X_UPLOAD(type, bname) \
-  ds->bname = create_input(#bname, one_ray_buffer(scene, scene.bname));
+  ds->bname = create_input(#bname, cornerless_buffer(scene, scene.bname));
     OCT_SCENE_BUFFERS(OCT_X_UPLOAD)
 #undef OCT_X_UPLOAD
     // Lights change per frame; until the first frame the kernels see one zeroed light.
@@ -92,10 +115,13 @@ class OpenclBackend final : public Backend {
     cl_program program =
         cached_program(dc_, scene.info.layout, scene.info.traversal, scene.info.features);
     ds->variant = exact_variant_name(scene.info);
-    ds->render_kernel = create_kernel(program, "oct_render");
-    ds->trace_kernel = create_kernel(program, "oct_trace");
-    for (cl_kernel k : {ds->render_kernel.get(), ds->trace_kernel.get()}) {
-      const char* kname = k == ds->render_kernel.get() ? "oct_render" : "oct_trace";
+    const std::pair<Kernel*, const char*> kernels[] = {{&ds->render_kernel, "oct_render"},
+                                                       {&ds->trace_kernel, "oct_trace"},
+                                                       {&ds->render_packets, "oct_render_packets"},
+                                                       {&ds->trace_packets, "oct_trace_packets"}};
+    for (const auto& [kernel, kname] : kernels) {
+      *kernel = create_kernel(program, kname);
+      cl_kernel k = kernel->get();
 #define OCT_X_BIND(type, bname) set_mem_arg(k, kArg_##bname, ds->bname, kname, #bname);
       OCT_SCENE_BUFFERS(OCT_X_BIND)
 #undef OCT_X_BIND
@@ -106,6 +132,13 @@ class OpenclBackend final : public Backend {
                           kernel_limits(ds->render_kernel.get(), entry_.device), limits_);
     ds->trace_local =
         trace_local_size(kernel_limits(ds->trace_kernel.get(), entry_.device), limits_);
+    // A packet work item covers kPacketLanes pixels of a row: the block's rows, and its width
+    // in packets (at least one).
+    ds->render_packets_local =
+        render_local_size(std::max<std::size_t>(opts_.block_x / kPacketLanes, 1), opts_.block_y,
+                          kernel_limits(ds->render_packets.get(), entry_.device), limits_);
+    ds->trace_packets_local =
+        trace_local_size(kernel_limits(ds->trace_packets.get(), entry_.device), limits_);
     return ds;
   }
 
@@ -133,17 +166,21 @@ class OpenclBackend final : public Backend {
     const Mem& out = out_view ? out_view : s.pixels.mem;
     timings.transfer_ms += ms_since(t0);
 
-    cl_kernel k = s.render_kernel.get();
-    set_mem_arg(k, kArg_lights, s.lights.mem, "oct_render", "lights");
-    set_arg(k, kArgCall0, sizeof(OctFrame), &f, "oct_render", "frame");
-    set_mem_arg(k, kArgCall1, out, "oct_render", "pixels");
+    const bool packets = use_packets(limits_.cpu);
+    cl_kernel k = packets ? s.render_packets.get() : s.render_kernel.get();
+    const char* kname = packets ? "oct_render_packets" : "oct_render";
+    set_mem_arg(k, kArg_lights, s.lights.mem, kname, "lights");
+    set_arg(k, kArgCall0, sizeof(OctFrame), &f, kname, "frame");
+    set_mem_arg(k, kArgCall1, out, kname, "pixels");
     // The range is padded to whole work-groups; work-items outside the frame return at once.
-    const std::size_t* local = s.render_local.data();
-    const std::size_t global[2] = {round_up(f.width, local[0]), round_up(f.row_count, local[1])};
+    const std::size_t* local = packets ? s.render_packets_local.data() : s.render_local.data();
+    const std::size_t columns =
+        packets ? (f.width + kPacketLanes - 1) / kPacketLanes : std::size_t{f.width};
+    const std::size_t global[2] = {round_up(columns, local[0]), round_up(f.row_count, local[1])};
     auto t1 = SteadyClock::now();
     check(clEnqueueNDRangeKernel(queue_.get(), k, 2, nullptr, global, local, 0, nullptr, nullptr),
-          fmt::format("clEnqueueNDRangeKernel(oct_render, {}x{} work-groups)", local[0], local[1]));
-    check(finish(), "clFinish(oct_render)");
+          fmt::format("clEnqueueNDRangeKernel({}, {}x{} work-groups)", kname, local[0], local[1]));
+    check(finish(), fmt::format("clFinish({})", kname));
     timings.kernel_ms = ms_since(t1);
 
     auto t2 = SteadyClock::now();
@@ -184,19 +221,23 @@ class OpenclBackend final : public Backend {
     const Mem& out = out_view ? out_view : s.hits.mem;
     timings.transfer_ms += ms_since(t0);
 
-    cl_kernel k = s.trace_kernel.get();
-    set_mem_arg(k, kArg_lights, s.lights.mem, "oct_trace", "lights");
-    set_mem_arg(k, kArgCall0, in, "oct_trace", "rays");
-    set_mem_arg(k, kArgCall1, out, "oct_trace", "hits");
+    const bool packets = use_packets(limits_.cpu);
+    cl_kernel k = packets ? s.trace_packets.get() : s.trace_kernel.get();
+    const char* kname = packets ? "oct_trace_packets" : "oct_trace";
+    set_mem_arg(k, kArg_lights, s.lights.mem, kname, "lights");
+    set_mem_arg(k, kArgCall0, in, kname, "rays");
+    set_mem_arg(k, kArgCall1, out, kname, "hits");
     const cl_uint count = static_cast<cl_uint>(rays.size());
-    set_arg(k, kArgCall2, sizeof(cl_uint), &count, "oct_trace", "count");
+    set_arg(k, kArgCall2, sizeof(cl_uint), &count, kname, "count");
     // The range is padded to whole work-groups; work-items past the last ray return at once.
-    const std::size_t local = s.trace_local;
-    const std::size_t global = round_up(rays.size(), local);
+    const std::size_t local = packets ? s.trace_packets_local : s.trace_local;
+    const std::size_t items =
+        packets ? (rays.size() + kPacketLanes - 1) / kPacketLanes : rays.size();
+    const std::size_t global = round_up(items, local);
     auto t1 = SteadyClock::now();
     check(clEnqueueNDRangeKernel(queue_.get(), k, 1, nullptr, &global, &local, 0, nullptr, nullptr),
-          fmt::format("clEnqueueNDRangeKernel(oct_trace, work-groups of {})", local));
-    check(finish(), "clFinish(oct_trace)");
+          fmt::format("clEnqueueNDRangeKernel({}, work-groups of {})", kname, local));
+    check(finish(), fmt::format("clFinish({})", kname));
     timings.kernel_ms = ms_since(t1);
 
     auto t2 = SteadyClock::now();

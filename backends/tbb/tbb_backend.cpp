@@ -88,7 +88,7 @@ class TbbBackend : public Backend {
   }
   std::uint32_t supported_layouts() const override { return kAllLayoutBits; }
   std::uint32_t supported_traversals() const override { return kAllTraversalBits; }
-  bool traces_packets() const override { return true; }
+  bool reads_leaf_corners() const override { return true; }
 
   std::unique_ptr<DeviceScene> upload(const PreparedScene& scene) override {
     check_backend_supports(*this, scene.info);

@@ -18,9 +18,12 @@
 /* Non-kernel functions: `static` keeps C99 inline semantics from demanding an external
  * definition that no translation unit provides. */
 #define oct_device_inline static inline
-/* The host's always-inline functions (kernel_compat_host.h); PoCL inlines every function anyway. */
-#define oct_device_inline_always static inline
-/* The host's out-of-line packet walk (kernel_compat_host.h); nothing calls it on OpenCL. */
+/* The host's always-inline functions (kernel_compat_host.h). PoCL does not inline every function:
+ * it kept the packet walk's eight-wide triangle test out of line, and with it inlined the walk
+ * took 17% less time (docs/decisions.md, OpenCL packets). */
+#define oct_device_inline_always static inline __attribute__((always_inline))
+/* The host's out-of-line packet walk (kernel_compat_host.h); inlined into OpenCL's packet
+ * kernels (entry.cl), as measured. */
 #define oct_device_noinline static inline
 
 #define oct_global __global

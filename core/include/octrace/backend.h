@@ -52,10 +52,12 @@ class Backend {
   virtual std::uint32_t supported_layouts() const = 0;
   virtual std::uint32_t supported_traversals() const = 0;
 
-  // True when the backend's kernels trace rays in packets (core/kernel/octree/traverse_packet.h),
-  // the only walk that reads the sparse layout's leaf corners: a scene prepared for any other
-  // backend needs none (PipelineOptions::leaf_corners), and its upload leaves them out.
-  virtual bool traces_packets() const { return false; }
+  // True when the backend's kernels read the sparse layout's leaf corners (octree/sparse/
+  // corners.h): TBB's, in its packets and ray by ray. A scene prepared for any other backend needs
+  // none (PipelineOptions::leaf_corners), and its upload leaves them out: OpenCL's packet kernels
+  // run the same walk, but on PoCL the block test made them slower (docs/decisions.md, OpenCL
+  // packets), and CUDA traces ray by ray.
+  virtual bool reads_leaf_corners() const { return false; }
 
   virtual std::unique_ptr<DeviceScene> upload(const PreparedScene& scene) = 0;
   // upload, for a caller that no longer needs the buffers: a backend whose device memory is host

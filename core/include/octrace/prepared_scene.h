@@ -57,16 +57,16 @@ std::uint64_t sparse_corner_bytes(std::uint64_t refs);
 // leaves any other scene alone (prepare_run, PipelineOptions::leaf_corners). Without them the
 // packet walk tests every leaf through tri_vertices, with the same hits.
 void add_sparse_corners(PreparedScene& scene);
-// What a backend that never traces packets (every backend but TBB) uploads for buffer `b` of
-// `scene`: `b`, or one zeroed entry for sparse_corners, which only the packet walk reads; with
-// that, the info without OCT_SPARSE_LEAF_CORNERS (one_ray_info).
+// What a backend that reads no leaf corners (every backend but TBB, Backend::reads_leaf_corners)
+// uploads for buffer `b` of `scene`: `b`, or one zeroed entry for sparse_corners; with that, the
+// info without OCT_SPARSE_LEAF_CORNERS (cornerless_info), so that no walk reads them.
 template <class T>
-const HostBuffer<T>& one_ray_buffer(const PreparedScene& scene, const HostBuffer<T>& b) {
+const HostBuffer<T>& cornerless_buffer(const PreparedScene& scene, const HostBuffer<T>& b) {
   static const HostBuffer<T> unused(1, T{});
   return static_cast<const void*>(&b) == static_cast<const void*>(&scene.sparse_corners) ? unused
                                                                                          : b;
 }
-inline OctSceneInfo one_ray_info(const OctSceneInfo& info) {
+inline OctSceneInfo cornerless_info(const OctSceneInfo& info) {
   OctSceneInfo out = info;
   out.sparse.flags &= ~OCT_SPARSE_LEAF_CORNERS;
   return out;

@@ -14,9 +14,16 @@
  * front-to-back order (the order is the packet's shared one, which is the lane's own), each with
  * the cut that lane's earlier leaves left, so it tests the same primitives, counts the same
  * nodes and ends with the same hit, bit for bit; the nodes it is carried through for the other
- * lanes cost it nothing. tests/test_tbb_packets.cpp holds the TBB backend to that.
+ * lanes cost it nothing. tests/test_backend_packets.cpp holds the TBB and OpenCL backends to that.
  *
- * Stack: as traverse_ordered.h, one entry per pushed child, at most 7 (d - 1) + 8. */
+ * Stack: as traverse_ordered.h, one entry per pushed child, at most 7 (d - 1) + 8.
+ *
+ * The lane loops are written so that both GCC (TBB) and LLVM (PoCL) make vector code of them:
+ * the loop over lanes is the innermost one, with no loop inside it, and it stores only into local
+ * arrays (copied out after the loop where the caller wants them). LLVM vectorizes innermost loops
+ * only, and an eight-trip loop that stores through a parameter needs run-time alias checks, which
+ * it does not pay for so short a loop; such loops ran one lane at a time on PoCL
+ * (docs/decisions.md, OpenCL packets). */
 #ifndef OCT_KERNEL_OCTREE_TRAVERSE_PACKET_H
 #define OCT_KERNEL_OCTREE_TRAVERSE_PACKET_H
 
@@ -194,12 +201,14 @@ oct_device_inline uint32_t packet_child_lanes(oct_private const OctPacketPlanes*
                                               uint32_t lanes, oct_private float* enter) {
   uint32_t bx = octant & 1u, by = (octant >> 1) & 1u, bz = (octant >> 2) & 1u;
   int32_t hit[OCT_PACKET_LANES];
+  float e[OCT_PACKET_LANES];
   for (int l = 0; l < OCT_PACKET_LANES; ++l) {
     int in = ordered_slabs_enter(pk->tmin[l], pk->tmax[l], p->tn[0][bx][l], p->tf[0][bx][l],
                                  p->tn[1][by][l], p->tf[1][by][l], p->tn[2][bz][l], p->tf[2][bz][l],
-                                 &enter[l]);
-    hit[l] = (in & (enter[l] <= cut[l])) ? -1 : 0;
+                                 &e[l]);
+    hit[l] = (in & (e[l] <= cut[l])) ? -1 : 0;
   }
+  for (int l = 0; l < OCT_PACKET_LANES; ++l) enter[l] = e[l];
   return oct_lane_bits8(hit) & lanes;
 }
 
@@ -214,16 +223,21 @@ oct_device_inline uint32_t packet_content_lanes(oct_private const OctKernelGloba
   float lo[3], hi[3];
   if (!layout_content_box(kg, child, lo, hi)) return in;
   int32_t hit[OCT_PACKET_LANES];
+  float e[OCT_PACKET_LANES];
   for (int l = 0; l < OCT_PACKET_LANES; ++l) {
     float tn[3], tf[3], te;
-    for (int a = 0; a < 3; ++a)
-      ordered_content_axis(lo[a], hi[a], pk->org[a][l], pk->inv[a][l], (int)((pk->flip >> a) & 1u),
-                           pk->far_scale[l], &tn[a], &tf[a]);
+    ordered_content_axis(lo[0], hi[0], pk->org[0][l], pk->inv[0][l], (int)(pk->flip & 1u),
+                         pk->far_scale[l], &tn[0], &tf[0]);
+    ordered_content_axis(lo[1], hi[1], pk->org[1][l], pk->inv[1][l], (int)((pk->flip >> 1) & 1u),
+                         pk->far_scale[l], &tn[1], &tf[1]);
+    ordered_content_axis(lo[2], hi[2], pk->org[2][l], pk->inv[2][l], (int)((pk->flip >> 2) & 1u),
+                         pk->far_scale[l], &tn[2], &tf[2]);
     int meets = ordered_slabs_enter(pk->tmin[l], pk->tmax[l], tn[0], tf[0], tn[1], tf[1], tn[2],
                                     tf[2], &te);
     hit[l] = (meets & (te <= cut[l])) ? -1 : 0;
-    enter[l] = te; /* read again only for the lanes that go on, as the one-ray walk's te */
+    e[l] = te; /* read again only for the lanes that go on, as the one-ray walk's te */
   }
+  for (int l = 0; l < OCT_PACKET_LANES; ++l) enter[l] = e[l];
   return oct_lane_bits8(hit) & in;
 }
 
@@ -257,9 +271,9 @@ oct_device_inline void packet_triangle(oct_private const OctKernelGlobals* kg,
   for (int v = 0; v < 3; ++v)
     for (int a = 0; a < 3; ++a) q[v][a] = vec3_get(p[v], pk->k[a]);
   float r[3][3][OCT_PACKET_LANES]; /* [corner][axis][lane]: corner minus the lane's origin */
-  for (int l = 0; l < OCT_PACKET_LANES; ++l)
-    for (int v = 0; v < 3; ++v)
-      for (int a = 0; a < 3; ++a) r[v][a][l] = q[v][a] - pk->sorg[a][l];
+  for (int v = 0; v < 3; ++v)
+    for (int a = 0; a < 3; ++a)
+      for (int l = 0; l < OCT_PACKET_LANES; ++l) r[v][a][l] = q[v][a] - pk->sorg[a][l];
   triangle_test8(r, pk->shear[0], pk->shear[1], pk->shear[2], pk->tmin, pk->tmax, lanes, t);
 }
 

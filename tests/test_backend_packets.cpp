@@ -1,6 +1,7 @@
-// The TBB backend's packet trace (core/kernel/octree/traverse_packet.h, entry_trace_packet): eight
-// consecutive rays walk the tree together, and each must get the very record it gets walking alone
-// (OCTRACE_TBB_PACKETS=off, entry_trace_ray; the packets under =on), bit for bit: the same
+// The packet trace of the TBB and OpenCL backends (core/kernel/octree/traverse_packet.h,
+// entry_trace_packet; on OpenCL the packet kernels of entry.cl): eight consecutive rays walk the
+// tree together, and each must get the very record it gets walking alone (OCTRACE_TBB_PACKETS=off
+// or OCTRACE_OPENCL_PACKETS=off, entry_trace_ray; the packets under =on), bit for bit: the same
 // primitive, t and flags, and the same nodes visited (a lane's walk is its one-ray walk,
 // traverse_packet.h). Camera rays (coherent: the packets the trace path is for), at a width that is
 // no multiple of 8 so that packets straddle rows and the image's centre (mixed direction signs: the
@@ -24,25 +25,46 @@
 namespace octrace {
 namespace {
 
-// OCTRACE_TBB_PACKETS for the backend calls of a scope: "on" (packets in every kernel copy, the
-// baseline x86-64 ones of linear and hash too, which trace ray by ray by default) or "off".
+// The backend's packet switch for the backend calls of a scope: "on" (TBB: packets in every
+// kernel copy, the baseline x86-64 ones of linear and hash too, which trace ray by ray by default;
+// OpenCL: the packet kernels on any device) or "off".
 class PacketsEnv {
  public:
-  explicit PacketsEnv(bool packets) { setenv("OCTRACE_TBB_PACKETS", packets ? "on" : "off", 1); }
-  ~PacketsEnv() { unsetenv("OCTRACE_TBB_PACKETS"); }
+  PacketsEnv(const std::string& backend, bool packets)
+      : var_(backend == "opencl" ? "OCTRACE_OPENCL_PACKETS" : "OCTRACE_TBB_PACKETS") {
+    setenv(var_, packets ? "on" : "off", 1);
+  }
+  ~PacketsEnv() { unsetenv(var_); }
   PacketsEnv(const PacketsEnv&) = delete;
   PacketsEnv& operator=(const PacketsEnv&) = delete;
+
+ private:
+  const char* var_;
 };
 
-std::vector<OctHit> trace_tbb(const PreparedRun& run, const std::vector<OctRay>& rays,
-                              bool packets) {
-  const PacketsEnv env(packets);
-  std::unique_ptr<Backend> backend = create_backend("tbb");
+std::vector<OctHit> trace_on(const std::string& name, const PreparedRun& run,
+                             const std::vector<OctRay>& rays, bool packets) {
+  const PacketsEnv env(name, packets);
+  std::unique_ptr<Backend> backend = create_backend(name);
   auto ds = backend->upload(run.prepared);
   std::vector<OctHit> hits;
   backend->trace(*ds, rays, hits);
   return hits;
 }
+
+std::vector<OctHit> trace_tbb(const PreparedRun& run, const std::vector<OctRay>& rays,
+                              bool packets) {
+  return trace_on("tbb", run, rays, packets);
+}
+
+bool usable(const std::string& name) {
+  for (const BackendStatus& b : backend_statuses())
+    if (b.name == name) return b.usable;
+  return false;
+}
+
+#define OCT_OPENCL_OR_SKIP() \
+  if (!usable("opencl")) GTEST_SKIP() << "no usable OpenCL device"
 
 // The scene's camera rays at 61x43, then the same rays again with every third ray's tmax cut to
 // just past the middle of its hit distance and every fifth's tmin moved up to it (found by a first
@@ -85,9 +107,9 @@ void add_hard_lanes(std::vector<OctRay>& rays) {
   }
 }
 
-void expect_packets_match(const std::string& spec, Layout layout, TriangleTest triangle,
-                          bool hard_lanes = false) {
-  SCOPED_TRACE(spec + " " + layout_name(layout) +
+void expect_packets_match(const std::string& backend, const std::string& spec, Layout layout,
+                          TriangleTest triangle, bool hard_lanes = false) {
+  SCOPED_TRACE(backend + " " + spec + " " + layout_name(layout) +
                (triangle == TriangleTest::MollerTrumbore ? " mt" : " watertight") +
                (hard_lanes ? " hard lanes" : ""));
   const Scene s = load_scene(spec);
@@ -98,8 +120,8 @@ void expect_packets_match(const std::string& spec, Layout layout, TriangleTest t
   const PreparedRun run = prepare_run(s, o);
   std::vector<OctRay> rays = packet_rays(s, run);
   if (hard_lanes) add_hard_lanes(rays);
-  const std::vector<OctHit> alone = trace_tbb(run, rays, false);
-  const std::vector<OctHit> packed = trace_tbb(run, rays, true);
+  const std::vector<OctHit> alone = trace_on(backend, run, rays, false);
+  const std::vector<OctHit> packed = trace_on(backend, run, rays, true);
   ASSERT_EQ(alone.size(), rays.size());
   ASSERT_EQ(packed.size(), rays.size());
   std::size_t hits = 0, mismatches = 0, refused = 0;
@@ -119,38 +141,44 @@ void expect_packets_match(const std::string& spec, Layout layout, TriangleTest t
   if (hard_lanes) EXPECT_GT(refused, rays.size() / 8);
 }
 
-TEST(TbbPackets, TrianglesOnEveryLayout) {
+void triangles_on_every_layout(const std::string& backend) {
   for (Layout layout : {Layout::Sparse, Layout::Hash, Layout::Linear})
-    expect_packets_match("builtin:sphere:3", layout, TriangleTest::Watertight);
+    expect_packets_match(backend, "builtin:sphere:3", layout, TriangleTest::Watertight);
 }
 
-TEST(TbbPackets, RefusedSignedZeroAndAxisLanes) {
-  expect_packets_match("builtin:sphere:3", Layout::Sparse, TriangleTest::Watertight, true);
-  expect_packets_match("builtin:default", Layout::Sparse, TriangleTest::Watertight, true);
+void refused_signed_zero_and_axis_lanes(const std::string& backend) {
+  expect_packets_match(backend, "builtin:sphere:3", Layout::Sparse, TriangleTest::Watertight, true);
+  expect_packets_match(backend, "builtin:default", Layout::Sparse, TriangleTest::Watertight, true);
 }
+
+void spheres_and_triangles(const std::string& backend) {
+  expect_packets_match(backend, "builtin:default", Layout::Sparse, TriangleTest::Watertight);
+  expect_packets_match(backend, "builtin:points:4000", Layout::Sparse, TriangleTest::Watertight);
+}
+
+TEST(TbbPackets, TrianglesOnEveryLayout) { triangles_on_every_layout("tbb"); }
+
+TEST(TbbPackets, RefusedSignedZeroAndAxisLanes) { refused_signed_zero_and_axis_lanes("tbb"); }
 
 TEST(TbbPackets, MollerTrumboreTriangles) {
-  expect_packets_match("builtin:sphere:3", Layout::Sparse, TriangleTest::MollerTrumbore);
+  expect_packets_match("tbb", "builtin:sphere:3", Layout::Sparse, TriangleTest::MollerTrumbore);
 }
 
-TEST(TbbPackets, SpheresAndTriangles) {
-  expect_packets_match("builtin:default", Layout::Sparse, TriangleTest::Watertight);
-  expect_packets_match("builtin:points:4000", Layout::Sparse, TriangleTest::Watertight);
-}
+TEST(TbbPackets, SpheresAndTriangles) { spheres_and_triangles("tbb"); }
 
 // A lit frame at 61x43 with the scene's own effects (shadows, mirrors, glass where it has them):
 // render traces each tile row's primary rays as packets (entry_render_packet), and every pixel,
 // colour and counters, must be the one rendered ray by ray.
-void expect_same_pixels(const std::string& spec, std::uint32_t spp) {
-  SCOPED_TRACE(spec + " spp " + std::to_string(spp));
+void expect_same_pixels(const std::string& name, const std::string& spec, std::uint32_t spp) {
+  SCOPED_TRACE(name + " " + spec + " spp " + std::to_string(spp));
   const Scene s = load_scene(spec);
   const PreparedRun run = prepare_run(s, PipelineOptions{});
   FrameParams frame = make_frame(*s.camera, s.lights, s.background, 61, 43);
   apply_frame_accuracy(frame.frame, OffsetOptions{}, spp);
   std::vector<OctPixel> pixels[2];
   for (int packets = 0; packets < 2; ++packets) {
-    const PacketsEnv env(packets != 0);
-    std::unique_ptr<Backend> backend = create_backend("tbb");
+    const PacketsEnv env(name, packets != 0);
+    std::unique_ptr<Backend> backend = create_backend(name);
     auto ds = backend->upload(run.prepared);
     backend->render(*ds, frame, pixels[packets]);
   }
@@ -170,11 +198,11 @@ void expect_same_pixels(const std::string& spec, std::uint32_t spp) {
 }
 
 TEST(TbbPackets, RenderedPixels) {
-  expect_same_pixels("builtin:default", 1);
-  expect_same_pixels("builtin:room", 1);
+  expect_same_pixels("tbb", "builtin:default", 1);
+  expect_same_pixels("tbb", "builtin:room", 1);
   // Triangles only: packets test some leaves from the leaf corners, and count their tests alike.
-  expect_same_pixels("builtin:sphere:3", 1);
-  expect_same_pixels("builtin:points:4000", 2);
+  expect_same_pixels("tbb", "builtin:sphere:3", 1);
+  expect_same_pixels("tbb", "builtin:points:4000", 2);
 }
 
 // The leaf corners (octree/sparse/corners.h) change no hit and no count: the same rays with and
@@ -221,7 +249,39 @@ TEST(TbbPackets, LeafCornersChangeNoHit) {
 TEST(TbbPackets, Bunny) {
   const auto p = test::model_path("bun_zipper_res4.ply");
   if (!std::filesystem::exists(p)) GTEST_SKIP() << p << " not found";
-  expect_packets_match(p.string(), Layout::Sparse, TriangleTest::Watertight);
+  expect_packets_match("tbb", p.string(), Layout::Sparse, TriangleTest::Watertight);
+}
+
+// OpenCL's packet kernels (on a CPU device, what it runs by default) against its one-ray kernels.
+// Every layout's program holds both, and the packets take the layout's own accessors.
+TEST(OpenclPackets, TrianglesOnEveryLayout) {
+  OCT_OPENCL_OR_SKIP();
+  triangles_on_every_layout("opencl");
+}
+
+TEST(OpenclPackets, RefusedSignedZeroAndAxisLanes) {
+  OCT_OPENCL_OR_SKIP();
+  refused_signed_zero_and_axis_lanes("opencl");
+}
+
+TEST(OpenclPackets, SpheresAndTriangles) {
+  OCT_OPENCL_OR_SKIP();
+  spheres_and_triangles("opencl");
+}
+
+// A frame whose width (61) is no multiple of the packet width: the last work item of each row
+// renders five pixels, and the rows' work items past the frame render none.
+TEST(OpenclPackets, RenderedPixels) {
+  OCT_OPENCL_OR_SKIP();
+  expect_same_pixels("opencl", "builtin:default", 1);
+  expect_same_pixels("opencl", "builtin:sphere:3", 1);
+}
+
+TEST(OpenclPackets, Bunny) {
+  OCT_OPENCL_OR_SKIP();
+  const auto p = test::model_path("bun_zipper_res4.ply");
+  if (!std::filesystem::exists(p)) GTEST_SKIP() << p << " not found";
+  expect_packets_match("opencl", p.string(), Layout::Sparse, TriangleTest::Watertight);
 }
 
 }  // namespace
