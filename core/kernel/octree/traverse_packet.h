@@ -241,16 +241,20 @@ oct_device_inline uint32_t packet_content_lanes(oct_private const OctKernelGloba
   return oct_lane_bits8(hit) & in;
 }
 
-/* Each lane of `lanes` keeps t[l] if it is a hit, by the primitive's id (prim_of_slot, read once
- * and only when some lane hit). Most primitives a packet tests are missed by all of its lanes,
- * which a vectorized compare finds before any per-lane branch. The lanes' test counts are added
- * per leaf (traverse_packet). */
-oct_device_inline void packet_offer(oct_private const OctKernelGlobals* kg,
-                                    oct_private const float* t, int id, uint32_t lanes,
-                                    oct_private OctHitState* hits) {
+/* The lanes of `lanes` whose t[l] is a hit (not negative). */
+oct_device_inline uint32_t packet_hit_lanes(oct_private const float* t, uint32_t lanes) {
   int32_t lane_hit[OCT_PACKET_LANES];
   for (int l = 0; l < OCT_PACKET_LANES; ++l) lane_hit[l] = t[l] >= 0.0f ? -1 : 0;
-  uint32_t hit = oct_lane_bits8(lane_hit) & lanes;
+  return oct_lane_bits8(lane_hit) & lanes;
+}
+
+/* Each lane of `hit` (packet_hit_lanes of the lanes tested) keeps t[l], by the primitive's id
+ * (prim_of_slot, read once and only when some lane hit). Most primitives a packet tests are missed
+ * by all of its lanes, which a vectorized compare finds before any per-lane branch. The lanes'
+ * test counts are added per leaf (traverse_packet). */
+oct_device_inline void packet_offer(oct_private const OctKernelGlobals* kg,
+                                    oct_private const float* t, int id, uint32_t hit,
+                                    oct_private OctHitState* hits) {
   if (hit == 0u) return;
   int prim = prim_of_slot(kg, id);
   for (int l = 0; l < OCT_PACKET_LANES; ++l)
@@ -258,11 +262,12 @@ oct_device_inline void packet_offer(oct_private const OctKernelGlobals* kg,
 }
 
 /* triangle_intersect of triangle `id` for every lane at once, into t[] (triangle_test8, with
- * each lane's own ray). The corners are permuted once to the packet's shared axes; subtracting the
+ * each lane's own ray), and the lanes of `lanes` it hit (packet_hit_lanes of t, which the test
+ * has at hand). The corners are permuted once to the packet's shared axes; subtracting the
  * permuted origin gives the components triangle_edges takes from p - org. */
-oct_device_inline void packet_triangle(oct_private const OctKernelGlobals* kg,
-                                       oct_private const OctPacket* pk, int id, uint32_t lanes,
-                                       oct_private float* t) {
+oct_device_inline uint32_t packet_triangle(oct_private const OctKernelGlobals* kg,
+                                           oct_private const OctPacket* pk, int id, uint32_t lanes,
+                                           oct_private float* t) {
   OctVec3 p[3];
   float q[3][3];
   p[0] = vec3_from_float4(oct_fetch(kg, tri_vertices, 3 * id));
@@ -274,7 +279,7 @@ oct_device_inline void packet_triangle(oct_private const OctKernelGlobals* kg,
   for (int v = 0; v < 3; ++v)
     for (int a = 0; a < 3; ++a)
       for (int l = 0; l < OCT_PACKET_LANES; ++l) r[v][a][l] = q[v][a] - pk->sorg[a][l];
-  triangle_test8(r, pk->shear[0], pk->shear[1], pk->shear[2], pk->tmin, pk->tmax, lanes, t);
+  return triangle_test8(r, pk->shear[0], pk->shear[1], pk->shear[2], pk->tmin, pk->tmax, lanes, t);
 }
 
 /* prim_test of primitive `id` for the lanes in `lanes`, by prim_intersect's choices: the robust
@@ -284,6 +289,8 @@ oct_device_inline void packet_prim(oct_private const OctKernelGlobals* kg,
                                    oct_private const OctPacket* pk, int id, uint32_t lanes,
                                    oct_private OctHitState* hits) {
   float t[OCT_PACKET_LANES];
+  uint32_t hit = 0u;
+  int hit_known = 0;
   int all_lanes = 0;
   int is_sphere = 0;
   int sphere = 0;
@@ -311,8 +318,9 @@ oct_device_inline void packet_prim(oct_private const OctKernelGlobals* kg,
     all_lanes = 1;
   } else if (!is_sphere && pk->same_axes && OCT_HAS_FEATURE(&kg->info, OCT_FEATURE_TRIANGLES) &&
              !OCT_HAS_FEATURE(&kg->info, OCT_ACCURACY_TRI_MT)) {
-    packet_triangle(kg, pk, id, lanes, t);
+    hit = packet_triangle(kg, pk, id, lanes, t);
     all_lanes = 1;
+    hit_known = 1;
   }
   if (!all_lanes) {
     for (int l = 0; l < OCT_PACKET_LANES; ++l) {
@@ -323,7 +331,7 @@ oct_device_inline void packet_prim(oct_private const OctKernelGlobals* kg,
       }
     }
   }
-  packet_offer(kg, t, id, lanes, hits);
+  packet_offer(kg, t, id, hit_known ? hit : packet_hit_lanes(t, lanes), hits);
 }
 
 /* 1 when the triangles of `leaf` are tested by packet_leaf_blocks, eight triangles for one lane at
