@@ -97,10 +97,9 @@ oct_device_inline void packet_setup(oct_private const OctKernelGlobals* kg,
     OctVec3 org = vec3_make(in->org[0][l], in->org[1][l], in->org[2][l]);
     OctVec3 dir = vec3_make(in->dir[0][l], in->dir[1][l], in->dir[2][l]);
     int ok = (l < (int)in->count) & ray_is_valid(org, dir, in->tmin[l], in->tmax[l]);
-    if (!ok) {
-      org = vec3_make(0.0f, 0.0f, 0.0f);
-      dir = vec3_make(1.0f, 1.0f, 1.0f);
-    }
+    /* Selects, not a branch around two assignments: LLVM vectorizes the loop only so. */
+    org = vec3_make(ok ? org.x : 0.0f, ok ? org.y : 0.0f, ok ? org.z : 0.0f);
+    dir = vec3_make(ok ? dir.x : 1.0f, ok ? dir.y : 1.0f, ok ? dir.z : 1.0f);
     OctRayState r = trace_ray_setup(kg, org, dir, ok ? in->tmin[l] : 1.0f, ok ? in->tmax[l] : 0.0f);
     OctRayState cell = octree_cell_ray(kg, &r);
     valid[l] = ok ? -1 : 0;
