@@ -207,8 +207,9 @@ TEST(TbbPackets, RenderedPixels) {
 
 // The leaf corners (octree/sparse/corners.h) change no hit and no count: the same rays with and
 // without them give the same records, bit for bit, in packets (where the block test takes some
-// leaves and packet_prim the others) and ray by ray (blocks for leaves of 3 or more triangles).
-TEST(TbbPackets, LeafCornersChangeNoHit) {
+// leaves and packet_prim the others) and ray by ray (TBB: blocks for leaves of 3 or more
+// triangles; OpenCL's one-ray kernels read no corners).
+void leaf_corners_change_no_hit(const std::string& backend) {
   std::vector<std::string> specs = {"builtin:sphere:3", "builtin:boxes"};
   const auto bunny = test::model_path("bun_zipper_res4.ply");
   if (std::filesystem::exists(bunny)) specs.push_back(bunny.string());
@@ -228,8 +229,8 @@ TEST(TbbPackets, LeafCornersChangeNoHit) {
     // In packets and ray by ray (the one-ray leaf test reads the corners too, leaf_test.h).
     for (const bool packets : {true, false}) {
       SCOPED_TRACE(packets ? "packets" : "ray by ray");
-      const std::vector<OctHit> a = trace_tbb(with, rays, packets);
-      const std::vector<OctHit> b = trace_tbb(without, rays, packets);
+      const std::vector<OctHit> a = trace_on(backend, with, rays, packets);
+      const std::vector<OctHit> b = trace_on(backend, without, rays, packets);
       ASSERT_EQ(a.size(), rays.size());
       ASSERT_EQ(b.size(), rays.size());
       std::size_t mismatches = 0, hits = 0;
@@ -245,6 +246,8 @@ TEST(TbbPackets, LeafCornersChangeNoHit) {
     }
   }
 }
+
+TEST(TbbPackets, LeafCornersChangeNoHit) { leaf_corners_change_no_hit("tbb"); }
 
 TEST(TbbPackets, Bunny) {
   const auto p = test::model_path("bun_zipper_res4.ply");
@@ -275,6 +278,24 @@ TEST(OpenclPackets, RenderedPixels) {
   OCT_OPENCL_OR_SKIP();
   expect_same_pixels("opencl", "builtin:default", 1);
   expect_same_pixels("opencl", "builtin:sphere:3", 1);
+}
+
+// On a CPU device OpenCL keeps the corners its packet kernels read (Backend::reads_leaf_corners),
+// and they change no hit there either.
+TEST(OpenclPackets, LeafCornersChangeNoHit) {
+  OCT_OPENCL_OR_SKIP();
+  std::unique_ptr<Backend> backend = create_backend("opencl");
+  PipelineOptions o;
+  o.layout = Layout::Sparse;
+  o.traversal = Traversal::Ordered;
+  const PreparedRun run = prepare_run(load_scene("builtin:sphere:3"), o);
+  ASSERT_NE(run.prepared.info.sparse.flags & OCT_SPARSE_LEAF_CORNERS, 0u);
+  const auto ds = backend->upload(run.prepared);
+  // The description names the device type: "<device> (CPU, 2 compute units, OpenCL C 1.2)".
+  const bool cpu = backend->device_description().find("(CPU, ") != std::string::npos;
+  EXPECT_EQ(backend->reads_leaf_corners(), cpu) << backend->device_description();
+  EXPECT_EQ((ds->info.sparse.flags & OCT_SPARSE_LEAF_CORNERS) != 0u, backend->reads_leaf_corners());
+  leaf_corners_change_no_hit("opencl");
 }
 
 TEST(OpenclPackets, Bunny) {

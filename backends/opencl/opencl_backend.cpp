@@ -94,17 +94,22 @@ class OpenclBackend final : public Backend {
   std::string device_description() const override { return description_; }
   std::uint32_t supported_layouts() const override { return kAllLayoutBits; }
   std::uint32_t supported_traversals() const override { return kAllTraversalBits; }
+  // On a CPU device, where the packet kernels run by default (use_packets) and test a leaf that
+  // few lanes reach eight triangles at a time from the corners; the one-ray kernels never read
+  // them (OCT_HAVE_LEAF_BLOCKS is the host's only).
+  bool reads_leaf_corners() const override { return limits_.cpu; }
 
   std::unique_ptr<DeviceScene> upload(const PreparedScene& scene) override {
     check_backend_supports(*this, scene.info);
     check_prepared_scene(scene, "opencl");
     auto ds = std::make_unique<OpenclDeviceScene>();
-    // OpenCL reads no leaf corners, in neither of its walks (prepared_scene.h, cornerless_buffer;
-    // Backend::reads_leaf_corners says why).
-    ds->info = cornerless_info(scene.info);
+    // The leaf corners go to a CPU device, whose packet kernels read them; elsewhere one unused
+    // entry and the info without them (prepared_scene.h, cornerless_buffer).
+    const bool corners = reads_leaf_corners();
+    ds->info = corners ? scene.info : cornerless_info(scene.info);
     ds->owner = this;
 #define OCT_X_UPLOAD(type, bname) \
-  ds->bname = create_input(#bname, cornerless_buffer(scene, scene.bname));
+  ds->bname = create_input(#bname, corners ? scene.bname : cornerless_buffer(scene, scene.bname));
     OCT_SCENE_BUFFERS(OCT_X_UPLOAD)
 #undef OCT_X_UPLOAD
     // Lights change per frame; until the first frame the kernels see one zeroed light.

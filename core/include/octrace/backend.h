@@ -53,10 +53,9 @@ class Backend {
   virtual std::uint32_t supported_traversals() const = 0;
 
   // True when the backend's kernels read the sparse layout's leaf corners (octree/sparse/
-  // corners.h): TBB's, in its packets and ray by ray. A scene prepared for any other backend needs
-  // none (PipelineOptions::leaf_corners), and its upload leaves them out: OpenCL's packet kernels
-  // run the same walk, but on PoCL the block test made them slower (docs/decisions.md, OpenCL
-  // packets), and CUDA traces ray by ray.
+  // corners.h): TBB's, in its packets and ray by ray, and OpenCL's on a CPU device, in its packets.
+  // A scene prepared for any other backend needs none (PipelineOptions::leaf_corners), and its
+  // upload leaves them out: CUDA and OpenCL on a GPU trace ray by ray.
   virtual bool reads_leaf_corners() const { return false; }
 
   virtual std::unique_ptr<DeviceScene> upload(const PreparedScene& scene) = 0;

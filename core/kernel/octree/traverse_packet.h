@@ -148,8 +148,8 @@ oct_device_inline void packet_setup(oct_private const OctKernelGlobals* kg,
   int32_t other[OCT_PACKET_LANES];
   for (int a = 0; a < 3; ++a) pk->k[a] = pk->lane_k[a][first];
   for (int l = 0; l < OCT_PACKET_LANES; ++l)
-    other[l] = (pk->lane_k[0][l] != pk->k[0]) | (pk->lane_k[1][l] != pk->k[1]) |
-                       (pk->lane_k[2][l] != pk->k[2])
+    other[l] = ((pk->lane_k[0][l] != pk->k[0]) | (pk->lane_k[1][l] != pk->k[1]) |
+                (pk->lane_k[2][l] != pk->k[2]))
                    ? -1
                    : 0;
   if ((oct_lane_bits8(other) & live) != 0u) pk->same_axes = 0u;

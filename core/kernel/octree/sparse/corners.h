@@ -75,12 +75,14 @@ oct_device_inline_always uint32_t sparse_block_test(oct_private const OctCornerB
                                                     uint32_t in_leaf, oct_private float* t) {
   float r[3][3][OCT_LANES8];
   float ray[5][OCT_LANES8]; /* sx, sy, sz, tmin, tmax in every lane */
-  for (int j = 0; j < OCT_LANES8; ++j) {
-    for (int v = 0; v < 3; ++v) {
+  /* The lane loops innermost (octree/traverse_packet.h says why). */
+  for (int v = 0; v < 3; ++v)
+    for (int j = 0; j < OCT_LANES8; ++j) {
       r[v][0][j] = c->q[v][0][j] - ox;
       r[v][1][j] = c->q[v][1][j] - oy;
       r[v][2][j] = c->q[v][2][j] - oz;
     }
+  for (int j = 0; j < OCT_LANES8; ++j) {
     ray[0][j] = sx;
     ray[1][j] = sy;
     ray[2][j] = sz;
