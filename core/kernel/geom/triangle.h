@@ -127,31 +127,25 @@ oct_device_inline_always uint32_t triangle_test8(
     oct_private float (*r)[3][OCT_LANES8], oct_private const float* sx, oct_private const float* sy,
     oct_private const float* sz, oct_private const float* tmin, oct_private const float* tmax,
     uint32_t mask, oct_private float* t) {
-  /* The loops store only into these local arrays, t once at the end: a loop that stored through
-   * t could be writing what it reads, which keeps LLVM (PoCL) from vectorizing it. */
   int32_t flag[OCT_LANES8];
-  float tj[OCT_LANES8];
   for (int j = 0; j < OCT_LANES8; ++j) {
     float u, v, w, ts, te;
     int in = triangle_edges_sheared(sx[j], sy[j], sz[j], r[0][0][j], r[0][1][j], r[0][2][j],
                                     r[1][0][j], r[1][1][j], r[1][2][j], r[2][0][j], r[2][1][j],
                                     r[2][2][j], OCT_TRI_EDGES_ONLY, &u, &v, &w, &ts, &te);
     flag[j] = in ? -1 : 0;
+    t[j] = -1.0f;
   }
-  if ((oct_lane_bits8(flag) & mask) == 0u) {
-    for (int j = 0; j < OCT_LANES8; ++j) t[j] = -1.0f;
-    return 0u;
-  }
+  if ((oct_lane_bits8(flag) & mask) == 0u) return 0u;
   for (int j = 0; j < OCT_LANES8; ++j) {
     float u, v, w, ts, te;
     int in = triangle_edges_sheared(sx[j], sy[j], sz[j], r[0][0][j], r[0][1][j], r[0][2][j],
                                     r[1][0][j], r[1][1][j], r[1][2][j], r[2][0][j], r[2][1][j],
                                     r[2][2][j], OCT_TRI_FULL, &u, &v, &w, &ts, &te);
     float tl = triangle_t(tmin[j], tmax[j], u, v, w, ts, te);
-    tj[j] = in ? tl : -1.0f;
-    flag[j] = tj[j] >= 0.0f ? -1 : 0;
+    t[j] = in ? tl : -1.0f;
+    flag[j] = t[j] >= 0.0f ? -1 : 0;
   }
-  for (int j = 0; j < OCT_LANES8; ++j) t[j] = tj[j];
   return oct_lane_bits8(flag) & mask;
 }
 
