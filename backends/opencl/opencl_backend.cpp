@@ -31,7 +31,7 @@ using namespace opencl_detail;
 namespace {
 
 // Rays per work item of the packet kernels: OCT_PACKET_LANES (core/kernel/octree/traverse_packet.h;
-// tests/test_opencl_packets.cpp would see rays left untraced if the two disagreed).
+// tests/test_backend_packets.cpp would see rays left untraced if the two disagreed).
 constexpr std::size_t kPacketLanes = 8;
 
 // Whether a call runs the packet kernels (entry.cl's oct_render_packets and oct_trace_packets,

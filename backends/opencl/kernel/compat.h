@@ -19,8 +19,8 @@
  * definition that no translation unit provides. */
 #define oct_device_inline static inline
 /* The host's always-inline functions (kernel_compat_host.h). PoCL does not inline every function:
- * it kept the packet walk's eight-wide triangle test out of line, and with it inlined the walk
- * took 17% less time (docs/decisions.md, OpenCL packets). */
+ * it kept the packet walk's eight-wide triangle test out of line, and with it inlined the packet
+ * trace took 17-25% less time (docs/decisions.md, OpenCL packets). */
 #define oct_device_inline_always static inline __attribute__((always_inline))
 /* The host's out-of-line packet walk (kernel_compat_host.h); inlined into OpenCL's packet
  * kernels (entry.cl), as measured. */
