@@ -36,9 +36,10 @@ struct PipelineOptions {
   SlotOrder slots = SlotOrder::Auto;
   // The sparse layout's leaf corners (core/kernel/octree/sparse/format.h, sparse_corners), for
   // scenes of triangles only: 36 bytes per leaf reference, a copy of the corners in leaf order
-  // from which the TBB backend's packets test eight triangles of a leaf at once for one ray
-  // (docs/decisions.md, leaf corners). Off: every leaf is tested through tri_vertices, with the
-  // same hits. The backends that trace no packets never upload them.
+  // from which the packets of TBB and of OpenCL on a CPU device test eight triangles of a leaf at
+  // once for one ray (docs/decisions.md, leaf corners). Off: every leaf is tested through
+  // tri_vertices, with the same hits. A backend that reads none (Backend::reads_leaf_corners)
+  // never uploads them, and the library builds none for it.
   bool leaf_corners = true;
 };
 
